@@ -1,0 +1,296 @@
+//! The `flutterlab` command line (used by the binary; kept in the library so that tests and
+//! the page share the same argument handling).
+
+use crate::error::{Error, Result};
+use crate::examples::typical::{self, TypicalSection};
+use crate::flutter::{self, Method, Settings, Windows};
+use crate::interp::Spline;
+use crate::model::{Model, SweepKind};
+use crate::nastran;
+use std::collections::HashMap;
+
+/// Usage text.
+pub const USAGE: &str = "flutterlab: flutter analysis with unsteady aerodynamics in non-Pade form
+
+usage:
+  flutterlab analyze DATA.json [--mach M] [--method nonpade|nonpade-real|pade:N|pk|k]
+      [--windows auto|full|WINDOWS.json] [--zero-c0 I,J,...]
+      [--sweep velocity --density RHO | --sweep dynamic-pressure --velocity V]
+      [--from X --to Y] [--points N] [--spline linear|cubic] [--lags B1,B2,...] [--json]
+  flutterlab import nastran --bdf DECK.bdf --op4 QHH.op4 [--f06 RUN.f06] -o OUT.json
+      [--name NAME] [--description TEXT] [--refc C --rhoref RHO --mach M --k K1,K2,...]
+  flutterlab generate typical-section [--a A --x-theta X --mu MU --r2 R2 --sigma S --b B
+      --omega-theta W --density RHO --k K1,K2,...] -o OUT.json
+  flutterlab --help | --version
+
+Conventions: M q'' + B q' + K q = q_D Q(ik) q, q_D = rho V^2/2, k = omega b/V, g = 2 Re p/Im p.
+Modes are numbered from 0 in reports. The data format is documented in docs/flutter-aero-1.md.
+";
+
+/// Parsed options: flags with values, boolean switches and positionals.
+struct Args {
+    vals: HashMap<String, String>,
+    flags: Vec<String>,
+    pos: Vec<String>,
+}
+
+fn parse_args(args: &[String], with_value: &[&str], switches: &[&str]) -> Result<Args> {
+    let mut a = Args { vals: HashMap::new(), flags: vec![], pos: vec![] };
+    let mut i = 0;
+    while i < args.len() {
+        let s = &args[i];
+        if s.starts_with('-') && s.len() > 1 && s.parse::<f64>().is_err() {
+            let (key, inline) = match s.split_once('=') {
+                Some((k, v)) => (k.to_string(), Some(v.to_string())),
+                None => (s.clone(), None),
+            };
+            if switches.contains(&key.as_str()) {
+                a.flags.push(key);
+            } else if with_value.contains(&key.as_str()) {
+                let v = match inline {
+                    Some(v) => v,
+                    None => {
+                        i += 1;
+                        args.get(i).cloned().ok_or_else(|| Error::Settings(format!("{key} needs a value")))?
+                    }
+                };
+                if a.vals.insert(key.clone(), v).is_some() {
+                    return Err(Error::Settings(format!("{key} given twice")));
+                }
+            } else {
+                return Err(Error::Settings(format!("unknown option {key}; see flutterlab --help")));
+            }
+        } else {
+            a.pos.push(s.clone());
+        }
+        i += 1;
+    }
+    Ok(a)
+}
+
+impl Args {
+    fn num(&self, key: &str) -> Result<Option<f64>> {
+        match self.vals.get(key) {
+            None => Ok(None),
+            Some(v) => match v.trim().parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(Some(x)),
+                _ => Err(Error::Settings(format!("{key} {v:?}: expected a number"))),
+            },
+        }
+    }
+    fn list(&self, key: &str) -> Result<Option<Vec<f64>>> {
+        match self.vals.get(key) {
+            None => Ok(None),
+            Some(v) => v
+                .split(',')
+                .filter(|s| !s.trim().is_empty())
+                .map(|s| s.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| Error::Settings(format!("{key}: {s:?} is not a number"))))
+                .collect::<Result<Vec<f64>>>()
+                .map(Some),
+        }
+    }
+}
+
+fn read_file(path: &str) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::Io { file: path.to_string(), message: e.to_string() })
+}
+
+fn write_file(path: &str, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|e| Error::Io { file: path.to_string(), message: e.to_string() })
+}
+
+/// Parse a windows file: `[[k_min, k_max], ...]`, one pair per row.
+pub fn parse_windows(text: &str, file: &str, n: usize) -> Result<Vec<(f64, f64)>> {
+    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| Error::Parse { file: Some(file.into()), message: e.to_string() })?;
+    let inv = |field: String, m: String| Error::Invalid { file: Some(file.into()), field, message: m };
+    let arr = v.as_array().ok_or_else(|| inv("(top level)".into(), "expected an array of [k_min, k_max] pairs".into()))?;
+    if arr.len() != n {
+        return Err(inv("(top level)".into(), format!("has {} windows, expected {n} (one per mode row)", arr.len())));
+    }
+    let mut out = Vec::with_capacity(n);
+    for (i, w) in arr.iter().enumerate() {
+        let pair = w.as_array().filter(|p| p.len() == 2).ok_or_else(|| inv(format!("[{i}]"), "expected [k_min, k_max]".into()))?;
+        let a = pair[0].as_f64().filter(|x| x.is_finite()).ok_or_else(|| inv(format!("[{i}][0]"), "not a finite number".into()))?;
+        let b = pair[1].as_f64().filter(|x| x.is_finite()).ok_or_else(|| inv(format!("[{i}][1]"), "not a finite number".into()))?;
+        if b < a {
+            return Err(inv(format!("[{i}]"), format!("k_max {b} is below k_min {a}")));
+        }
+        out.push((a, b));
+    }
+    Ok(out)
+}
+
+/// Build analysis settings from command-line options.
+fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
+    let mut s = Settings::defaults(model);
+    if let Some(m) = a.vals.get("--method") {
+        s.method = Method::parse(m)?;
+    }
+    if let Some(m) = a.num("--mach")? {
+        s.mach = Some(m);
+    }
+    if let Some(sp) = a.vals.get("--spline") {
+        s.spline = Spline::parse(sp)?;
+    }
+    if let Some(l) = a.list("--lags")? {
+        s.lags = Some(l);
+    }
+    if let Some(z) = a.vals.get("--zero-c0") {
+        let mut flags = vec![false; model.ncols()];
+        for t in z.split(',').filter(|t| !t.trim().is_empty()) {
+            let i: usize = t.trim().parse().map_err(|_| Error::Settings(format!("--zero-c0: {t:?} is not a mode index")))?;
+            if i >= model.ncols() {
+                return Err(Error::Settings(format!("--zero-c0: mode {i} does not exist (0 to {})", model.ncols() - 1)));
+            }
+            flags[i] = true;
+        }
+        s.zero_c0 = flags;
+    }
+    s.windows = match a.vals.get("--windows").map(String::as_str) {
+        None | Some("auto") => Windows::Auto,
+        Some("full") => Windows::Full,
+        Some(path) => Windows::Given(parse_windows(&read_file(path)?, path, model.n())?),
+    };
+    let default = s.sweep.clone();
+    if let Some(kind) = a.vals.get("--sweep") {
+        let kind = match kind.as_str() {
+            "velocity" => SweepKind::Velocity,
+            "dynamic-pressure" => SweepKind::DynamicPressure,
+            other => return Err(Error::Settings(format!("--sweep {other:?}: expected velocity or dynamic-pressure"))),
+        };
+        if kind != default.kind {
+            s.sweep.kind = kind;
+            match kind {
+                SweepKind::DynamicPressure => {
+                    s.sweep.from = 0.0;
+                    s.sweep.to = 0.5 * default.density * default.to * default.to;
+                }
+                SweepKind::Velocity => {
+                    let rho = model.density.unwrap_or(default.density);
+                    s.sweep.density = rho;
+                    s.sweep.from = (2.0 * default.from.max(0.0) / rho).sqrt().max(1e-3 * default.velocity);
+                    s.sweep.to = (2.0 * default.to / rho).sqrt();
+                }
+            }
+        }
+    }
+    if let Some(d) = a.num("--density")? {
+        s.sweep.density = d;
+    }
+    if let Some(v) = a.num("--velocity")? {
+        s.sweep.velocity = v;
+    }
+    if let Some(x) = a.num("--from")? {
+        s.sweep.from = x;
+    }
+    if let Some(x) = a.num("--to")? {
+        s.sweep.to = x;
+    }
+    if let Some(p) = a.vals.get("--points") {
+        s.sweep.points = p.parse().map_err(|_| Error::Settings(format!("--points {p:?}: expected a whole number")))?;
+    }
+    Ok(s)
+}
+
+/// Run the command line; returns the text for stdout.
+pub fn run(args: &[String]) -> Result<String> {
+    let cmd = args.first().map(String::as_str).unwrap_or("--help");
+    match cmd {
+        "--help" | "-h" | "help" => Ok(USAGE.to_string()),
+        "--version" | "-V" => Ok(format!("flutterlab {}\n", env!("CARGO_PKG_VERSION"))),
+        "analyze" => {
+            let a = parse_args(&args[1..], &["--mach", "--method", "--windows", "--sweep", "--density", "--velocity", "--from", "--to", "--points", "--spline", "--lags", "--zero-c0"], &["--json"])?;
+            let path = match a.pos.as_slice() {
+                [p] => p.clone(),
+                [] => return Err(Error::Settings("analyze needs a DATA.json file".into())),
+                _ => return Err(Error::Settings(format!("analyze takes one data file, got {}", a.pos.join(" ")))),
+            };
+            let model = Model::from_json_str(&read_file(&path)?, Some(&path))?;
+            let settings = settings_from(&a, &model)?;
+            let an = flutter::analyze(&model, &settings)?;
+            if a.flags.iter().any(|f| f == "--json") {
+                Ok(format!("{}\n", crate::report::to_json(&an, &model)))
+            } else {
+                Ok(crate::report::to_table(&an, &model))
+            }
+        }
+        "import" => {
+            let sub = args.get(1).map(String::as_str).unwrap_or("");
+            if sub != "nastran" {
+                return Err(Error::Settings(format!("import {sub:?}: only `import nastran` is supported")));
+            }
+            let a = parse_args(&args[2..], &["--bdf", "--op4", "--f06", "-o", "--name", "--description", "--refc", "--rhoref", "--mach", "--k", "--matrix"], &[])?;
+            let op4 = a.vals.get("--op4").ok_or_else(|| Error::Settings("import nastran needs --op4".into()))?;
+            let out = a.vals.get("-o").ok_or_else(|| Error::Settings("import nastran needs -o OUT.json".into()))?;
+            let mut files = HashMap::new();
+            files.insert(op4.clone(), read_file(op4)?);
+            let bdf = a.vals.get("--bdf").cloned();
+            if let Some(b) = &bdf {
+                let text = read_file(b)?;
+                // includes are resolved relative to the deck's folder
+                let dir = std::path::Path::new(b).parent().map(|p| p.to_path_buf()).unwrap_or_default();
+                let mut pending = vec![text.clone()];
+                files.insert(b.clone(), text);
+                while let Some(t) = pending.pop() {
+                    for l in t.lines() {
+                        let u = l.trim_start();
+                        if u.len() >= 7 && u[..7].eq_ignore_ascii_case("INCLUDE") {
+                            let name = u[7..].trim().trim_matches(|c| c == '\'' || c == '"').trim().to_string();
+                            if !files.contains_key(&name) {
+                                let p = dir.join(&name);
+                                let inc = read_file(&p.to_string_lossy())?;
+                                pending.push(inc.clone());
+                                files.insert(name, inc);
+                            }
+                        }
+                    }
+                }
+            }
+            let f06 = a.vals.get("--f06").cloned();
+            if let Some(f) = &f06 {
+                files.insert(f.clone(), read_file(f)?);
+            }
+            let mut opts = nastran::ImportOptions { name: a.vals.get("--name").cloned(), description: a.vals.get("--description").cloned(), matrix: a.vals.get("--matrix").cloned(), refc: a.num("--refc")?, rhoref: a.num("--rhoref")?, ..Default::default() };
+            if let Some(ks) = a.list("--k")? {
+                let m = a.num("--mach")?.unwrap_or(0.0);
+                opts.mach_k = Some(ks.into_iter().map(|k| (m, k)).collect());
+            }
+            let model = nastran::import(bdf.as_deref(), op4, f06.as_deref(), &files, &opts)?;
+            write_file(out, &model.to_json_string())?;
+            Ok(format!("wrote {out}: {} modes, {} aero block(s)\n", model.ncols(), model.aero.len()))
+        }
+        "generate" => {
+            let sub = args.get(1).map(String::as_str).unwrap_or("");
+            match sub {
+                "typical-section" => {
+                    let a = parse_args(&args[2..], &["--a", "--x-theta", "--mu", "--r2", "--sigma", "--b", "--omega-theta", "--density", "--k", "-o"], &[])?;
+                    let mut t = TypicalSection::default();
+                    for (key, slot) in [("--a", &mut t.a), ("--x-theta", &mut t.x_theta), ("--mu", &mut t.mu), ("--r2", &mut t.r2), ("--sigma", &mut t.sigma), ("--b", &mut t.b), ("--omega-theta", &mut t.omega_theta), ("--density", &mut t.density)] {
+                        if let Some(v) = a.num(key)? {
+                            *slot = v;
+                        }
+                    }
+                    if let Some(k) = a.list("--k")? {
+                        t.k = k;
+                    }
+                    let model = t.model()?;
+                    let _ = typical::default_k;
+                    emit(&a, &model)
+                }
+                other => Err(Error::Settings(format!("generate {other:?}: expected typical-section"))),
+            }
+        }
+        other => Err(Error::Settings(format!("unknown command {other:?}; see flutterlab --help"))),
+    }
+}
+
+fn emit(a: &Args, model: &Model) -> Result<String> {
+    let text = model.to_json_string();
+    match a.vals.get("-o") {
+        Some(path) => {
+            write_file(path, &text)?;
+            Ok(format!("wrote {path}\n"))
+        }
+        None => Ok(text),
+    }
+}

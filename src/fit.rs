@@ -1,0 +1,286 @@
+//! Fits of tabulated Q(k): the non-Padé complex parabola of the seed's Eq. 2, fitted row by
+//! row over each row's own k window, and Roger's Padé form (Eq. 1) with real matrices.
+
+use crate::error::{Error, Result};
+use crate::model::{AeroBlock, Model};
+use nalgebra::DMatrix;
+use num_complex::Complex64 as C64;
+
+/// A reduced-frequency window `[k_min, k_max]`, inclusive.
+pub type Window = (f64, f64);
+
+/// Real least squares `min |A x - B|` by SVD, failing on rank deficiency.
+pub fn lstsq(a: &DMatrix<f64>, b: &DMatrix<f64>) -> std::result::Result<DMatrix<f64>, String> {
+    if a.nrows() < a.ncols() {
+        return Err(format!("{} equations for {} unknowns", a.nrows(), a.ncols()));
+    }
+    // column scaling for conditioning
+    let scale: Vec<f64> = (0..a.ncols())
+        .map(|c| {
+            let n = a.column(c).norm();
+            if n > 0.0 { n } else { 1.0 }
+        })
+        .collect();
+    let mut an = a.clone();
+    for (c, s) in scale.iter().enumerate() {
+        an.column_mut(c).scale_mut(1.0 / s);
+    }
+    let svd = an.svd(true, true);
+    let smax = svd.singular_values.max();
+    let smin = svd.singular_values.min();
+    if !(smin > 1e-12 * smax) {
+        return Err("the least-squares system is rank deficient (points too few or too close)".into());
+    }
+    let mut x = svd.solve(b, 0.0)?;
+    for (c, s) in scale.iter().enumerate() {
+        x.row_mut(c).scale_mut(1.0 / s);
+    }
+    Ok(x)
+}
+
+/// Options of a non-Padé fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonPadeOptions {
+    /// One window per row (mode), in data order.
+    pub windows: Vec<Window>,
+    /// Fit real coefficients only (Eq. 2 with real C: the seed's Table 2 column, equal to
+    /// Padé with no lag terms over the same window).
+    pub real_coefficients: bool,
+    /// Per mode j: force C0 of column j to zero in every row (the seed's rigid-body remark).
+    pub zero_c0: Vec<bool>,
+}
+
+/// A non-Padé fit: `Q(k) ~ C0 + C1 (ik) + C2 (ik)^2`, each row over its own window.
+#[derive(Debug, Clone)]
+pub struct NonPadeFit {
+    /// C0, n x ncols.
+    pub c0: DMatrix<C64>,
+    /// C1.
+    pub c1: DMatrix<C64>,
+    /// C2.
+    pub c2: DMatrix<C64>,
+    /// The options used.
+    pub options: NonPadeOptions,
+    /// Number of tabular points inside each row's window.
+    pub points: Vec<usize>,
+}
+
+fn in_window(k: f64, w: Window) -> bool {
+    let tol = 1e-9 * (1.0 + w.1.abs());
+    k >= w.0 - tol && k <= w.1 + tol
+}
+
+/// Number of tabular k of a block inside a window.
+pub fn count_in_window(k: &[f64], w: Window) -> usize {
+    k.iter().filter(|&&x| in_window(x, w)).count()
+}
+
+/// Fit the non-Padé parabola to one aero block.
+pub fn nonpade(model: &Model, block: &AeroBlock, options: &NonPadeOptions) -> Result<NonPadeFit> {
+    let n = model.n();
+    let nc = model.ncols();
+    if options.windows.len() != n {
+        return Err(Error::Settings(format!("{} windows given for {n} mode rows", options.windows.len())));
+    }
+    let mut fit = NonPadeFit {
+        c0: DMatrix::zeros(n, nc),
+        c1: DMatrix::zeros(n, nc),
+        c2: DMatrix::zeros(n, nc),
+        options: NonPadeOptions { windows: options.windows.clone(), real_coefficients: options.real_coefficients, zero_c0: pad_flags(&options.zero_c0, nc) },
+        points: vec![0; n],
+    };
+    for row in 0..n {
+        fit.refit_row(model, block, row, options.windows[row])?;
+    }
+    Ok(fit)
+}
+
+fn pad_flags(f: &[bool], nc: usize) -> Vec<bool> {
+    (0..nc).map(|j| f.get(j).copied().unwrap_or(false)).collect()
+}
+
+impl NonPadeFit {
+    /// Refit one row over a new window (the live page's drag).
+    pub fn refit_row(&mut self, model: &Model, block: &AeroBlock, row: usize, window: Window) -> Result<()> {
+        let name = model.modes.get(row).map(|m| m.name.clone()).unwrap_or_default();
+        let ferr = |message: String| Error::Fit { mode: row, name: name.clone(), message };
+        if !(window.0.is_finite() && window.1.is_finite()) || window.1 < window.0 {
+            return Err(ferr(format!("window [{}, {}] is not an increasing pair of finite numbers", window.0, window.1)));
+        }
+        let idx: Vec<usize> = (0..block.k.len()).filter(|&i| in_window(block.k[i], window)).collect();
+        if idx.len() < 3 {
+            return Err(ferr(format!("window [{}, {}] holds {} tabular k; at least 3 are needed", window.0, window.1, idx.len())));
+        }
+        let nc = model.ncols();
+        let ks: Vec<f64> = idx.iter().map(|&i| block.k[i]).collect();
+        let m = ks.len();
+        for zero in [false, true] {
+            let cols: Vec<usize> = (0..nc).filter(|&j| self.options.zero_c0[j] == zero).collect();
+            if cols.is_empty() {
+                continue;
+            }
+            // basis functions for the real and imaginary parts
+            let (re_pows, im_pows): (Vec<i32>, Vec<i32>) = match (self.options.real_coefficients, zero) {
+                (false, false) => (vec![0, 1, 2], vec![0, 1, 2]),
+                (false, true) => (vec![1, 2], vec![1, 2]),
+                (true, false) => (vec![0, 2], vec![1]),
+                (true, true) => (vec![2], vec![1]),
+            };
+            let design = |pows: &[i32]| DMatrix::from_fn(m, pows.len(), |r, c| ks[r].powi(pows[c]));
+            let rhs_re = DMatrix::from_fn(m, cols.len(), |r, c| block.q[idx[r]][(row, cols[c])].re);
+            let rhs_im = DMatrix::from_fn(m, cols.len(), |r, c| block.q[idx[r]][(row, cols[c])].im);
+            let xr = lstsq(&design(&re_pows), &rhs_re).map_err(&ferr)?;
+            let xi = lstsq(&design(&im_pows), &rhs_im).map_err(&ferr)?;
+            for (c, &j) in cols.iter().enumerate() {
+                // Re Q = Re C0 - k Im C1 - k^2 Re C2 ; Im Q = Im C0 + k Re C1 - k^2 Im C2
+                let mut c0 = C64::new(0.0, 0.0);
+                let mut c1 = C64::new(0.0, 0.0);
+                let mut c2 = C64::new(0.0, 0.0);
+                for (t, &p) in re_pows.iter().enumerate() {
+                    let v = xr[(t, c)];
+                    match p {
+                        0 => c0.re = v,
+                        1 => c1.im = -v,
+                        _ => c2.re = -v,
+                    }
+                }
+                for (t, &p) in im_pows.iter().enumerate() {
+                    let v = xi[(t, c)];
+                    match p {
+                        0 => c0.im = v,
+                        1 => c1.re = v,
+                        _ => c2.im = -v,
+                    }
+                }
+                self.c0[(row, j)] = c0;
+                self.c1[(row, j)] = c1;
+                self.c2[(row, j)] = c2;
+            }
+        }
+        self.options.windows[row] = window;
+        self.points[row] = m;
+        Ok(())
+    }
+
+    /// The fitted Q(k), n x ncols.
+    pub fn eval(&self, k: f64) -> DMatrix<C64> {
+        let ik = C64::new(0.0, k);
+        &self.c0 + &self.c1 * ik + &self.c2 * (ik * ik)
+    }
+
+    /// One fitted entry Q_ij(k).
+    pub fn eval_entry(&self, i: usize, j: usize, k: f64) -> C64 {
+        let ik = C64::new(0.0, k);
+        self.c0[(i, j)] + self.c1[(i, j)] * ik + self.c2[(i, j)] * ik * ik
+    }
+
+    /// Fit minus table at every tabular k of the block.
+    pub fn errors(&self, block: &AeroBlock) -> Vec<DMatrix<C64>> {
+        block.k.iter().zip(&block.q).map(|(&k, q)| self.eval(k) - q).collect()
+    }
+}
+
+/// Weights of the equations at each tabular k in the Padé fit: `1 / |Q(k)|_F`, so that the
+/// fit minimizes the error relative to the size of Q at each k. Without it the largest k
+/// dominate a table that runs to k = 10 (Q grows like k^2) and the fit fails where flutter
+/// happens.
+pub fn pade_weights(block: &AeroBlock) -> Vec<f64> {
+    let norms: Vec<f64> = block.q.iter().map(|q| q.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt()).collect();
+    let top = norms.iter().cloned().fold(0.0, f64::max);
+    norms.iter().map(|&x| 1.0 / x.max(1e-12 * top).max(f64::MIN_POSITIVE)).collect()
+}
+
+/// Default Padé lag roots: `beta_j = 1.7 k_max (j / (n_L + 1))^2`, j = 1..n_L, with k_max the
+/// largest tabular k (Tiffany and Adams' rule of thumb, NASA TP-2776).
+pub fn default_lags(k: &[f64], nl: usize) -> Vec<f64> {
+    let kmax = k.iter().cloned().fold(0.0, f64::max);
+    (1..=nl).map(|j| 1.7 * kmax * (j as f64 / (nl as f64 + 1.0)).powi(2)).collect()
+}
+
+/// A Roger Padé fit: `Q(k) ~ A0 + A1 (ik) + A2 (ik)^2 + sum_j A_{2+j} ik / (ik + beta_j)`,
+/// all A real, over all tabular k.
+#[derive(Debug, Clone)]
+pub struct PadeFit {
+    /// A0 .. A_{2+nL}, each n x ncols.
+    pub a: Vec<DMatrix<f64>>,
+    /// Lag roots beta_j (in k units).
+    pub betas: Vec<f64>,
+}
+
+/// Fit Roger's form over all tabular k of a block (real least squares, real and imaginary
+/// parts stacked).
+pub fn pade(model: &Model, block: &AeroBlock, nl: usize, betas: Option<&[f64]>) -> Result<PadeFit> {
+    if nl > 6 {
+        return Err(Error::Settings(format!("Padé with {nl} lag terms; 0 to 6 are supported")));
+    }
+    let betas: Vec<f64> = match betas {
+        Some(b) => {
+            if b.len() != nl {
+                return Err(Error::Settings(format!("{} lag roots given for {nl} lag terms", b.len())));
+            }
+            b.to_vec()
+        }
+        None => default_lags(&block.k, nl),
+    };
+    if let Some(b) = betas.iter().find(|b| !(b.is_finite() && **b > 0.0)) {
+        return Err(Error::Settings(format!("lag root {b} must be a positive number")));
+    }
+    let n = model.n();
+    let nc = model.ncols();
+    let m = block.k.len();
+    let np = 3 + nl;
+    let weight = pade_weights(block);
+    let mut a = DMatrix::<f64>::zeros(2 * m, np);
+    for (r, &k) in block.k.iter().enumerate() {
+        let w = weight[r];
+        a[(2 * r, 0)] = w;
+        a[(2 * r, 2)] = -k * k * w;
+        a[(2 * r + 1, 1)] = k * w;
+        for (j, &b) in betas.iter().enumerate() {
+            let d = k * k + b * b;
+            a[(2 * r, 3 + j)] = k * k / d * w;
+            a[(2 * r + 1, 3 + j)] = k * b / d * w;
+        }
+    }
+    let rhs = DMatrix::from_fn(2 * m, n * nc, |r, c| {
+        let z = block.q[r / 2][(c / nc, c % nc)];
+        weight[r / 2] * if r % 2 == 0 { z.re } else { z.im }
+    });
+    let x = lstsq(&a, &rhs).map_err(|e| Error::Fit { mode: 0, name: "all rows (Padé)".into(), message: e })?;
+    let mats = (0..np).map(|t| DMatrix::from_fn(n, nc, |i, j| x[(t, i * nc + j)])).collect();
+    Ok(PadeFit { a: mats, betas })
+}
+
+impl PadeFit {
+    /// Number of lag terms.
+    pub fn lags(&self) -> usize {
+        self.betas.len()
+    }
+    /// Q(s) at a complex nondimensional Laplace variable s = p b / V (s = ik on the axis).
+    pub fn eval_s(&self, s: C64) -> DMatrix<C64> {
+        let mut out = self.a[0].map(|x| C64::new(x, 0.0));
+        out += self.a[1].map(|x| C64::new(x, 0.0)) * s;
+        out += self.a[2].map(|x| C64::new(x, 0.0)) * (s * s);
+        for (j, &b) in self.betas.iter().enumerate() {
+            out += self.a[3 + j].map(|x| C64::new(x, 0.0)) * (s / (s + b));
+        }
+        out
+    }
+    /// Q(k).
+    pub fn eval(&self, k: f64) -> DMatrix<C64> {
+        self.eval_s(C64::new(0.0, k))
+    }
+    /// One entry Q_ij(k).
+    pub fn eval_entry(&self, i: usize, j: usize, k: f64) -> C64 {
+        let s = C64::new(0.0, k);
+        let mut z = C64::new(self.a[0][(i, j)], 0.0) + s * self.a[1][(i, j)] + s * s * self.a[2][(i, j)];
+        for (t, &b) in self.betas.iter().enumerate() {
+            z += s / (s + b) * self.a[3 + t][(i, j)];
+        }
+        z
+    }
+    /// Fit minus table at every tabular k.
+    pub fn errors(&self, block: &AeroBlock) -> Vec<DMatrix<C64>> {
+        block.k.iter().zip(&block.q).map(|(&k, q)| self.eval(k) - q).collect()
+    }
+}

@@ -1,0 +1,922 @@
+//! Sweeps, root tracking, flutter and divergence points, for every method.
+//!
+//! - Non-Padé: complex quadratic eigenproblem of order 2n at each flight condition.
+//! - Padé (Roger): real state space of order 2n + n n_L.
+//! - p-k (Nastran PK form): real matrices, k iterated per root to |dk| <= 1e-8.
+//! - k-method (V-g): harmonic motion with artificial structural damping g.
+//!
+//! Roots are tracked along the sweep by correlating eigenvectors (modal assurance criterion)
+//! together with eigenvalue proximity; flutter points are refined with Brent's method on the
+//! sweep parameter to a relative 1e-9.
+
+use crate::eigen::{self, schur, Quadratic};
+use crate::error::{Error, Result};
+use crate::fit::{self, NonPadeFit, NonPadeOptions, PadeFit, Window};
+use crate::interp::{Interpolant, Spline};
+use crate::model::{AeroBlock, Model, ModeKind, SweepKind};
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64 as C64;
+
+/// Roots whose |g| stays below this at both ends of a sweep interval are not loaded by the air
+/// (round-off only) and are never reported as flutter; likewise |Re p| / omega_scale for
+/// divergence.
+pub const UNLOADED_G: f64 = 1e-7;
+
+/// Relative tolerance of the refined flutter and divergence points on the sweep parameter.
+pub const REFINE_TOL: f64 = 1e-9;
+
+/// Solution method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Non-Padé complex parabola (seed Eq. 2), order 2n.
+    NonPade,
+    /// Non-Padé with real coefficients, order 2n.
+    NonPadeReal,
+    /// Roger Padé with the given number of lag terms, order 2n + n n_L.
+    Pade(usize),
+    /// p-k method on the tabular data.
+    PK,
+    /// k-method (V-g) on the tabular data.
+    K,
+}
+
+impl Method {
+    /// Parse `nonpade`, `nonpade-real`, `pade:N`, `pk` or `k`.
+    pub fn parse(s: &str) -> Result<Method> {
+        match s {
+            "nonpade" => Ok(Method::NonPade),
+            "nonpade-real" => Ok(Method::NonPadeReal),
+            "pk" => Ok(Method::PK),
+            "k" => Ok(Method::K),
+            _ => {
+                if let Some(n) = s.strip_prefix("pade:") {
+                    match n.parse::<usize>() {
+                        Ok(n) if n <= 6 => return Ok(Method::Pade(n)),
+                        _ => {}
+                    }
+                    return Err(Error::Settings(format!("--method {s}: the number of lag terms must be 0 to 6")));
+                }
+                Err(Error::Settings(format!("unknown method {s:?}; expected nonpade, nonpade-real, pade:N, pk or k")))
+            }
+        }
+    }
+    /// The name used on the command line and in reports.
+    pub fn name(&self) -> String {
+        match self {
+            Method::NonPade => "nonpade".into(),
+            Method::NonPadeReal => "nonpade-real".into(),
+            Method::Pade(n) => format!("pade:{n}"),
+            Method::PK => "pk".into(),
+            Method::K => "k".into(),
+        }
+    }
+}
+
+/// How the non-Padé windows are chosen.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Windows {
+    /// The seed's rule (see [`auto_windows`]).
+    Auto,
+    /// All tabular k for every row.
+    Full,
+    /// One window per row.
+    Given(Vec<Window>),
+}
+
+/// A sweep of flight conditions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// What is swept.
+    pub kind: SweepKind,
+    /// First value (velocity or dynamic pressure).
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Number of points (>= 2).
+    pub points: usize,
+    /// Density of a velocity sweep.
+    pub density: f64,
+    /// Velocity of a dynamic-pressure sweep.
+    pub velocity: f64,
+}
+
+/// A flight condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Condition {
+    /// Velocity.
+    pub velocity: f64,
+    /// Density.
+    pub density: f64,
+}
+
+impl Condition {
+    /// q_D = rho V^2 / 2.
+    pub fn dynamic_pressure(&self) -> f64 {
+        0.5 * self.density * self.velocity * self.velocity
+    }
+}
+
+impl Sweep {
+    /// The condition at a value of the swept parameter.
+    pub fn condition(&self, s: f64) -> Condition {
+        match self.kind {
+            SweepKind::Velocity => Condition { velocity: s, density: self.density },
+            SweepKind::DynamicPressure => Condition { velocity: self.velocity, density: 2.0 * s / (self.velocity * self.velocity) },
+        }
+    }
+    /// The swept parameter values.
+    pub fn values(&self) -> Vec<f64> {
+        (0..self.points).map(|i| self.from + (self.to - self.from) * i as f64 / (self.points - 1) as f64).collect()
+    }
+    fn check(&self) -> Result<()> {
+        let ok = self.from.is_finite() && self.to.is_finite() && self.to > self.from && self.points >= 2 && self.points <= 100_000;
+        if !ok {
+            return Err(Error::Settings(format!("sweep range {} to {} with {} points: need from < to and 2 to 100000 points", self.from, self.to, self.points)));
+        }
+        match self.kind {
+            SweepKind::Velocity => {
+                if !(self.from > 0.0) {
+                    return Err(Error::Settings("a velocity sweep must start above 0".into()));
+                }
+                if !(self.density > 0.0 && self.density.is_finite()) {
+                    return Err(Error::Settings(format!("density {} must be > 0", self.density)));
+                }
+            }
+            SweepKind::DynamicPressure => {
+                if !(self.from >= 0.0) {
+                    return Err(Error::Settings("a dynamic-pressure sweep must start at >= 0".into()));
+                }
+                if !(self.velocity > 0.0 && self.velocity.is_finite()) {
+                    return Err(Error::Settings(format!("velocity {} must be > 0", self.velocity)));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Everything an analysis needs besides the data.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settings {
+    /// Method.
+    pub method: Method,
+    /// Windows for the non-Padé methods.
+    pub windows: Windows,
+    /// The sweep.
+    pub sweep: Sweep,
+    /// Mach number of the aero block (first block when None).
+    pub mach: Option<f64>,
+    /// Per mode: force C0 of that column to zero (non-Padé).
+    pub zero_c0: Vec<bool>,
+    /// Interpolation of the table for p-k and k.
+    pub spline: Spline,
+    /// Padé lag roots (default rule when None).
+    pub lags: Option<Vec<f64>>,
+}
+
+impl Settings {
+    /// Defaults for a model: non-Padé, auto windows, the model's stored sweep or a velocity
+    /// sweep from 0.02 V* to 2 V* (V* = omega_1 b / 0.1, omega_1 the lowest elastic
+    /// frequency) at the model's density (1.225 when absent), 50 points.
+    pub fn defaults(model: &Model) -> Settings {
+        let sweep = default_sweep(model);
+        let mach = model.sweep.as_ref().and_then(|s| s.mach);
+        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Linear, lags: None }
+    }
+}
+
+/// The model's stored sweep, or the default rule of [`Settings::defaults`].
+pub fn default_sweep(model: &Model) -> Sweep {
+    let density = model.density.unwrap_or(1.225);
+    if let Some(s) = &model.sweep {
+        return Sweep {
+            kind: s.kind,
+            from: s.from,
+            to: s.to,
+            points: s.points,
+            density: s.density.unwrap_or(density),
+            velocity: s.velocity.or(model.velocity).unwrap_or(1.0),
+        };
+    }
+    let w1 = model.natural_frequencies().into_iter().filter(|&w| w > 0.0).fold(f64::INFINITY, f64::min);
+    let w1 = if w1.is_finite() { w1 } else { 1.0 };
+    let vstar = w1 * model.reference_length / 0.1;
+    Sweep { kind: SweepKind::Velocity, from: 0.02 * vstar, to: 2.0 * vstar, points: 50, density, velocity: model.velocity.unwrap_or(vstar) }
+}
+
+/// A root with its (structural) eigenvector.
+#[derive(Debug, Clone)]
+pub struct Root {
+    /// Eigenvalue.
+    pub p: C64,
+    /// Eigenvector over the n structural and rigid modes (unit norm).
+    pub x: DVector<C64>,
+}
+
+/// Damping g = 2 Re p / Im p.
+pub fn damping(p: C64) -> f64 {
+    2.0 * p.re / p.im
+}
+
+/// The system at a flight condition for one method.
+pub enum System {
+    /// Non-Padé (complex or real coefficients).
+    NonPade {
+        /// The fit.
+        fit: NonPadeFit,
+    },
+    /// Padé.
+    Pade {
+        /// The fit.
+        fit: PadeFit,
+    },
+    /// p-k on the interpolated table.
+    PK {
+        /// Interpolant.
+        interp: Interpolant,
+        /// Smallest positive tabular k (floor of k in Q^I / k).
+        kfloor: f64,
+    },
+}
+
+/// Structural matrices and reference length shared by all systems.
+pub struct Structure {
+    /// Mass.
+    pub m: DMatrix<f64>,
+    /// Damping.
+    pub b: DMatrix<f64>,
+    /// Stiffness.
+    pub k: DMatrix<f64>,
+    /// Reference length.
+    pub bref: f64,
+    /// Frequency scale (largest in-vacuo frequency, rad/s, at least 1e-6).
+    pub omega_scale: f64,
+    /// Natural frequencies of the rows.
+    pub omega: Vec<f64>,
+}
+
+impl Structure {
+    /// From a model.
+    pub fn new(model: &Model) -> Structure {
+        let omega = model.natural_frequencies();
+        let omega_scale = omega.iter().cloned().fold(1e-6, f64::max);
+        Structure { m: model.mass.clone(), b: model.damping.clone(), k: model.stiffness.clone(), bref: model.reference_length, omega_scale, omega }
+    }
+}
+
+fn cplx(m: &DMatrix<f64>) -> DMatrix<C64> {
+    m.map(|x| C64::new(x, 0.0))
+}
+
+fn square(m: &DMatrix<C64>, n: usize) -> DMatrix<C64> {
+    m.view((0, 0), (n, n)).into_owned()
+}
+
+impl System {
+    /// Size of the eigenproblem solved at one condition.
+    pub fn order(&self, n: usize) -> usize {
+        match self {
+            System::NonPade { .. } | System::PK { .. } => 2 * n,
+            System::Pade { fit } => 2 * n + n * fit.lags(),
+        }
+    }
+
+    /// The non-Padé quadratic at a condition.
+    pub fn nonpade_quadratic(st: &Structure, fit: &NonPadeFit, c: &Condition) -> Quadratic {
+        let n = st.m.nrows();
+        let h = 0.5 * c.density;
+        let b = st.bref;
+        let v = c.velocity;
+        Quadratic {
+            m: cplx(&st.m) - square(&fit.c2, n) * C64::new(h * b * b, 0.0),
+            b: cplx(&st.b) - square(&fit.c1, n) * C64::new(h * b * v, 0.0),
+            k: cplx(&st.k) - square(&fit.c0, n) * C64::new(h * v * v, 0.0),
+        }
+    }
+
+    /// Transfer (n x n) matrix P(p) = M p^2 + B p + K - q_D Q(p b / V) of the system.
+    pub fn transfer(&self, st: &Structure, c: &Condition, p: C64) -> DMatrix<C64> {
+        let n = st.m.nrows();
+        let qd = c.dynamic_pressure();
+        let s = p * st.bref / c.velocity;
+        let q = match self {
+            System::NonPade { fit } => square(&fit.c0, n) + square(&fit.c1, n) * s + square(&fit.c2, n) * (s * s),
+            System::Pade { fit } => square(&fit.eval_s(s), n),
+            System::PK { .. } => DMatrix::zeros(n, n),
+        };
+        cplx(&st.m) * (p * p) + cplx(&st.b) * p + cplx(&st.k) - q * C64::new(qd, 0.0)
+    }
+
+    /// The Padé state matrix at a condition (states q, q', then n lag states per term).
+    pub fn pade_state(st: &Structure, fit: &PadeFit, c: &Condition) -> Result<DMatrix<f64>> {
+        let n = st.m.nrows();
+        let h = 0.5 * c.density;
+        let (b, v) = (st.bref, c.velocity);
+        let qd = c.dynamic_pressure();
+        let sq = |m: &DMatrix<f64>| m.view((0, 0), (n, n)).into_owned();
+        let mb = &st.m - sq(&fit.a[2]) * (h * b * b);
+        let bb = &st.b - sq(&fit.a[1]) * (h * b * v);
+        let kb = &st.k - sq(&fit.a[0]) * (h * v * v);
+        let lu = mb.lu();
+        let nl = fit.lags();
+        let size = 2 * n + n * nl;
+        let mut a = DMatrix::<f64>::zeros(size, size);
+        let solve = |x: &DMatrix<f64>| lu.solve(x).ok_or_else(|| Error::Numeric("singular mass matrix in the Padé state matrix".into()));
+        let mk = solve(&kb)?;
+        let mbb = solve(&bb)?;
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+        }
+        a.view_mut((n, 0), (n, n)).copy_from(&(-mk));
+        a.view_mut((n, n), (n, n)).copy_from(&(-mbb));
+        for j in 0..nl {
+            let ml = solve(&(sq(&fit.a[3 + j]) * qd))?;
+            let off = 2 * n + j * n;
+            a.view_mut((n, off), (n, n)).copy_from(&ml);
+            for i in 0..n {
+                a[(off + i, n + i)] = 1.0;
+                a[(off + i, off + i)] = -v / b * fit.betas[j];
+            }
+        }
+        Ok(a)
+    }
+
+    /// Physical roots (Im p > -tol) with eigenvectors. `hint` is the previous sweep point's
+    /// roots (used by p-k as starting values).
+    pub fn roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
+        let tol = 1e-6 * st.omega_scale;
+        match self {
+            System::NonPade { fit } => {
+                let quad = Self::nonpade_quadratic(st, fit, c);
+                let ps = quad.eigenvalues()?;
+                Ok(ps.into_iter().filter(|p| p.im > -tol).map(|p| Root { p, x: quad.eigenvector(p) }).collect())
+            }
+            System::Pade { fit } => {
+                let a = Self::pade_state(st, fit, c)?;
+                let ps = eigen::real_state_eigenvalues(&a)?;
+                Ok(ps
+                    .into_iter()
+                    .filter(|p| p.im > -tol)
+                    .map(|p| Root { p, x: schur::null_vector(&self.transfer(st, c, p)) })
+                    .collect())
+            }
+            System::PK { interp, kfloor } => pk_roots(st, interp, *kfloor, c, hint),
+        }
+    }
+}
+
+/// The real p-k quadratic at a condition and reduced frequency.
+fn pk_quadratic(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, k: f64) -> Quadratic {
+    let n = st.m.nrows();
+    let q = square(&interp.eval(k.max(0.0)), n);
+    let ke = k.max(kfloor);
+    let h = 0.5 * c.density;
+    let v = c.velocity;
+    let qr = q.map(|z| z.re);
+    let qi = q.map(|z| z.im);
+    Quadratic {
+        m: cplx(&st.m),
+        b: cplx(&(&st.b - qi * (h * v * st.bref / ke))),
+        k: cplx(&(&st.k - qr * (h * v * v))),
+    }
+}
+
+fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
+    let n = st.m.nrows();
+    let starts: Vec<(C64, Option<DVector<C64>>)> = match hint {
+        Some(h) if !h.is_empty() => h.iter().map(|r| (r.p, Some(r.x.clone()))).collect(),
+        _ => st.omega.iter().enumerate().map(|(i, &w)| {
+            let mut x = DVector::zeros(n);
+            x[i] = C64::new(1.0, 0.0);
+            (C64::new(0.0, w), Some(x))
+        }).collect(),
+    };
+    let mut out = Vec::with_capacity(starts.len());
+    for (p0, x0) in starts {
+        let mut p = p0;
+        let mut x = x0;
+        let mut k = p.im.max(0.0) * st.bref / c.velocity;
+        let mut last = None;
+        for _ in 0..100 {
+            let quad = pk_quadratic(st, interp, kfloor, c, k);
+            let ps = quad.eigenvalues()?;
+            // nearest root in the upper half plane, eigenvector correlation breaking near-ties
+            let mut best = None;
+            let mut bscore = f64::INFINITY;
+            for &q in ps.iter().filter(|q| q.im >= -1e-9 * st.omega_scale) {
+                let d = (q - p).norm() / (0.05 * p.norm() + 1e-3 * st.omega_scale);
+                let mac = match &x {
+                    Some(xv) => mac(xv, &quad.eigenvector(q)),
+                    None => 1.0,
+                };
+                let score = d + 0.5 * (1.0 - mac);
+                if score < bscore {
+                    bscore = score;
+                    best = Some(q);
+                }
+            }
+            let q = match best {
+                Some(q) => q,
+                None => break,
+            };
+            let knew = q.im.max(0.0) * st.bref / c.velocity;
+            p = q;
+            let xv = quad.eigenvector(q);
+            x = Some(xv.clone());
+            last = Some(Root { p: q, x: xv });
+            if (knew - k).abs() <= 1e-8 {
+                break;
+            }
+            k = knew;
+        }
+        if let Some(r) = last {
+            out.push(r);
+        }
+    }
+    Ok(out)
+}
+
+/// Modal assurance criterion of two complex vectors.
+pub fn mac(a: &DVector<C64>, b: &DVector<C64>) -> f64 {
+    let d = a.dotc(b).norm_sqr();
+    let na = a.norm_squared() * b.norm_squared();
+    if na > 0.0 { d / na } else { 0.0 }
+}
+
+/// One tracked root along the sweep (contiguous sweep indices from `start`).
+#[derive(Debug, Clone)]
+pub struct Branch {
+    /// Index of the first sweep point.
+    pub start: usize,
+    /// Roots at consecutive sweep points.
+    pub roots: Vec<Root>,
+}
+
+fn match_score(prev: &Root, pred: C64, new: &Root, scale: f64) -> f64 {
+    let d = (new.p - pred).norm() / (0.1 * prev.p.norm() + 0.02 * scale);
+    mac(&prev.x, &new.x) - 0.25 * d.min(8.0)
+}
+
+/// Track roots through the sweep by greedy assignment on eigenvector correlation and
+/// eigenvalue proximity (to a linear prediction).
+pub fn track(points: &[Vec<Root>], scale: f64) -> Vec<Branch> {
+    let mut branches: Vec<Branch> = Vec::new();
+    let mut active: Vec<usize> = Vec::new();
+    for (s, roots) in points.iter().enumerate() {
+        if s == 0 {
+            let mut idx: Vec<usize> = (0..roots.len()).collect();
+            idx.sort_by(|&a, &b| roots[a].p.im.partial_cmp(&roots[b].p.im).unwrap_or(std::cmp::Ordering::Equal));
+            for i in idx {
+                branches.push(Branch { start: 0, roots: vec![roots[i].clone()] });
+                active.push(branches.len() - 1);
+            }
+            continue;
+        }
+        let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+        for (ai, &b) in active.iter().enumerate() {
+            let br = &branches[b];
+            let last = br.roots.last().unwrap_or(&roots[0]);
+            let pred = if br.roots.len() >= 2 { last.p * 2.0 - br.roots[br.roots.len() - 2].p } else { last.p };
+            for (j, r) in roots.iter().enumerate() {
+                pairs.push((match_score(last, pred, r, scale), ai, j));
+            }
+        }
+        pairs.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap_or(std::cmp::Ordering::Equal));
+        let mut used_a = vec![false; active.len()];
+        let mut used_r = vec![false; roots.len()];
+        let mut next_active = Vec::new();
+        for (score, ai, j) in pairs {
+            if used_a[ai] || used_r[j] || score < -1.0 {
+                continue;
+            }
+            used_a[ai] = true;
+            used_r[j] = true;
+            branches[active[ai]].roots.push(roots[j].clone());
+            next_active.push(active[ai]);
+        }
+        for (j, r) in roots.iter().enumerate() {
+            if !used_r[j] {
+                branches.push(Branch { start: s, roots: vec![r.clone()] });
+                next_active.push(branches.len() - 1);
+            }
+        }
+        active = next_active;
+    }
+    branches
+}
+
+/// Kind of a damping crossing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CrossingKind {
+    /// g from negative to positive.
+    Onset,
+    /// g from positive to negative (end of a hump).
+    Recovery,
+}
+
+/// A refined flutter crossing.
+#[derive(Debug, Clone)]
+pub struct FlutterPoint {
+    /// Velocity.
+    pub velocity: f64,
+    /// Density.
+    pub density: f64,
+    /// Dynamic pressure.
+    pub dynamic_pressure: f64,
+    /// Frequency (rad/s).
+    pub frequency: f64,
+    /// Reduced frequency omega b / V.
+    pub k: f64,
+    /// Mode (row) dominating the root's eigenvector (0-based).
+    pub mode: usize,
+    /// Onset or recovery.
+    pub kind: CrossingKind,
+    /// Index of the tracked branch.
+    pub branch: usize,
+    /// The root at the crossing.
+    pub p: C64,
+}
+
+/// A refined divergence point (a real root crossing zero).
+#[derive(Debug, Clone)]
+pub struct DivergencePoint {
+    /// Velocity.
+    pub velocity: f64,
+    /// Density.
+    pub density: f64,
+    /// Dynamic pressure.
+    pub dynamic_pressure: f64,
+    /// Dominant mode (0-based).
+    pub mode: usize,
+}
+
+/// The result of an analysis.
+#[derive(Debug, Clone)]
+pub struct Analysis {
+    /// Method.
+    pub method: Method,
+    /// Mach number of the block used.
+    pub mach: f64,
+    /// Size of the eigenproblem.
+    pub order: usize,
+    /// Windows used (non-Padé), or the full table range per row for other methods.
+    pub windows: Vec<Window>,
+    /// The sweep.
+    pub sweep: Sweep,
+    /// Swept parameter values.
+    pub params: Vec<f64>,
+    /// Tracked roots (for k-method: V-g branches over k, see `k_params`).
+    pub branches: Vec<Branch>,
+    /// For the k-method: the swept parameter value of each branch point (velocity or dynamic
+    /// pressure), as the branch's own list; empty for the other methods.
+    pub branch_params: Vec<Vec<f64>>,
+    /// Flutter crossings in order of the swept parameter.
+    pub flutter: Vec<FlutterPoint>,
+    /// Divergence points.
+    pub divergence: Vec<DivergencePoint>,
+    /// Number of auto-window passes (velocity sweeps).
+    pub window_passes: usize,
+}
+
+impl Analysis {
+    /// The lowest onset ("the flutter point").
+    pub fn flutter_point(&self) -> Option<&FlutterPoint> {
+        self.flutter.iter().find(|f| f.kind == CrossingKind::Onset)
+    }
+    /// Swept parameter value of branch b at its j-th point.
+    pub fn param_of(&self, b: usize, j: usize) -> f64 {
+        if self.branch_params.is_empty() { self.params[self.branches[b].start + j] } else { self.branch_params[b][j] }
+    }
+}
+
+/// Full-table windows.
+pub fn full_windows(model: &Model, block: &AeroBlock) -> Vec<Window> {
+    let w = (block.k[0], block.k[block.k.len() - 1]);
+    vec![w; model.n()]
+}
+
+/// The seed's window rule at a reference velocity: the window of elastic row i spans the
+/// natural frequencies of the two elastic modes below and the two above it (five modes,
+/// shifted inward near the ends of the frequency list; all elastic modes when there are fewer
+/// than five), converted to k = omega b / V_ref and snapped outward to tabular k. A window
+/// with fewer than 3 tabular k grows by one tabular k at a time, upward first. Rigid rows take
+/// the window of the lowest elastic mode.
+pub fn auto_windows(model: &Model, block: &AeroBlock, vref: f64) -> Vec<Window> {
+    let n = model.n();
+    let omega = model.natural_frequencies();
+    let mut elastic: Vec<usize> = (0..n).filter(|&i| model.modes[i].kind == ModeKind::Structural && omega[i] > 0.0).collect();
+    elastic.sort_by(|&a, &b| omega[a].partial_cmp(&omega[b]).unwrap_or(std::cmp::Ordering::Equal));
+    let kt = &block.k;
+    let nk = kt.len();
+    let full = (kt[0], kt[nk - 1]);
+    if elastic.is_empty() || !(vref > 0.0) {
+        return vec![full; n];
+    }
+    let e = elastic.len();
+    let win_for = |pos: usize| -> Window {
+        let span = 5.min(e);
+        let lo = pos.saturating_sub(2).min(e - span);
+        let hi = lo + span - 1;
+        let klo = omega[elastic[lo]] * model.reference_length / vref;
+        let khi = omega[elastic[hi]] * model.reference_length / vref;
+        let mut a = kt.iter().rposition(|&k| k <= klo * (1.0 + 1e-12)).unwrap_or(0);
+        let mut b = kt.iter().position(|&k| k >= khi * (1.0 - 1e-12)).unwrap_or(nk - 1);
+        let mut up = true;
+        while b - a + 1 < 3 {
+            if (up && b + 1 < nk) || a == 0 {
+                b += 1;
+            } else {
+                a -= 1;
+            }
+            up = !up;
+        }
+        (kt[a], kt[b])
+    };
+    let mut out = vec![full; n];
+    for (pos, &i) in elastic.iter().enumerate() {
+        out[i] = win_for(pos);
+    }
+    let lowest = win_for(0);
+    for i in 0..n {
+        if model.modes[i].kind == ModeKind::Rigid || !(omega[i] > 0.0) {
+            out[i] = lowest;
+        }
+    }
+    out
+}
+
+fn dominant_mode(st: &Structure, x: &DVector<C64>) -> usize {
+    let mut best = 0;
+    let mut bv = -1.0;
+    for i in 0..x.len() {
+        let v = x[i].norm_sqr() * st.m[(i, i)].abs();
+        if v > bv {
+            bv = v;
+            best = i;
+        }
+    }
+    best
+}
+
+/// Brent's method for a root of f on [a, b] with f(a) f(b) <= 0, to |b - a| <= tol |x|.
+pub fn brent<F: FnMut(f64) -> Result<f64>>(mut f: F, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, rtol: f64) -> Result<f64> {
+    if fa == 0.0 {
+        return Ok(a);
+    }
+    if fb == 0.0 {
+        return Ok(b);
+    }
+    let mut c = a;
+    let mut fc = fa;
+    let mut d = b - a;
+    let mut e = d;
+    for _ in 0..200 {
+        if (fb > 0.0) == (fc > 0.0) {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * rtol * b.abs().max(1e-300);
+        let xm = 0.5 * (c - b);
+        if xm.abs() <= tol1 || fb == 0.0 {
+            return Ok(b);
+        }
+        if e.abs() >= tol1 && fa.abs() > fb.abs() {
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = 2.0 * xm * s;
+                q = 1.0 - s;
+            } else {
+                let qq = fa / fc;
+                let r = fb / fc;
+                p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
+                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if p > 0.0 {
+                q = -q;
+            }
+            p = p.abs();
+            let min1 = 3.0 * xm * q - (tol1 * q).abs();
+            let min2 = (e * q).abs();
+            if 2.0 * p < min1.min(min2) {
+                e = d;
+                d = p / q;
+            } else {
+                d = xm;
+                e = d;
+            }
+        } else {
+            d = xm;
+            e = d;
+        }
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol1 { d } else { tol1 * xm.signum() };
+        fb = f(b)?;
+    }
+    Ok(b)
+}
+
+/// Build the system of a method (non-k methods) for given windows.
+pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windows: &[Window]) -> Result<System> {
+    Ok(match settings.method {
+        Method::NonPade | Method::NonPadeReal => {
+            let opts = NonPadeOptions { windows: windows.to_vec(), real_coefficients: settings.method == Method::NonPadeReal, zero_c0: settings.zero_c0.clone() };
+            System::NonPade { fit: fit::nonpade(model, block, &opts)? }
+        }
+        Method::Pade(nl) => System::Pade { fit: fit::pade(model, block, nl, settings.lags.as_deref())? },
+        Method::PK => {
+            let kfloor = block.k.iter().cloned().find(|&k| k > 0.0).unwrap_or(1e-3);
+            System::PK { interp: Interpolant::new(&block.k, &block.q, settings.spline), kfloor }
+        }
+        Method::K => return Err(Error::Settings("the k-method has no state system".into())),
+    })
+}
+
+/// Run an analysis.
+pub fn analyze(model: &Model, settings: &Settings) -> Result<Analysis> {
+    settings.sweep.check()?;
+    let bi = model.block_index(settings.mach)?;
+    let block = &model.aero[bi];
+    if settings.method == Method::K {
+        return kmethod::analyze(model, block, settings);
+    }
+    let st = Structure::new(model);
+    let uses_windows = matches!(settings.method, Method::NonPade | Method::NonPadeReal);
+    match (&settings.windows, uses_windows) {
+        (Windows::Given(w), true) => {
+            if w.len() != model.n() {
+                return Err(Error::Settings(format!("{} windows given for {} mode rows", w.len(), model.n())));
+            }
+            let sys = build_system(model, block, settings, w)?;
+            run_sweep(model, block, &st, &sys, settings, w.clone(), 1)
+        }
+        (Windows::Auto, true) => {
+            let sw = &settings.sweep;
+            let mut vref = match sw.kind {
+                SweepKind::DynamicPressure => sw.velocity,
+                SweepKind::Velocity => 0.5 * (sw.from + sw.to),
+            };
+            let mut last: Option<Analysis> = None;
+            for pass in 1..=5 {
+                let w = auto_windows(model, block, vref);
+                if let Some(prev) = &last {
+                    if prev.windows == w {
+                        break;
+                    }
+                }
+                let sys = build_system(model, block, settings, &w)?;
+                let an = run_sweep(model, block, &st, &sys, settings, w, pass)?;
+                let next = an.flutter_point().map(|f| f.velocity);
+                let stop = sw.kind == SweepKind::DynamicPressure || next.is_none();
+                last = Some(an);
+                if stop {
+                    break;
+                }
+                vref = next.unwrap_or(vref);
+            }
+            last.ok_or_else(|| Error::Numeric("no analysis pass ran".into()))
+        }
+        _ => {
+            let w = if uses_windows { full_windows(model, block) } else { full_windows(model, block) };
+            let sys = build_system(model, block, settings, &w)?;
+            run_sweep(model, block, &st, &sys, settings, w, 1)
+        }
+    }
+}
+
+/// Run the sweep of a built system, track, and find flutter and divergence.
+pub fn run_sweep(model: &Model, block: &AeroBlock, st: &Structure, sys: &System, settings: &Settings, windows: Vec<Window>, passes: usize) -> Result<Analysis> {
+    let sweep = &settings.sweep;
+    let params = sweep.values();
+    let mut points: Vec<Vec<Root>> = Vec::with_capacity(params.len());
+    for &s in &params {
+        let hint = points.last().map(|v: &Vec<Root>| v.as_slice());
+        points.push(sys.roots(st, &sweep.condition(s), hint)?);
+    }
+    let branches = track(&points, st.omega_scale);
+    let (flutter, divergence) = crossings(st, sys, sweep, &params, &branches)?;
+    Ok(Analysis {
+        method: settings.method,
+        mach: block.mach,
+        order: sys.order(model.n()),
+        windows,
+        sweep: sweep.clone(),
+        params,
+        branches,
+        branch_params: vec![],
+        flutter,
+        divergence,
+        window_passes: passes,
+    })
+}
+
+/// The root at parameter s best matching a reference root.
+fn matched_root(st: &Structure, sys: &System, sweep: &Sweep, s: f64, pred: C64, reference: &Root) -> Result<Root> {
+    let c = sweep.condition(s);
+    let hint = vec![Root { p: pred, x: reference.x.clone() }];
+    let roots = sys.roots(st, &c, Some(&hint))?;
+    roots
+        .into_iter()
+        .map(|r| (match_score(reference, pred, &r, st.omega_scale), r))
+        .max_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal))
+        .map(|x| x.1)
+        .ok_or_else(|| Error::Numeric(format!("no root found at sweep value {s}")))
+}
+
+fn crossings(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64], branches: &[Branch]) -> Result<(Vec<FlutterPoint>, Vec<DivergencePoint>)> {
+    let mut flutter = Vec::new();
+    let mut divergence = Vec::new();
+    let wtol = 1e-6 * st.omega_scale;
+    for (bi, br) in branches.iter().enumerate() {
+        for j in 0..br.roots.len().saturating_sub(1) {
+            let (ra, rb) = (&br.roots[j], &br.roots[j + 1]);
+            let (sa, sb) = (params[br.start + j], params[br.start + j + 1]);
+            let interp_p = |s: f64| ra.p + (rb.p - ra.p) * ((s - sa) / (sb - sa));
+            let oscill = ra.p.im > wtol && rb.p.im > wtol;
+            if oscill {
+                let (ga, gb) = (damping(ra.p), damping(rb.p));
+                if ga.abs() < UNLOADED_G && gb.abs() < UNLOADED_G {
+                    continue;
+                }
+                let kind = if ga < 0.0 && gb >= 0.0 {
+                    CrossingKind::Onset
+                } else if ga >= 0.0 && gb < 0.0 {
+                    CrossingKind::Recovery
+                } else {
+                    continue;
+                };
+                let mut last = ra.clone();
+                let s = brent(
+                    |s| {
+                        let r = matched_root(st, sys, sweep, s, interp_p(s), if s - sa < sb - s { ra } else { rb })?;
+                        let g = damping(r.p);
+                        last = r;
+                        Ok(g)
+                    },
+                    sa,
+                    sb,
+                    ga,
+                    gb,
+                    REFINE_TOL,
+                )?;
+                let r = matched_root(st, sys, sweep, s, interp_p(s), &last)?;
+                let c = sweep.condition(s);
+                flutter.push(FlutterPoint {
+                    velocity: c.velocity,
+                    density: c.density,
+                    dynamic_pressure: c.dynamic_pressure(),
+                    frequency: r.p.im,
+                    k: r.p.im * st.bref / c.velocity,
+                    mode: dominant_mode(st, &r.x),
+                    kind,
+                    branch: bi,
+                    p: r.p,
+                });
+            } else if ra.p.im.abs() <= 1e-3 * st.omega_scale && rb.p.im.abs() <= 1e-3 * st.omega_scale {
+                let (fa, fb) = (ra.p.re, rb.p.re);
+                if fa.abs() < UNLOADED_G * st.omega_scale && fb.abs() < UNLOADED_G * st.omega_scale {
+                    continue;
+                }
+                if !(fa < 0.0 && fb >= 0.0) {
+                    continue;
+                }
+                let mut last = ra.clone();
+                let s = brent(
+                    |s| {
+                        let r = matched_root(st, sys, sweep, s, interp_p(s), if s - sa < sb - s { ra } else { rb })?;
+                        let f = r.p.re;
+                        last = r;
+                        Ok(f)
+                    },
+                    sa,
+                    sb,
+                    fa,
+                    fb,
+                    REFINE_TOL,
+                )?;
+                let c = sweep.condition(s);
+                divergence.push(DivergencePoint { velocity: c.velocity, density: c.density, dynamic_pressure: c.dynamic_pressure(), mode: dominant_mode(st, &last.x) });
+            }
+        }
+    }
+    let key = |v: f64, q: f64| match sweep.kind {
+        SweepKind::Velocity => v,
+        SweepKind::DynamicPressure => q,
+    };
+    flutter.sort_by(|a, b| key(a.velocity, a.dynamic_pressure).partial_cmp(&key(b.velocity, b.dynamic_pressure)).unwrap_or(std::cmp::Ordering::Equal));
+    divergence.sort_by(|a, b| key(a.velocity, a.dynamic_pressure).partial_cmp(&key(b.velocity, b.dynamic_pressure)).unwrap_or(std::cmp::Ordering::Equal));
+    Ok((flutter, divergence))
+}
+
+pub mod kmethod;

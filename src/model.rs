@@ -1,0 +1,530 @@
+//! The `flutter-aero/1` data format: reading, validation and writing.
+//!
+//! See `docs/flutter-aero-1.md` for the specification and a complete example.
+//! Convention: `M q'' + B q' + K q = q_D Q(ik) q` with `q_D = rho V^2 / 2` and `k = omega b / V`
+//! (Nastran's QHH sign). Rows of `Q` are the structural and rigid modes; columns are those modes,
+//! then the control columns, then the gust columns, in the order of `modes`.
+
+use crate::error::{Error, Result};
+use nalgebra::DMatrix;
+use num_complex::Complex64 as C64;
+use serde_json::{json, Map, Value};
+
+/// Schema tag of the format.
+pub const SCHEMA: &str = "flutter-aero/1";
+
+/// Unit system of all stored numbers. Display units never change stored numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Units {
+    /// m, kg, s.
+    SI,
+    /// in or ft, lbf, s (consistent; slug or slinch masses).
+    US,
+}
+
+/// What a mode (a column of Q) is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModeKind {
+    /// An elastic structural mode (a row and a column).
+    Structural,
+    /// A rigid-body mode (a row and a column, zero frequency).
+    Rigid,
+    /// A control-surface deflection (a column only).
+    Control,
+    /// A gust input (a column only).
+    Gust,
+}
+
+impl ModeKind {
+    /// The name used in the format.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModeKind::Structural => "structural",
+            ModeKind::Rigid => "rigid",
+            ModeKind::Control => "control",
+            ModeKind::Gust => "gust",
+        }
+    }
+    fn rank(self) -> u8 {
+        match self {
+            ModeKind::Structural | ModeKind::Rigid => 0,
+            ModeKind::Control => 1,
+            ModeKind::Gust => 2,
+        }
+    }
+}
+
+/// One entry of `modes`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mode {
+    /// Display name.
+    pub name: String,
+    /// Kind.
+    pub kind: ModeKind,
+}
+
+/// Tabulated generalized aerodynamic forces at one Mach number.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AeroBlock {
+    /// Mach number.
+    pub mach: f64,
+    /// Reduced frequencies, strictly increasing, >= 0.
+    pub k: Vec<f64>,
+    /// One `n x (n + nc + ng)` complex matrix per k.
+    pub q: Vec<DMatrix<C64>>,
+}
+
+/// Which quantity a sweep varies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepKind {
+    /// Velocity at a fixed density (Nastran PK style).
+    Velocity,
+    /// Dynamic pressure at a fixed velocity; density varies (the seed's sweep).
+    DynamicPressure,
+}
+
+/// A sweep stored with a data set (the default analysis of a sample).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    /// Kind of sweep.
+    pub kind: SweepKind,
+    /// First value of the swept quantity.
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Number of points.
+    pub points: usize,
+    /// Fixed density (velocity sweeps); the data's density when absent.
+    pub density: Option<f64>,
+    /// Fixed velocity (dynamic-pressure sweeps); the data's velocity when absent.
+    pub velocity: Option<f64>,
+    /// Mach number of the aero block to use; the first block when absent.
+    pub mach: Option<f64>,
+}
+
+/// A validated `flutter-aero/1` data set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// Short name.
+    pub name: String,
+    /// Free description (origin, license notice, ...).
+    pub description: String,
+    /// Unit system.
+    pub units: Units,
+    /// b, with k = omega b / V (Nastran: REFC / 2).
+    pub reference_length: f64,
+    /// Default density for sweeps.
+    pub density: Option<f64>,
+    /// Default velocity for dynamic-pressure sweeps.
+    pub velocity: Option<f64>,
+    /// All modes: structural and rigid first, then control, then gust.
+    pub modes: Vec<Mode>,
+    /// Generalized mass, n x n.
+    pub mass: DMatrix<f64>,
+    /// Generalized stiffness, n x n.
+    pub stiffness: DMatrix<f64>,
+    /// Generalized damping, n x n (zeros when absent).
+    pub damping: DMatrix<f64>,
+    /// Aero blocks, one per Mach number.
+    pub aero: Vec<AeroBlock>,
+    /// Optional default sweep.
+    pub sweep: Option<SweepSpec>,
+    /// Optional closed-loop section, kept as given (validated by the control module).
+    pub control: Option<Value>,
+}
+
+impl Model {
+    /// Number of structural plus rigid modes (rows of Q).
+    pub fn n(&self) -> usize {
+        self.mass.nrows()
+    }
+    /// Number of columns of Q.
+    pub fn ncols(&self) -> usize {
+        self.modes.len()
+    }
+    /// Column indices of the control modes.
+    pub fn control_columns(&self) -> Vec<usize> {
+        self.columns_of(ModeKind::Control)
+    }
+    /// Column indices of the gust modes.
+    pub fn gust_columns(&self) -> Vec<usize> {
+        self.columns_of(ModeKind::Gust)
+    }
+    fn columns_of(&self, kind: ModeKind) -> Vec<usize> {
+        self.modes.iter().enumerate().filter(|(_, m)| m.kind == kind).map(|(i, _)| i).collect()
+    }
+    /// Index of the aero block for a Mach number (nearest within 1e-6), or the first block.
+    pub fn block_index(&self, mach: Option<f64>) -> Result<usize> {
+        match mach {
+            None => Ok(0),
+            Some(m) => self
+                .aero
+                .iter()
+                .position(|b| (b.mach - m).abs() <= 1e-6 * (1.0 + m.abs()))
+                .ok_or_else(|| {
+                    let list: Vec<String> = self.aero.iter().map(|b| format!("{}", b.mach)).collect();
+                    Error::Settings(format!("no aero block at Mach {m}; the data has Mach {}", list.join(", ")))
+                }),
+        }
+    }
+    /// Natural frequencies (rad/s) of the structural modes from the diagonal of K and M
+    /// (exact for modal data); rigid modes give 0.
+    pub fn natural_frequencies(&self) -> Vec<f64> {
+        (0..self.n())
+            .map(|i| {
+                if self.modes[i].kind == ModeKind::Rigid {
+                    0.0
+                } else {
+                    (self.stiffness[(i, i)] / self.mass[(i, i)]).max(0.0).sqrt()
+                }
+            })
+            .collect()
+    }
+
+    /// Parse and validate a `flutter-aero/1` JSON text. `file` names the file in errors.
+    pub fn from_json_str(text: &str, file: Option<&str>) -> Result<Model> {
+        let v: Value = serde_json::from_str(text).map_err(|e| Error::Parse {
+            file: file.map(str::to_string),
+            message: e.to_string(),
+        })?;
+        let r = Model::from_value(&v);
+        match file {
+            Some(f) => r.map_err(|e| e.in_file(f)),
+            None => r,
+        }
+    }
+
+    /// Validate a parsed JSON value.
+    pub fn from_value(v: &Value) -> Result<Model> {
+        let obj = v.as_object().ok_or_else(|| Error::invalid("(top level)", "expected a JSON object"))?;
+        let schema = obj.get("schema").and_then(Value::as_str).unwrap_or("");
+        if schema != SCHEMA {
+            return Err(Error::invalid("schema", format!("expected \"{SCHEMA}\", found {:?}", obj.get("schema").map(|s| s.to_string()).unwrap_or_else(|| "nothing".into()))));
+        }
+        let name = opt_str(obj, "name")?.unwrap_or_default();
+        let description = opt_str(obj, "description")?.unwrap_or_default();
+        let units = match obj.get("units").and_then(Value::as_str) {
+            Some("SI") => Units::SI,
+            Some("US") => Units::US,
+            _ => return Err(Error::invalid("units", "expected \"SI\" or \"US\"")),
+        };
+        let reference_length = positive(obj.get("reference_length"), "reference_length")?;
+        let density = match obj.get("density") {
+            None | Some(Value::Null) => None,
+            x => Some(positive(x, "density")?),
+        };
+        let velocity = match obj.get("velocity") {
+            None | Some(Value::Null) => None,
+            x => Some(positive(x, "velocity")?),
+        };
+        let modes_v = obj.get("modes").and_then(Value::as_array).ok_or_else(|| Error::invalid("modes", "expected an array of modes"))?;
+        if modes_v.is_empty() {
+            return Err(Error::invalid("modes", "needs at least one mode"));
+        }
+        let mut modes = Vec::with_capacity(modes_v.len());
+        let mut last_rank = 0u8;
+        for (i, m) in modes_v.iter().enumerate() {
+            let path = format!("modes[{i}]");
+            let mo = m.as_object().ok_or_else(|| Error::invalid(&path, "expected an object with name and kind"))?;
+            let name = match mo.get("name") {
+                Some(Value::String(s)) => s.clone(),
+                None => format!("mode {}", i + 1),
+                _ => return Err(Error::invalid(format!("{path}.name"), "expected a string")),
+            };
+            let kind = match mo.get("kind").and_then(Value::as_str) {
+                Some("structural") => ModeKind::Structural,
+                Some("rigid") => ModeKind::Rigid,
+                Some("control") => ModeKind::Control,
+                Some("gust") => ModeKind::Gust,
+                _ => return Err(Error::invalid(format!("{path}.kind"), "expected \"structural\", \"rigid\", \"control\" or \"gust\"")),
+            };
+            if kind.rank() < last_rank {
+                return Err(Error::invalid(format!("{path}.kind"), "structural and rigid modes come first, then control, then gust"));
+            }
+            last_rank = kind.rank();
+            modes.push(Mode { name, kind });
+        }
+        let n = modes.iter().filter(|m| m.kind.rank() == 0).count();
+        if n == 0 {
+            return Err(Error::invalid("modes", "needs at least one structural or rigid mode"));
+        }
+        let ncols = modes.len();
+        let mass = real_matrix(obj.get("mass"), "mass", n, n)?;
+        let stiffness = real_matrix(obj.get("stiffness"), "stiffness", n, n)?;
+        let damping = match obj.get("damping") {
+            None | Some(Value::Null) => DMatrix::zeros(n, n),
+            x => real_matrix(x, "damping", n, n)?,
+        };
+        let sym = (&mass + mass.transpose()) * 0.5;
+        if let Some(bad) = cholesky_failure(&sym) {
+            return Err(Error::invalid("mass", format!("not positive definite (Cholesky fails at diagonal {bad})")));
+        }
+        let aero_v = obj.get("aero").and_then(Value::as_array).ok_or_else(|| Error::invalid("aero", "expected an array of aero blocks"))?;
+        if aero_v.is_empty() {
+            return Err(Error::invalid("aero", "needs at least one block"));
+        }
+        let mut aero = Vec::with_capacity(aero_v.len());
+        for (b, blk) in aero_v.iter().enumerate() {
+            let path = format!("aero[{b}]");
+            let bo = blk.as_object().ok_or_else(|| Error::invalid(&path, "expected an object with mach, k and q"))?;
+            let mach = finite(bo.get("mach"), &format!("{path}.mach"))?;
+            if mach < 0.0 {
+                return Err(Error::invalid(format!("{path}.mach"), "must be >= 0"));
+            }
+            let kv = bo.get("k").and_then(Value::as_array).ok_or_else(|| Error::invalid(format!("{path}.k"), "expected an array of reduced frequencies"))?;
+            if kv.len() < 3 {
+                return Err(Error::invalid(format!("{path}.k"), format!("has {} values, at least 3 are needed", kv.len())));
+            }
+            let mut k = Vec::with_capacity(kv.len());
+            for (j, x) in kv.iter().enumerate() {
+                let val = finite(Some(x), &format!("{path}.k[{j}]"))?;
+                if val < 0.0 {
+                    return Err(Error::invalid(format!("{path}.k[{j}]"), format!("{val} is negative")));
+                }
+                if let Some(&prev) = k.last() {
+                    if val <= prev {
+                        return Err(Error::invalid(format!("{path}.k[{j}]"), format!("{val} is not greater than k[{}] = {prev}; k must increase strictly", j - 1)));
+                    }
+                }
+                k.push(val);
+            }
+            let qv = bo.get("q").and_then(Value::as_array).ok_or_else(|| Error::invalid(format!("{path}.q"), "expected an array of complex matrices"))?;
+            if qv.len() != k.len() {
+                return Err(Error::invalid(format!("{path}.q"), format!("has {} matrices, expected {} (one per k)", qv.len(), k.len())));
+            }
+            let mut q = Vec::with_capacity(qv.len());
+            for (j, m) in qv.iter().enumerate() {
+                let mp = format!("{path}.q[{j}]");
+                let mo = m.as_object().ok_or_else(|| Error::invalid(&mp, "expected an object with re and im"))?;
+                let re = real_matrix(mo.get("re"), &format!("{mp}.re"), n, ncols)?;
+                let im = real_matrix(mo.get("im"), &format!("{mp}.im"), n, ncols)?;
+                q.push(DMatrix::from_fn(n, ncols, |r, c| C64::new(re[(r, c)], im[(r, c)])));
+            }
+            aero.push(AeroBlock { mach, k, q });
+        }
+        let sweep = match obj.get("sweep") {
+            None | Some(Value::Null) => None,
+            Some(s) => Some(parse_sweep(s)?),
+        };
+        let control = obj.get("control").filter(|c| !c.is_null()).cloned();
+        Ok(Model { name, description, units, reference_length, density, velocity, modes, mass, stiffness, damping, aero, sweep, control })
+    }
+
+    /// The document as a JSON value (numbers written with round-trip precision).
+    pub fn to_value(&self) -> Value {
+        let mut o = Map::new();
+        o.insert("schema".into(), json!(SCHEMA));
+        o.insert("name".into(), json!(self.name));
+        o.insert("description".into(), json!(self.description));
+        o.insert("units".into(), json!(match self.units { Units::SI => "SI", Units::US => "US" }));
+        o.insert("reference_length".into(), json!(self.reference_length));
+        if let Some(d) = self.density {
+            o.insert("density".into(), json!(d));
+        }
+        if let Some(v) = self.velocity {
+            o.insert("velocity".into(), json!(v));
+        }
+        if let Some(s) = &self.sweep {
+            let mut so = Map::new();
+            so.insert("kind".into(), json!(match s.kind { SweepKind::Velocity => "velocity", SweepKind::DynamicPressure => "dynamic-pressure" }));
+            so.insert("from".into(), json!(s.from));
+            so.insert("to".into(), json!(s.to));
+            so.insert("points".into(), json!(s.points));
+            if let Some(d) = s.density {
+                so.insert("density".into(), json!(d));
+            }
+            if let Some(v) = s.velocity {
+                so.insert("velocity".into(), json!(v));
+            }
+            if let Some(m) = s.mach {
+                so.insert("mach".into(), json!(m));
+            }
+            o.insert("sweep".into(), Value::Object(so));
+        }
+        o.insert("modes".into(), Value::Array(self.modes.iter().map(|m| json!({"name": m.name, "kind": m.kind.as_str()})).collect()));
+        o.insert("mass".into(), matrix_value(&self.mass));
+        o.insert("stiffness".into(), matrix_value(&self.stiffness));
+        if self.damping.iter().any(|&x| x != 0.0) {
+            o.insert("damping".into(), matrix_value(&self.damping));
+        }
+        let blocks: Vec<Value> = self
+            .aero
+            .iter()
+            .map(|b| {
+                let q: Vec<Value> = b
+                    .q
+                    .iter()
+                    .map(|m| json!({"re": matrix_value(&m.map(|z| z.re)), "im": matrix_value(&m.map(|z| z.im))}))
+                    .collect();
+                json!({"mach": b.mach, "k": b.k, "q": q})
+            })
+            .collect();
+        o.insert("aero".into(), Value::Array(blocks));
+        if let Some(c) = &self.control {
+            o.insert("control".into(), c.clone());
+        }
+        Value::Object(o)
+    }
+
+    /// The document as pretty JSON text, with one matrix row per line.
+    pub fn to_json_string(&self) -> String {
+        pretty_compact_rows(&self.to_value())
+    }
+}
+
+fn parse_sweep(s: &Value) -> Result<SweepSpec> {
+    let so = s.as_object().ok_or_else(|| Error::invalid("sweep", "expected an object"))?;
+    let kind = match so.get("kind").and_then(Value::as_str) {
+        Some("velocity") => SweepKind::Velocity,
+        Some("dynamic-pressure") => SweepKind::DynamicPressure,
+        _ => return Err(Error::invalid("sweep.kind", "expected \"velocity\" or \"dynamic-pressure\"")),
+    };
+    let from = finite(so.get("from"), "sweep.from")?;
+    let to = finite(so.get("to"), "sweep.to")?;
+    if from < 0.0 || to <= from {
+        return Err(Error::invalid("sweep.to", format!("the range {from} to {to} must be increasing and start at >= 0")));
+    }
+    let points = match so.get("points") {
+        Some(Value::Number(x)) if x.as_u64().map_or(false, |p| (2..=100_000).contains(&p)) => x.as_u64().unwrap_or(2) as usize,
+        _ => return Err(Error::invalid("sweep.points", "expected a whole number from 2 to 100000")),
+    };
+    let density = match so.get("density") { None | Some(Value::Null) => None, x => Some(positive(x, "sweep.density")?) };
+    let velocity = match so.get("velocity") { None | Some(Value::Null) => None, x => Some(positive(x, "sweep.velocity")?) };
+    let mach = match so.get("mach") { None | Some(Value::Null) => None, x => Some(finite(x, "sweep.mach")?) };
+    Ok(SweepSpec { kind, from, to, points, density, velocity, mach })
+}
+
+fn opt_str(obj: &Map<String, Value>, key: &str) -> Result<Option<String>> {
+    match obj.get(key) {
+        None | Some(Value::Null) => Ok(None),
+        Some(Value::String(s)) => Ok(Some(s.clone())),
+        Some(_) => Err(Error::invalid(key, "expected a string")),
+    }
+}
+
+fn finite(v: Option<&Value>, path: &str) -> Result<f64> {
+    match v {
+        Some(Value::Number(x)) => match x.as_f64() {
+            Some(f) if f.is_finite() => Ok(f),
+            _ => Err(Error::invalid(path, "not a finite number")),
+        },
+        None => Err(Error::invalid(path, "missing")),
+        Some(other) => Err(Error::invalid(path, format!("expected a number, found {}", short(other)))),
+    }
+}
+
+fn positive(v: Option<&Value>, path: &str) -> Result<f64> {
+    let x = finite(v, path)?;
+    if x <= 0.0 {
+        return Err(Error::invalid(path, format!("must be > 0, found {x}")));
+    }
+    Ok(x)
+}
+
+fn short(v: &Value) -> String {
+    let s = v.to_string();
+    if s.len() > 24 { format!("{}...", &s[..s.char_indices().nth(20).map(|c| c.0).unwrap_or(s.len())]) } else { s }
+}
+
+/// Read a rows x cols real matrix given as an array of row arrays.
+pub(crate) fn real_matrix(v: Option<&Value>, path: &str, rows: usize, cols: usize) -> Result<DMatrix<f64>> {
+    let arr = match v {
+        Some(Value::Array(a)) => a,
+        None => return Err(Error::invalid(path, format!("missing; expected a {rows} x {cols} matrix (array of rows)"))),
+        Some(other) => return Err(Error::invalid(path, format!("expected a {rows} x {cols} matrix (array of rows), found {}", short(other)))),
+    };
+    if arr.len() != rows {
+        return Err(Error::invalid(path, format!("has {} rows, expected {rows}", arr.len())));
+    }
+    let mut m = DMatrix::zeros(rows, cols);
+    for (r, row) in arr.iter().enumerate() {
+        let ra = row.as_array().ok_or_else(|| Error::invalid(format!("{path}[{r}]"), "expected an array of numbers"))?;
+        if ra.len() != cols {
+            return Err(Error::invalid(path, format!("row {r} has {} values, expected {cols}", ra.len())));
+        }
+        for (c, x) in ra.iter().enumerate() {
+            m[(r, c)] = finite(Some(x), &format!("{path}[{r}][{c}]"))?;
+        }
+    }
+    Ok(m)
+}
+
+/// Index of the first failing pivot of a Cholesky factorization, or None when positive definite.
+fn cholesky_failure(a: &DMatrix<f64>) -> Option<usize> {
+    let n = a.nrows();
+    let mut l = DMatrix::<f64>::zeros(n, n);
+    let scale = a.diagonal().iter().fold(0.0f64, |s, x| s.max(x.abs()));
+    for j in 0..n {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)];
+        }
+        if !(d > 1e-13 * scale) {
+            return Some(j);
+        }
+        let d = d.sqrt();
+        l[(j, j)] = d;
+        for i in j + 1..n {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= l[(i, k)] * l[(j, k)];
+            }
+            l[(i, j)] = s / d;
+        }
+    }
+    None
+}
+
+pub(crate) fn matrix_value(m: &DMatrix<f64>) -> Value {
+    Value::Array((0..m.nrows()).map(|r| Value::Array((0..m.ncols()).map(|c| json!(m[(r, c)])).collect())).collect())
+}
+
+/// Pretty-print JSON, keeping arrays of numbers on one line.
+pub fn pretty_compact_rows(v: &Value) -> String {
+    let mut out = String::new();
+    write_value(v, 0, &mut out);
+    out.push('\n');
+    out
+}
+
+fn write_value(v: &Value, indent: usize, out: &mut String) {
+    let pad = |n: usize| "  ".repeat(n);
+    match v {
+        Value::Object(o) => {
+            if o.is_empty() {
+                out.push_str("{}");
+                return;
+            }
+            out.push_str("{\n");
+            for (i, (k, x)) in o.iter().enumerate() {
+                out.push_str(&pad(indent + 1));
+                out.push_str(&Value::String(k.clone()).to_string());
+                out.push_str(": ");
+                write_value(x, indent + 1, out);
+                if i + 1 < o.len() {
+                    out.push(',');
+                }
+                out.push('\n');
+            }
+            out.push_str(&pad(indent));
+            out.push('}');
+        }
+        Value::Array(a) if a.iter().all(|x| !x.is_object() && !x.is_array()) => {
+            out.push_str(&v.to_string());
+        }
+        Value::Array(a) => {
+            out.push_str("[\n");
+            for (i, x) in a.iter().enumerate() {
+                out.push_str(&pad(indent + 1));
+                write_value(x, indent + 1, out);
+                if i + 1 < a.len() {
+                    out.push(',');
+                }
+                out.push('\n');
+            }
+            out.push_str(&pad(indent));
+            out.push(']');
+        }
+        other => out.push_str(&other.to_string()),
+    }
+}

@@ -1,0 +1,598 @@
+//! Import of Nastran results: ASCII OUTPUT4 matrices, the bulk-data cards MKAERO1, MKAERO2,
+//! AERO, FLUTTER and FLFACT (small-field, free-field, continuations, INCLUDE), and the real
+//! eigenvalue table of an f06.
+//!
+//! Files are passed as (name, text) so that the same code runs natively and in the browser.
+
+use crate::error::{Error, Result};
+use crate::model::{AeroBlock, Mode, ModeKind, Model, SweepKind, SweepSpec, Units};
+use nalgebra::DMatrix;
+use num_complex::Complex64 as C64;
+use std::collections::HashMap;
+
+/// A matrix read from an OUTPUT4 file.
+#[derive(Debug, Clone)]
+pub struct Op4Matrix {
+    /// Name (trimmed).
+    pub name: String,
+    /// Values (real matrices have zero imaginary parts).
+    pub data: DMatrix<C64>,
+    /// Whether the matrix was stored as complex.
+    pub complex: bool,
+}
+
+fn nerr(file: &str, line: usize, message: impl Into<String>) -> Error {
+    Error::Nastran { file: file.to_string(), line: Some(line), message: message.into() }
+}
+
+/// Parse a Nastran real number: `1.5`, `.2`, `10.`, `1.-3`, `1.5+2`, `1.0D-3`, `7`.
+pub fn parse_real(s: &str) -> Option<f64> {
+    let t = s.trim().replace(['D', 'd'], "E");
+    if t.is_empty() {
+        return None;
+    }
+    if let Ok(v) = t.parse::<f64>() {
+        return Some(v);
+    }
+    // exponent without the letter: find a sign after the first character not preceded by E
+    let b = t.as_bytes();
+    for i in 1..b.len() {
+        if (b[i] == b'-' || b[i] == b'+') && b[i - 1] != b'E' && b[i - 1] != b'e' {
+            let fixed = format!("{}E{}", &t[..i], &t[i..]);
+            return fixed.parse::<f64>().ok();
+        }
+    }
+    None
+}
+
+/// Read every matrix of an ASCII OUTPUT4 file (dense column records, real or complex).
+pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut i = 0;
+    let mut out = Vec::new();
+    let int_at = |l: &str, f: usize, ln: usize| -> Result<i64> {
+        let s = l.get(f * 8..((f + 1) * 8).min(l.len())).unwrap_or("").trim();
+        s.parse::<i64>().map_err(|_| nerr(file, ln, format!("expected an integer in columns {}-{}, found {s:?}", f * 8 + 1, f * 8 + 8)))
+    };
+    while i < lines.len() {
+        if lines[i].trim().is_empty() {
+            i += 1;
+            continue;
+        }
+        let h = lines[i];
+        let hl = i + 1;
+        let ncol = int_at(h, 0, hl)?;
+        let nrow = int_at(h, 1, hl)?;
+        let _form = int_at(h, 2, hl)?;
+        let typ = int_at(h, 3, hl)?;
+        let name = h.get(32..40.min(h.len())).unwrap_or("").trim().to_string();
+        let fmt = h.get(40..).unwrap_or("").trim().to_uppercase();
+        if nrow < 0 {
+            return Err(nerr(file, hl, format!("matrix {name}: sparse (BIGMAT) OUTPUT4 is not supported; write it with the dense format")));
+        }
+        if !(1..=4).contains(&typ) {
+            return Err(nerr(file, hl, format!("matrix {name}: unknown type {typ} (1-4 expected)")));
+        }
+        let (per_line, width) = parse_format(&fmt).unwrap_or((5, 16));
+        let (ncol, nrow) = (ncol as usize, nrow as usize);
+        let complex = typ >= 3;
+        let mut data = DMatrix::<C64>::zeros(nrow, ncol);
+        i += 1;
+        loop {
+            if i >= lines.len() {
+                return Err(nerr(file, lines.len(), format!("matrix {name}: file ends inside the matrix")));
+            }
+            let l = lines[i];
+            let ln = i + 1;
+            let icol = int_at(l, 0, ln)?;
+            let irow = int_at(l, 1, ln)?;
+            let nw = int_at(l, 2, ln)?;
+            if nw < 0 {
+                return Err(nerr(file, ln, "negative word count"));
+            }
+            i += 1;
+            let nw = nw as usize;
+            let mut words = Vec::with_capacity(nw);
+            while words.len() < nw {
+                if i >= lines.len() {
+                    return Err(nerr(file, lines.len(), format!("matrix {name}: file ends inside column {icol}")));
+                }
+                let l = lines[i];
+                let take = per_line.min(nw - words.len());
+                for f in 0..take {
+                    let s = l.get(f * width..((f + 1) * width).min(l.len())).unwrap_or("");
+                    let v = parse_real(s).ok_or_else(|| nerr(file, i + 1, format!("matrix {name}: bad number {s:?} in field {}", f + 1)))?;
+                    if !v.is_finite() {
+                        return Err(nerr(file, i + 1, format!("matrix {name}: non-finite number")));
+                    }
+                    words.push(v);
+                }
+                i += 1;
+            }
+            if icol as usize > ncol {
+                break; // end-of-matrix record
+            }
+            if icol < 1 || irow < 1 {
+                return Err(nerr(file, ln, format!("matrix {name}: column {icol}, row {irow} out of range")));
+            }
+            let (c, r0) = (icol as usize - 1, irow as usize - 1);
+            let step = if complex { 2 } else { 1 };
+            let count = words.len() / step;
+            if r0 + count > nrow {
+                return Err(nerr(file, ln, format!("matrix {name}: column {icol} runs past row {nrow}")));
+            }
+            for t in 0..count {
+                data[(r0 + t, c)] = if complex { C64::new(words[2 * t], words[2 * t + 1]) } else { C64::new(words[t], 0.0) };
+            }
+        }
+        out.push(Op4Matrix { name, data, complex });
+    }
+    if out.is_empty() {
+        return Err(Error::Nastran { file: file.to_string(), line: None, message: "no OUTPUT4 matrix found".into() });
+    }
+    Ok(out)
+}
+
+fn parse_format(fmt: &str) -> Option<(usize, usize)> {
+    // e.g. "1P,5E16.9" or "1P,3E23.16"
+    let part = fmt.split(',').last()?;
+    let e = part.find('E').or_else(|| part.find('D'))?;
+    let count: usize = part[..e].trim().parse().ok()?;
+    let rest = &part[e + 1..];
+    let w: usize = rest.split('.').next()?.trim().parse().ok()?;
+    Some((count, w))
+}
+
+/// One bulk-data card: its name, its data fields (field 1 onward) and where it starts.
+#[derive(Debug, Clone)]
+pub struct Card {
+    /// Card name in upper case (without a trailing '*').
+    pub name: String,
+    /// Data fields after the name, continuation markers removed; blank fields are "".
+    pub fields: Vec<String>,
+    /// File the card came from.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+}
+
+fn expand_tabs(l: &str) -> String {
+    let mut s = String::with_capacity(l.len() + 16);
+    for ch in l.chars() {
+        if ch == '\t' {
+            let next = (s.len() / 8 + 1) * 8;
+            while s.len() < next {
+                s.push(' ');
+            }
+        } else {
+            s.push(ch);
+        }
+    }
+    s
+}
+
+/// Split one physical line into its 10 fields (name or continuation marker first, then 8
+/// data fields, then the continuation field).
+fn split_line(line: &str) -> (Vec<String>, bool) {
+    let l = match line.find('$') {
+        Some(p) => &line[..p],
+        None => line,
+    };
+    if l.contains(',') {
+        let f: Vec<String> = l.split(',').map(|s| s.trim().to_string()).collect();
+        return (f, false);
+    }
+    let l = expand_tabs(l);
+    let large = l.get(0..8).map_or(false, |s| s.trim_end().ends_with('*'));
+    let mut f = vec![l.get(0..8.min(l.len())).unwrap_or("").trim().to_string()];
+    if large {
+        for t in 0..4 {
+            let a = 8 + 16 * t;
+            f.push(l.get(a..(a + 16).min(l.len())).unwrap_or("").trim().to_string());
+        }
+        f.push(l.get(72..80.min(l.len())).unwrap_or("").trim().to_string());
+    } else {
+        for t in 0..9 {
+            let a = 8 + 8 * t;
+            f.push(l.get(a..(a + 8).min(l.len())).unwrap_or("").trim().to_string());
+        }
+    }
+    (f, large)
+}
+
+/// Read bulk-data cards from a deck, following INCLUDE. `files` maps file names (as written
+/// in INCLUDE statements, or their base names) to texts.
+pub fn read_bulk(main: &str, files: &HashMap<String, String>) -> Result<Vec<Card>> {
+    let mut cards = Vec::new();
+    let text = lookup(files, main).ok_or_else(|| Error::Io { file: main.to_string(), message: "file not provided".into() })?;
+    let has_begin = text.lines().any(|l| l.trim_start().to_uppercase().starts_with("BEGIN BULK"));
+    read_bulk_into(main, text, files, !has_begin, &mut cards, 0)?;
+    Ok(cards)
+}
+
+fn lookup<'a>(files: &'a HashMap<String, String>, name: &str) -> Option<&'a String> {
+    files.get(name).or_else(|| {
+        let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
+        files.get(base).or_else(|| files.iter().find(|(k, _)| k.rsplit(['/', '\\']).next() == Some(base)).map(|(_, v)| v))
+    })
+}
+
+fn read_bulk_into(file: &str, text: &str, files: &HashMap<String, String>, mut in_bulk: bool, cards: &mut Vec<Card>, depth: usize) -> Result<()> {
+    if depth > 10 {
+        return Err(Error::Nastran { file: file.to_string(), line: None, message: "INCLUDE nested more than 10 deep".into() });
+    }
+    let mut cur: Option<Card> = None;
+    let lines: Vec<&str> = text.lines().collect();
+    let mut i = 0;
+    while i < lines.len() {
+        let raw = lines[i];
+        let ln = i + 1;
+        i += 1;
+        let up = raw.trim_start().to_uppercase();
+        if up.starts_with('$') || up.trim().is_empty() {
+            continue;
+        }
+        if !in_bulk {
+            if up.starts_with("BEGIN BULK") || up.starts_with("BEGIN  BULK") {
+                in_bulk = true;
+            }
+            continue;
+        }
+        if up.starts_with("ENDDATA") {
+            break;
+        }
+        if up.starts_with("INCLUDE") {
+            let rest = raw.trim_start()[7..].trim();
+            let name = rest.trim_matches(|c| c == '\'' || c == '"').trim();
+            let inc = lookup(files, name).ok_or_else(|| nerr(file, ln, format!("INCLUDE '{name}': file not provided")))?;
+            if let Some(c) = cur.take() {
+                cards.push(c);
+            }
+            read_bulk_into(name, inc, files, true, cards, depth + 1)?;
+            continue;
+        }
+        let (f, _large) = split_line(raw);
+        let first = f[0].clone();
+        let is_cont = first.starts_with('+') || first.starts_with('*') || first.is_empty();
+        let data_end = if raw.contains(',') { f.len() } else { f.len().saturating_sub(1) };
+        let mut data: Vec<String> = f[1..data_end.max(1)].to_vec();
+        // free field: a 10th field is the continuation marker
+        if raw.contains(',') && f.len() >= 10 {
+            data = f[1..9].to_vec();
+        }
+        if is_cont {
+            match cur.as_mut() {
+                Some(c) => c.fields.extend(data),
+                None => return Err(nerr(file, ln, "continuation line without a parent card")),
+            }
+        } else {
+            if let Some(c) = cur.take() {
+                cards.push(c);
+            }
+            let name = first.trim_end_matches('*').to_uppercase();
+            cur = Some(Card { name, fields: data, file: file.to_string(), line: ln });
+        }
+    }
+    if let Some(c) = cur.take() {
+        cards.push(c);
+    }
+    Ok(())
+}
+
+/// Case-control FMETHOD ids in order of appearance.
+fn fmethods(text: &str) -> Vec<i64> {
+    let mut v = Vec::new();
+    for l in text.lines() {
+        let u = l.trim().to_uppercase();
+        if u.starts_with("BEGIN BULK") {
+            break;
+        }
+        if let Some(rest) = u.strip_prefix("FMETHOD") {
+            if let Some(x) = rest.trim().trim_start_matches('=').trim().split_whitespace().next() {
+                if let Ok(id) = x.parse::<i64>() {
+                    v.push(id);
+                }
+            }
+        }
+    }
+    v
+}
+
+/// One row of the f06 real eigenvalue table.
+#[derive(Debug, Clone)]
+pub struct EigRow {
+    /// Mode number.
+    pub mode: usize,
+    /// Circular frequency (rad/s).
+    pub radians: f64,
+    /// Generalized mass.
+    pub mass: f64,
+    /// Generalized stiffness.
+    pub stiffness: f64,
+}
+
+/// Read the real eigenvalue table of an f06: the one after augmentation of residual vectors
+/// when present, else the first one.
+pub fn read_f06_eigenvalues(file: &str, text: &str) -> Result<Vec<EigRow>> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut starts: Vec<(usize, bool)> = Vec::new();
+    for (i, l) in lines.iter().enumerate() {
+        if l.contains("R E A L   E I G E N V A L U E S") {
+            let next = lines.get(i + 1).copied().unwrap_or("");
+            starts.push((i, next.contains("AFTER AUGMENTATION")));
+        }
+    }
+    let start = starts.iter().find(|s| s.1).or(starts.first()).map(|s| s.0).ok_or_else(|| Error::Nastran { file: file.to_string(), line: None, message: "no REAL EIGENVALUES table found".into() })?;
+    let mut rows = Vec::new();
+    for l in &lines[start + 1..] {
+        let t: Vec<&str> = l.split_whitespace().collect();
+        let nums: Option<Vec<f64>> = if t.len() == 7 { t.iter().map(|s| parse_real(s)).collect() } else { None };
+        match nums {
+            Some(v) if v[0].fract() == 0.0 => rows.push(EigRow { mode: v[0] as usize, radians: v[3], mass: v[5], stiffness: v[6] }),
+            _ => {
+                if !rows.is_empty() {
+                    break;
+                }
+            }
+        }
+    }
+    if rows.is_empty() {
+        return Err(nerr(file, start + 1, "the REAL EIGENVALUES table has no rows"));
+    }
+    Ok(rows)
+}
+
+/// What the importer needs besides the files' texts.
+#[derive(Debug, Clone, Default)]
+pub struct ImportOptions {
+    /// Name for the data set.
+    pub name: Option<String>,
+    /// Extra description (license notice ...).
+    pub description: Option<String>,
+    /// Name of the aero matrix in the OUTPUT4 file (default QHH, then QHHL).
+    pub matrix: Option<String>,
+    /// Reference chord when there is no AERO card.
+    pub refc: Option<f64>,
+    /// Reference density when there is no AERO card.
+    pub rhoref: Option<f64>,
+    /// (Mach, k) list when there is no MKAERO card.
+    pub mach_k: Option<Vec<(f64, f64)>>,
+    /// Unit system label.
+    pub units: Option<Units>,
+}
+
+fn num_field(c: &Card, idx: usize, what: &str) -> Result<Option<f64>> {
+    match c.fields.get(idx) {
+        None => Ok(None),
+        Some(s) if s.trim().is_empty() => Ok(None),
+        Some(s) => parse_real(s).map(Some).ok_or_else(|| nerr(&c.file, c.line, format!("{}: field {} ({what}) is not a number: {s:?}", c.name, idx + 2))),
+    }
+}
+
+/// Import a Nastran set: bulk data (with includes) `bdf`, OUTPUT4 text `op4`, f06 text `f06`.
+/// `files` holds every text by name (the deck, its includes, the op4 and the f06).
+pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<String, String>, opts: &ImportOptions) -> Result<Model> {
+    let op4_text = lookup(files, op4).ok_or_else(|| Error::Io { file: op4.to_string(), message: "file not provided".into() })?;
+    let mats = read_op4(op4, op4_text)?;
+    let mut pairs: Vec<(f64, f64)> = Vec::new();
+    let mut refc = opts.refc;
+    let mut rhoref = opts.rhoref;
+    let mut sweep = None;
+    if let Some(bdf) = bdf {
+        let cards = read_bulk(bdf, files)?;
+        for c in &cards {
+            match c.name.as_str() {
+                "MKAERO1" => {
+                    let vals: Result<Vec<Option<f64>>> = (0..c.fields.len()).map(|j| num_field(c, j, "Mach or k")).collect();
+                    let vals = vals?;
+                    let machs: Vec<f64> = vals.iter().take(8).flatten().cloned().collect();
+                    let ks: Vec<f64> = vals.iter().skip(8).take(8).flatten().cloned().collect();
+                    if machs.is_empty() || ks.is_empty() {
+                        return Err(nerr(&c.file, c.line, "MKAERO1 needs Mach numbers and a continuation with k values"));
+                    }
+                    for &m in &machs {
+                        for &k in &ks {
+                            pairs.push((m, k));
+                        }
+                    }
+                }
+                "MKAERO2" => {
+                    let vals: Vec<f64> = (0..c.fields.len()).map(|j| num_field(c, j, "Mach or k")).collect::<Result<Vec<_>>>()?.into_iter().flatten().collect();
+                    if vals.len() % 2 != 0 {
+                        return Err(nerr(&c.file, c.line, "MKAERO2 needs (Mach, k) pairs"));
+                    }
+                    for p in vals.chunks(2) {
+                        pairs.push((p[0], p[1]));
+                    }
+                }
+                "AERO" => {
+                    if let Some(r) = num_field(c, 2, "REFC")? {
+                        refc = Some(r);
+                    }
+                    if let Some(r) = num_field(c, 3, "RHOREF")? {
+                        rhoref = Some(r);
+                    }
+                }
+                _ => {}
+            }
+        }
+        sweep = flutter_sweep(&cards, lookup(files, bdf).map(|s| s.as_str()).unwrap_or(""), rhoref)?;
+    }
+    if pairs.is_empty() {
+        pairs = opts.mach_k.clone().unwrap_or_default();
+    }
+    if pairs.is_empty() {
+        return Err(Error::Settings("no MKAERO1/MKAERO2 cards: give the (Mach, k) list of the aero matrices".into()));
+    }
+    let refc = refc.ok_or_else(|| Error::Settings("no AERO card with REFC: give the reference chord".into()))?;
+    if !(refc > 0.0) {
+        return Err(Error::Settings(format!("REFC = {refc} must be > 0")));
+    }
+    // aero matrices
+    let want = opts.matrix.clone();
+    let aero: Vec<&Op4Matrix> = mats
+        .iter()
+        .filter(|m| match &want {
+            Some(w) => m.name.eq_ignore_ascii_case(w),
+            None => m.name.eq_ignore_ascii_case("QHH") || m.name.eq_ignore_ascii_case("QHHL"),
+        })
+        .collect();
+    if aero.is_empty() {
+        return Err(Error::Nastran { file: op4.to_string(), line: None, message: format!("no {} matrix in the file (found: {})", want.unwrap_or_else(|| "QHH or QHHL".into()), mats.iter().map(|m| m.name.clone()).collect::<Vec<_>>().join(", ")) });
+    }
+    let nrow = aero[0].data.nrows();
+    let mut q_list: Vec<DMatrix<C64>> = Vec::new();
+    for m in &aero {
+        if m.data.nrows() != nrow {
+            return Err(Error::Nastran { file: op4.to_string(), line: None, message: format!("matrix {} has {} rows, the first has {nrow}", m.name, m.data.nrows()) });
+        }
+        let nc = m.data.ncols();
+        // a wide matrix holds several k side by side
+        let width = if nc % pairs.len() == 0 && nc / pairs.len() >= nrow && aero.len() == 1 { nc / pairs.len() } else { nc };
+        for s in 0..nc / width {
+            q_list.push(m.data.columns(s * width, width).into_owned());
+        }
+    }
+    if q_list.len() != pairs.len() {
+        return Err(Error::Nastran { file: op4.to_string(), line: None, message: format!("{} aero matrices for {} (Mach, k) pairs of the MKAERO cards", q_list.len(), pairs.len()) });
+    }
+    let ncols = q_list[0].ncols();
+    // structure
+    let (mass, stiffness, omega) = match f06 {
+        Some(f) => {
+            let text = lookup(files, f).ok_or_else(|| Error::Io { file: f.to_string(), message: "file not provided".into() })?;
+            let rows = read_f06_eigenvalues(f, text)?;
+            if rows.len() < nrow {
+                return Err(Error::Nastran { file: f.to_string(), line: None, message: format!("the eigenvalue table has {} modes, the aero matrices {nrow}", rows.len()) });
+            }
+            let r = &rows[..nrow];
+            (
+                DMatrix::from_fn(nrow, nrow, |i, j| if i == j { r[i].mass } else { 0.0 }),
+                DMatrix::from_fn(nrow, nrow, |i, j| if i == j { r[i].stiffness } else { 0.0 }),
+                r.iter().map(|x| x.radians).collect::<Vec<f64>>(),
+            )
+        }
+        None => {
+            let get = |nm: &str| mats.iter().find(|m| m.name.eq_ignore_ascii_case(nm)).map(|m| m.data.map(|z| z.re));
+            match (get("MHH"), get("KHH")) {
+                (Some(m), Some(k)) if m.nrows() == nrow && k.nrows() == nrow && m.ncols() == nrow && k.ncols() == nrow => {
+                    let om = (0..nrow).map(|i| (k[(i, i)] / m[(i, i)]).max(0.0).sqrt()).collect();
+                    (m, k, om)
+                }
+                _ => return Err(Error::Settings("no f06 given and no MHH/KHH matrices in the OUTPUT4 file".into())),
+            }
+        }
+    };
+    let wmax = omega.iter().cloned().fold(0.0, f64::max);
+    let mut modes: Vec<Mode> = (0..nrow)
+        .map(|i| {
+            let rigid = omega[i] <= 1e-4 * wmax;
+            Mode {
+                name: if rigid { format!("mode {} (rigid)", i + 1) } else { format!("mode {} ({:.4} Hz)", i + 1, omega[i] / (2.0 * std::f64::consts::PI)) },
+                kind: if rigid { ModeKind::Rigid } else { ModeKind::Structural },
+            }
+        })
+        .collect();
+    for j in nrow..ncols {
+        modes.push(Mode { name: format!("input {}", j + 1), kind: ModeKind::Control });
+    }
+    // group by Mach
+    let mut machs: Vec<f64> = Vec::new();
+    for &(m, _) in &pairs {
+        if !machs.iter().any(|&x| (x - m).abs() < 1e-9) {
+            machs.push(m);
+        }
+    }
+    machs.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    let mut blocks = Vec::new();
+    for &m in &machs {
+        let mut entries: Vec<(f64, DMatrix<C64>)> = pairs.iter().zip(&q_list).filter(|(p, _)| (p.0 - m).abs() < 1e-9).map(|(p, q)| (p.1, q.clone())).collect();
+        entries.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
+        for w in entries.windows(2) {
+            if w[0].0 == w[1].0 {
+                return Err(Error::Settings(format!("Mach {m}: k = {} appears twice in the MKAERO cards", w[0].0)));
+            }
+        }
+        blocks.push(AeroBlock { mach: m, k: entries.iter().map(|e| e.0).collect(), q: entries.into_iter().map(|e| e.1).collect() });
+    }
+    let mut description = format!("Imported from Nastran: {} (QHH), {}.", op4, [bdf, f06].iter().flatten().cloned().collect::<Vec<_>>().join(", "));
+    if let Some(d) = &opts.description {
+        description = format!("{description} {d}");
+    }
+    let model = Model {
+        name: opts.name.clone().unwrap_or_else(|| bdf.unwrap_or(op4).rsplit(['/', '\\']).next().unwrap_or("nastran").trim_end_matches(".bdf").to_string()),
+        description,
+        units: opts.units.unwrap_or(Units::SI),
+        reference_length: refc / 2.0,
+        density: rhoref,
+        velocity: None,
+        modes,
+        mass,
+        stiffness,
+        damping: DMatrix::zeros(nrow, nrow),
+        aero: blocks,
+        sweep,
+        control: None,
+    };
+    // validate through the format itself
+    Model::from_value(&model.to_value())
+}
+
+/// The sweep of the FLUTTER card selected by the last FMETHOD of the case control (or the
+/// last FLUTTER card): velocities from its FLFACT, at RHOREF times its density ratio.
+fn flutter_sweep(cards: &[Card], deck: &str, rhoref: Option<f64>) -> Result<Option<SweepSpec>> {
+    let flutters: Vec<&Card> = cards.iter().filter(|c| c.name == "FLUTTER").collect();
+    if flutters.is_empty() {
+        return Ok(None);
+    }
+    let ids = fmethods(deck);
+    let chosen = ids
+        .last()
+        .and_then(|id| flutters.iter().find(|c| c.fields.first().and_then(|s| s.parse::<i64>().ok()) == Some(*id)))
+        .or(flutters.last())
+        .copied();
+    let c = match chosen {
+        Some(c) => c,
+        None => return Ok(None),
+    };
+    let fid = |j: usize| c.fields.get(j).and_then(|s| s.trim().parse::<i64>().ok());
+    let flfact = |id: Option<i64>| -> Result<Vec<f64>> {
+        let id = match id {
+            Some(i) => i,
+            None => return Ok(vec![]),
+        };
+        let card = match cards.iter().find(|f| f.name == "FLFACT" && f.fields.first().and_then(|s| s.trim().parse::<i64>().ok()) == Some(id)) {
+            Some(x) => x,
+            None => return Ok(vec![]),
+        };
+        let f = &card.fields[1..];
+        if f.get(1).map(|s| s.trim().eq_ignore_ascii_case("THRU")).unwrap_or(false) {
+            let a = parse_real(&f[0]).ok_or_else(|| nerr(&card.file, card.line, "FLFACT: bad F1"))?;
+            let b = f.get(2).and_then(|s| parse_real(s)).ok_or_else(|| nerr(&card.file, card.line, "FLFACT: bad FNF"))?;
+            let nf = f.get(3).and_then(|s| s.trim().parse::<usize>().ok()).ok_or_else(|| nerr(&card.file, card.line, "FLFACT: bad NF"))?;
+            return Ok((0..nf).map(|i| a + (b - a) * i as f64 / (nf.max(2) - 1) as f64).collect());
+        }
+        Ok(f.iter().filter_map(|s| parse_real(s)).collect())
+    };
+    let dens = flfact(fid(2))?;
+    let mach = flfact(fid(3))?;
+    let vel: Vec<f64> = flfact(fid(4))?.into_iter().map(f64::abs).collect();
+    if vel.len() < 2 {
+        return Ok(None);
+    }
+    let vmin = vel.iter().cloned().fold(f64::INFINITY, f64::min);
+    let vmax = vel.iter().cloned().fold(0.0, f64::max);
+    if !(vmin > 0.0 && vmax > vmin) {
+        return Ok(None);
+    }
+    let ratio = dens.first().copied().unwrap_or(1.0);
+    Ok(Some(SweepSpec {
+        kind: SweepKind::Velocity,
+        from: vmin,
+        to: vmax,
+        points: vel.len().max(50),
+        density: rhoref.map(|r| r * ratio),
+        velocity: None,
+        mach: mach.first().copied(),
+    }))
+}

@@ -1,0 +1,88 @@
+//! Reports of an analysis: the `--json` object of the command-line contract and the readable
+//! table (per root: V, g and f of each sweep point, as an f06 FLUTTER SUMMARY, then the
+//! flutter and divergence points).
+
+use crate::flutter::{damping, Analysis, CrossingKind};
+use crate::model::{Model, SweepKind};
+use serde_json::{json, Value};
+use std::fmt::Write;
+
+/// The JSON report.
+pub fn to_json(an: &Analysis, model: &Model) -> Value {
+    let flutter: Vec<Value> = an
+        .flutter
+        .iter()
+        .map(|f| {
+            json!({
+                "velocity": f.velocity, "density": f.density, "dynamic_pressure": f.dynamic_pressure,
+                "frequency": f.frequency, "frequency_hz": f.frequency / (2.0 * std::f64::consts::PI), "k": f.k, "mode": f.mode,
+                "mode_name": model.modes.get(f.mode).map(|m| m.name.clone()).unwrap_or_default(),
+                "kind": match f.kind { CrossingKind::Onset => "onset", CrossingKind::Recovery => "recovery" },
+                "branch": f.branch,
+            })
+        })
+        .collect();
+    let divergence: Vec<Value> = an
+        .divergence
+        .iter()
+        .map(|d| json!({"velocity": d.velocity, "density": d.density, "dynamic_pressure": d.dynamic_pressure, "mode": d.mode}))
+        .collect();
+    json!({
+        "method": an.method.name(),
+        "mach": an.mach,
+        "order": an.order,
+        "loop": "open",
+        "windows": an.windows.iter().map(|w| vec![w.0, w.1]).collect::<Vec<_>>(),
+        "sweep": {
+            "kind": match an.sweep.kind { SweepKind::Velocity => "velocity", SweepKind::DynamicPressure => "dynamic-pressure" },
+            "from": an.sweep.from, "to": an.sweep.to, "points": an.sweep.points,
+            "density": if an.sweep.kind == SweepKind::Velocity { json!(an.sweep.density) } else { Value::Null },
+            "velocity": if an.sweep.kind == SweepKind::DynamicPressure { json!(an.sweep.velocity) } else { Value::Null },
+        },
+        "flutter": flutter,
+        "divergence": divergence,
+    })
+}
+
+/// The readable report.
+pub fn to_table(an: &Analysis, model: &Model) -> String {
+    let mut s = String::new();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let (pname, punit) = match an.sweep.kind {
+        SweepKind::Velocity => ("VELOCITY", ""),
+        SweepKind::DynamicPressure => ("DYN. PRESSURE", ""),
+    };
+    let _ = writeln!(s, "flutterlab {} | {} | Mach {} | order {} | {} sweep {} to {} ({} points)", an.method.name(), model.name, an.mach, an.order,
+        match an.sweep.kind { SweepKind::Velocity => format!("velocity (density {})", an.sweep.density), SweepKind::DynamicPressure => format!("dynamic-pressure (velocity {})", an.sweep.velocity) },
+        an.sweep.from, an.sweep.to, an.sweep.points);
+    for (b, br) in an.branches.iter().enumerate() {
+        let first = &br.roots[0];
+        if first.p.im <= 0.0 && br.roots.iter().all(|r| r.p.im.abs() < 1e-9) {
+            let _ = writeln!(s, "\nROOT {b} (real root)");
+        } else {
+            let _ = writeln!(s, "\nROOT {b} (starts at {:.4} Hz)", first.p.im / two_pi);
+        }
+        let _ = writeln!(s, "  {:>14}{punit} {:>12} {:>12} {:>14} {:>14}", pname, "DAMPING g", "FREQ (Hz)", "REAL p", "IMAG p");
+        for (j, r) in br.roots.iter().enumerate() {
+            let g = damping(r.p);
+            let gs = if g.is_finite() { format!("{g:12.5e}") } else { format!("{:>12}", "-") };
+            let _ = writeln!(s, "  {:14.6} {} {:12.6} {:14.6e} {:14.6e}", an.param_of(b, j), gs, r.p.im / two_pi, r.p.re, r.p.im);
+        }
+    }
+    let _ = writeln!(s, "\nFLUTTER POINTS");
+    if an.flutter.is_empty() {
+        let _ = writeln!(s, "  none in the sweep range");
+    }
+    for f in &an.flutter {
+        let kind = match f.kind { CrossingKind::Onset => "onset", CrossingKind::Recovery => "recovery" };
+        let _ = writeln!(s, "  {kind:8} V = {:.6}  rho = {:.6}  q = {:.6}  omega = {:.6} rad/s ({:.6} Hz)  k = {:.6}  mode {} ({})", f.velocity, f.density, f.dynamic_pressure, f.frequency, f.frequency / two_pi, f.k, f.mode, model.modes.get(f.mode).map(|m| m.name.as_str()).unwrap_or(""));
+    }
+    let _ = writeln!(s, "\nDIVERGENCE POINTS");
+    if an.divergence.is_empty() {
+        let _ = writeln!(s, "  none in the sweep range");
+    }
+    for d in &an.divergence {
+        let _ = writeln!(s, "  V = {:.6}  rho = {:.6}  q = {:.6}  mode {}", d.velocity, d.density, d.dynamic_pressure, d.mode);
+    }
+    s
+}

@@ -1,0 +1,99 @@
+//! The BAH plane (MSC Nastran SOL 145): import, and p-k against the f06 flutter summary.
+mod common;
+use common::*;
+use flutterlab::flutter::{self, Method, Windows};
+use flutterlab::model::{ModeKind, SweepKind};
+
+#[test]
+fn import_reads_structure_aero_and_sweep() {
+    let m = bah_model();
+    assert_eq!(m.n(), 10);
+    assert_eq!(m.reference_length, 2.0);
+    assert_eq!(m.density, Some(1.225));
+    assert_eq!(m.modes.iter().filter(|x| x.kind == ModeKind::Rigid).count(), 2);
+    assert_eq!(m.aero.len(), 2);
+    assert_eq!(m.aero[1].mach, 0.2);
+    assert_eq!(m.aero[1].k, vec![0.001, 0.05, 0.1, 0.2, 0.5, 1.0, 1.2, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 10.0]);
+    // generalized stiffness of mode 3 after augmentation: 2.377467E+02; mode 10: 1.262809E+05
+    assert_eq!(m.stiffness[(2, 2)], 237.7467);
+    assert_eq!(m.stiffness[(9, 9)], 126280.9);
+    // first matrix of the op4 is Mach 0.0, k = 0.001; its (1,1) entry
+    assert_eq!(m.aero[0].q[0][(0, 0)].re, -7.207785778e-4);
+    // the 9th matrix of the file is Mach 0.2, k = 0.001 (card 1 Mach 0.2 follows card 1 Mach 0.0)
+    assert_eq!(m.aero[1].k[0], 0.001);
+    let s = m.sweep.as_ref().unwrap();
+    assert_eq!((s.kind, s.from, s.to, s.mach, s.density), (SweepKind::Velocity, 30.0, 450.0, Some(0.2), Some(1.225)));
+}
+
+#[test]
+fn pk_reproduces_the_nastran_flutter_summary() {
+    let m = bah_model();
+    let mut s = settings(&m, Method::PK, Windows::Full);
+    s.mach = Some(0.2);
+    let an = flutter::analyze(&m, &s).unwrap();
+    let f = an.flutter_point().unwrap();
+    let hz = f.frequency / (2.0 * std::f64::consts::PI);
+    assert!(rel(f.velocity, 394.03) < 3e-3, "V = {}", f.velocity);
+    assert!(rel(hz, 3.178) < 3e-3, "f = {hz}");
+    assert!((f.k - 0.101).abs() < 1e-3);
+    // the two air-free modes (5 and 10, 1-based) never flutter
+    assert!(an.flutter.iter().all(|x| x.branch != 4 && x.branch != 9));
+    // the k-method is exact at g = 0 and must agree with p-k on the same interpolated table
+    s.method = Method::K;
+    let fk = flutter::analyze(&m, &s).unwrap().flutter_point().unwrap().clone();
+    assert!(rel(fk.velocity, f.velocity) < 1e-4, "k {} vs p-k {}", fk.velocity, f.velocity);
+}
+
+#[test]
+fn pk_damping_at_the_f06_velocities() {
+    // f06 rows either side of the crossing: V = 392.069 (g = -0.00149) and V = 406.552
+    // (g = +0.00952); p-k here gives the same signs and magnitudes within 0.002
+    let m = bah_model();
+    let mut s = settings(&m, Method::PK, Windows::Full);
+    s.mach = Some(0.2);
+    s.sweep.from = 392.069;
+    s.sweep.to = 406.552;
+    s.sweep.points = 2;
+    let an = flutter::analyze(&m, &s).unwrap();
+    let f = an.flutter_point().unwrap();
+    let br = &an.branches[f.branch];
+    let g0 = flutter::damping(br.roots[0].p);
+    let g1 = flutter::damping(br.roots[1].p);
+    assert!((g0 - -0.00149).abs() < 2e-3, "g(392.069) = {g0}");
+    assert!((g1 - 0.00952).abs() < 2e-3, "g(406.552) = {g1}");
+}
+
+#[test]
+fn pade_roots_satisfy_the_transfer_function_form() {
+    // every state-space root p of the Padé system makes P(p) = M p^2 + B p + K - q_D Q(pb/V)
+    // singular: check the smallest singular value relative to the matrix size
+    let m = bah_model();
+    let block = &m.aero[1];
+    let st = flutter::Structure::new(&m);
+    let fitp = flutterlab::fit::pade(&m, block, 4, None).unwrap();
+    let sys = flutter::System::Pade { fit: fitp };
+    let c = flutter::Condition { velocity: 300.0, density: 1.225 };
+    let roots = sys.roots(&st, &c, None).unwrap();
+    assert_eq!(sys.order(m.n()), 60);
+    assert!(roots.len() >= 10);
+    for r in roots.iter().filter(|r| r.p.norm() > 1e-6 && r.p.norm() < 400.0) {
+        let p = sys.transfer(&st, &c, r.p);
+        let sv = p.clone().svd(false, false).singular_values;
+        let ratio = sv.min() / sv.max();
+        assert!(ratio < 1e-9, "p = {}: sigma_min / sigma_max = {ratio:e}", r.p);
+    }
+}
+
+#[test]
+fn nonpade_roots_satisfy_the_quadratic() {
+    let m = bah_model();
+    let block = &m.aero[1];
+    let st = flutter::Structure::new(&m);
+    let w = flutter::auto_windows(&m, block, 394.0);
+    let fit = flutterlab::fit::nonpade(&m, block, &flutterlab::fit::NonPadeOptions { windows: w, real_coefficients: false, zero_c0: vec![] }).unwrap();
+    let c = flutter::Condition { velocity: 394.0, density: 1.225 };
+    let q = flutter::System::nonpade_quadratic(&st, &fit, &c);
+    for e in q.eigenpairs().unwrap() {
+        assert!(q.backward_error(e.p, &e.x) < 1e-10);
+    }
+}

@@ -1,0 +1,103 @@
+//! The command-line contract (section 9 of the core issue), run as a user would.
+mod common;
+use common::*;
+use std::process::Command;
+
+fn flutterlab(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_flutterlab")).args(args).output().unwrap()
+}
+
+fn tmp(name: &str) -> String {
+    let d = std::env::temp_dir().join(format!("flutterlab-test-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name).to_string_lossy().into_owned()
+}
+
+fn import_bah() -> String {
+    let out = tmp("bah.json");
+    let o = flutterlab(&["import", "nastran", "--bdf", &format!("{BAH}/bah_plane_qhh.bdf"), "--op4", &format!("{BAH}/bah_plane_qhh.op4"), "--f06", &format!("{BAH}/bah_plane_qhh.f06"), "-o", &out]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    out
+}
+
+#[test]
+fn analyze_json_contract_on_bah() {
+    let data = import_bah();
+    let o = flutterlab(&["analyze", &data, "--mach", "0.2", "--method", "pk", "--json"]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(text.trim().lines().count(), 1, "exactly one JSON object on stdout");
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["method"], "pk");
+    assert_eq!(v["mach"], 0.2);
+    assert_eq!(v["order"], 20);
+    assert_eq!(v["windows"].as_array().unwrap().len(), 10);
+    let f = &v["flutter"][0];
+    for key in ["velocity", "density", "dynamic_pressure", "frequency", "k", "mode", "kind"] {
+        assert!(!f[key].is_null(), "flutter field {key}");
+    }
+    assert_eq!(f["kind"], "onset");
+    assert!(rel(f["velocity"].as_f64().unwrap(), 394.03) < 3e-3);
+    assert!(rel(f["frequency"].as_f64().unwrap() / (2.0 * std::f64::consts::PI), 3.178) < 3e-3);
+    assert!(v["divergence"].is_array());
+    // the library gives the same numbers
+    let m = bah_model();
+    let mut s = settings(&m, flutterlab::flutter::Method::PK, flutterlab::flutter::Windows::Auto);
+    s.mach = Some(0.2);
+    let lib = flutterlab::flutter::analyze(&m, &s).unwrap();
+    assert_eq!(lib.flutter_point().unwrap().velocity, f["velocity"].as_f64().unwrap());
+}
+
+#[test]
+fn pade_order_and_windows_file() {
+    let data = import_bah();
+    let v: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &data, "--mach", "0.2", "--method", "pade:4", "--json"]).stdout).unwrap();
+    assert_eq!(v["order"], 60);
+    let w = tmp("w.json");
+    std::fs::write(&w, "[[0.05,0.2],[0.05,0.2],[0.05,0.2],[0.05,0.2],[0.05,0.5],[0.05,0.5],[0.1,1.0],[0.1,1.2],[0.2,2],[0.2,3]]").unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &data, "--mach", "0.2", "--windows", &w, "--json"]).stdout).unwrap();
+    assert_eq!(v["windows"][0], serde_json::json!([0.05, 0.2]));
+    assert_eq!(v["order"], 20);
+    // dynamic-pressure sweep at V = 394.03 puts flutter near q = rho V^2 / 2
+    let v: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &data, "--mach", "0.2", "--method", "pk", "--sweep", "dynamic-pressure", "--velocity", "394.03", "--from", "20000", "--to", "150000", "--points", "30", "--json"]).stdout).unwrap();
+    let q = v["flutter"][0]["dynamic_pressure"].as_f64().unwrap();
+    assert!(rel(q, 0.5 * 1.225 * 394.03 * 394.03) < 1e-2, "q = {q}");
+}
+
+#[test]
+fn readable_table_lists_roots_and_points() {
+    let data = import_bah();
+    let o = flutterlab(&["analyze", &data, "--mach", "0.2", "--method", "pk", "--points", "15"]);
+    let t = String::from_utf8(o.stdout).unwrap();
+    assert!(t.contains("ROOT 3") && t.contains("DAMPING g") && t.contains("FLUTTER POINTS") && t.contains("DIVERGENCE POINTS"));
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line() {
+    let bad = tmp("bad.json");
+    std::fs::write(&bad, "{\"schema\": \"flutter-aero/1\", \"units\": \"SI\", \"reference_length\": 1}").unwrap();
+    for args in [
+        vec!["analyze", bad.as_str()],
+        vec!["analyze", "/nonexistent/file.json"],
+        vec!["analyze"],
+        vec!["analyze", bad.as_str(), "--method", "pade:9"],
+        vec!["frobnicate"],
+    ] {
+        let o = flutterlab(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = String::from_utf8(o.stderr).unwrap();
+        assert_eq!(e.trim_end().lines().count(), 1, "{args:?}: {e}");
+        assert!(!e.contains("panicked") && !e.contains("RUST_BACKTRACE"));
+    }
+    let o = flutterlab(&["analyze", &bad]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bad.json: modes"));
+}
+
+#[test]
+fn generate_then_analyze_typical_section() {
+    let out = tmp("ts.json");
+    assert!(flutterlab(&["generate", "typical-section", "-o", &out]).status.success());
+    let v: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &out, "--method", "k", "--json"]).stdout).unwrap();
+    let u = v["flutter"][0]["velocity"].as_f64().unwrap();
+    assert!((u / 100.0 - 2.18).abs() < 0.01, "U_F / b w_theta = {}", u / 100.0);
+}

@@ -1,0 +1,35 @@
+#![allow(dead_code)]
+use flutterlab::flutter::{self, Method, Settings, Windows};
+use flutterlab::Model;
+use std::collections::HashMap;
+
+pub const BAH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/bah_plane");
+
+pub fn bah_files() -> HashMap<String, String> {
+    let mut files = HashMap::new();
+    for f in ["bah_plane_qhh.bdf", "bah_plane_qhh.op4", "bah_plane_qhh.f06", "aero_bah.inc", "structure_bah.inc", "interface_bah.inc"] {
+        files.insert(f.to_string(), std::fs::read_to_string(format!("{BAH}/{f}")).unwrap());
+    }
+    files
+}
+
+pub fn bah_model() -> Model {
+    flutterlab::nastran::import(Some("bah_plane_qhh.bdf"), "bah_plane_qhh.op4", Some("bah_plane_qhh.f06"), &bah_files(), &Default::default()).unwrap()
+}
+
+pub fn settings(model: &Model, method: Method, windows: Windows) -> Settings {
+    let mut s = Settings::defaults(model);
+    s.method = method;
+    s.windows = windows;
+    s
+}
+
+pub fn flutter_v(model: &Model, s: &Settings) -> (f64, f64) {
+    let an = flutter::analyze(model, s).unwrap();
+    let f = an.flutter_point().expect("a flutter point");
+    (f.velocity, f.frequency)
+}
+
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}

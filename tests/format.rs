@@ -1,0 +1,56 @@
+//! The flutter-aero/1 format: round trip and error messages that name the field and index.
+use flutterlab::Model;
+use serde_json::Value;
+
+fn base() -> Value {
+    serde_json::from_str(include_str!("../docs/example.json")).unwrap()
+}
+
+fn err_of(v: &Value) -> String {
+    Model::from_json_str(&v.to_string(), Some("bad.json")).unwrap_err().to_string()
+}
+
+#[test]
+fn documented_example_is_valid_and_round_trips() {
+    let m = Model::from_json_str(include_str!("../docs/example.json"), Some("example.json")).unwrap();
+    assert_eq!(m.n(), 2);
+    let again = Model::from_json_str(&m.to_json_string(), None).unwrap();
+    assert_eq!(m, again);
+}
+
+#[test]
+fn row_length_error_names_field_and_index() {
+    let mut v = base();
+    v["aero"][0]["q"][2]["re"][1].as_array_mut().unwrap().pop();
+    let e = err_of(&v);
+    assert_eq!(e, "bad.json: aero[0].q[2].re: row 1 has 1 values, expected 2");
+}
+
+#[test]
+fn other_errors_name_their_fields() {
+    let cases: Vec<(Box<dyn Fn(&mut Value)>, &str)> = vec![
+        (Box::new(|v| v["schema"] = "flutter-aero/2".into()), "schema"),
+        (Box::new(|v| v["units"] = "cgs".into()), "units"),
+        (Box::new(|v| v["reference_length"] = (-1.0).into()), "reference_length: must be > 0"),
+        (Box::new(|v| v["mass"][0][0] = "x".into()), "mass[0][0]: expected a number"),
+        (Box::new(|v| v["mass"] = serde_json::json!([[1.0, 2.0], [2.0, 1.0]])), "mass: not positive definite"),
+        (Box::new(|v| v["aero"][0]["k"][1] = (0.0).into()), "aero[0].k[1]"),
+        (Box::new(|v| v["aero"][0]["k"][0] = (-0.1).into()), "aero[0].k[0]: -0.1 is negative"),
+        (Box::new(|v| { v["aero"][0]["q"].as_array_mut().unwrap().pop(); }), "aero[0].q: has 2 matrices, expected 3"),
+        (Box::new(|v| v["modes"][0]["kind"] = "elastic".into()), "modes[0].kind"),
+        (Box::new(|v| v["stiffness"] = serde_json::json!([[1.0]])), "stiffness: has 1 rows, expected 2"),
+        (Box::new(|v| { v["aero"][0]["k"] = serde_json::json!([0.1, 0.2]); }), "aero[0].k: has 2 values, at least 3"),
+    ];
+    for (f, want) in cases {
+        let mut v = base();
+        f(&mut v);
+        let e = err_of(&v);
+        assert!(e.starts_with("bad.json: ") && e.contains(want), "{e} (wanted {want})");
+    }
+}
+
+#[test]
+fn invalid_json_names_the_file_and_position() {
+    let e = Model::from_json_str("{\"schema\": ", Some("broken.json")).unwrap_err().to_string();
+    assert!(e.starts_with("broken.json: invalid JSON") && e.contains("line 1"), "{e}");
+}

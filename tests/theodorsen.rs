@@ -1,0 +1,86 @@
+//! Theodorsen's function and the typical section: p-k, the k-method, the non-Padé fit and a
+//! direct zero-damping solve with the analytic C(k).
+mod common;
+use common::*;
+use flutterlab::examples::{theodorsen, TypicalSection};
+use flutterlab::flutter::{self, Method, Windows};
+use num_complex::Complex64 as C64;
+
+#[test]
+fn theodorsen_function_matches_tabulated_values() {
+    let cases = [
+        (0.05, C64::new(0.909009, -0.130644)),
+        (0.1, C64::new(0.831924, -0.172302)),
+        (0.2, C64::new(0.727580, -0.188624)),
+        (0.5, C64::new(0.597936, -0.150710)),
+        (1.0, C64::new(0.539435, -0.100273)),
+    ];
+    for (k, c) in cases {
+        let z = theodorsen(k);
+        assert!((z.re - c.re).abs() < 5e-7 && (z.im - c.im).abs() < 5e-7, "C({k}) = {z}, expected {c}");
+    }
+    assert_eq!(theodorsen(0.0), C64::new(1.0, 0.0));
+    // large k: C -> 1/2
+    assert!((theodorsen(200.0) - C64::new(0.5, 0.0)).norm() < 2e-3);
+}
+
+#[test]
+fn pk_and_k_method_agree_and_match_the_exact_solve() {
+    let ts = TypicalSection::default();
+    let model = ts.model().unwrap();
+    let (vpk, wpk) = flutter_v(&model, &settings(&model, Method::PK, Windows::Full));
+    let (vk, wk) = flutter_v(&model, &settings(&model, Method::K, Windows::Full));
+    assert!(rel(vpk, vk) < 1e-4, "p-k {vpk} vs k {vk}");
+    assert!(rel(wpk, wk) < 1e-4, "p-k {wpk} vs k {wk}");
+    let (ue, we, _) = ts.exact_flutter().unwrap();
+    // the table is dense enough (k step 0.02) for p-k on it to lie within 0.1% of exact
+    assert!(rel(vpk, ue) < 1e-3, "p-k {vpk} vs exact {ue}");
+    assert!(rel(wpk, we) < 1e-3, "p-k {wpk} vs exact {we}");
+    // Hodges & Pierce: U_F ~ 2.18 b w_theta, w_F ~ 0.65 w_theta
+    assert!((ue / (ts.b * ts.omega_theta) - 2.18).abs() < 0.01, "U_F / b w = {}", ue / (ts.b * ts.omega_theta));
+    assert!((we / ts.omega_theta - 0.65).abs() < 0.01, "w_F / w = {}", we / ts.omega_theta);
+}
+
+#[test]
+fn nonpade_over_a_tight_window_lands_within_0_05_percent() {
+    let ts = TypicalSection::default();
+    let model = ts.model().unwrap();
+    let (vpk, wpk) = flutter_v(&model, &settings(&model, Method::PK, Windows::Full));
+    // tight window around the flutter reduced frequency k_F ~ 0.297
+    let w = vec![(0.26, 0.34); 2];
+    let (v, f) = flutter_v(&model, &settings(&model, Method::NonPade, Windows::Given(w)));
+    assert!(rel(v, vpk) < 5e-4, "non-Padé {v} vs p-k {vpk}");
+    assert!(rel(f, wpk) < 5e-4, "non-Padé {f} vs p-k {wpk}");
+    // the seed's point: fitting over all k is worse than the tight window
+    let (vfull, _) = flutter_v(&model, &settings(&model, Method::NonPade, Windows::Full));
+    assert!(rel(vfull, vpk) > 5.0 * rel(v, vpk));
+}
+
+#[test]
+fn dynamic_pressure_sweep_finds_the_same_flutter_point() {
+    let ts = TypicalSection::default();
+    let model = ts.model().unwrap();
+    let (vpk, _) = flutter_v(&model, &settings(&model, Method::PK, Windows::Full));
+    let qf = 0.5 * ts.density * vpk * vpk;
+    // at V = V_F the density at flutter must be the model's density
+    for method in [Method::PK, Method::K] {
+        let mut s = settings(&model, method, Windows::Full);
+        s.sweep = flutter::Sweep { kind: flutterlab::model::SweepKind::DynamicPressure, from: 0.0, to: 2.0 * qf, points: 40, density: ts.density, velocity: vpk };
+        let an = flutter::analyze(&model, &s).unwrap();
+        let f = an.flutter_point().expect("flutter");
+        assert!(rel(f.dynamic_pressure, qf) < 2e-4, "{method:?}: q_F {} vs {qf}", f.dynamic_pressure);
+        assert!(rel(f.density, ts.density) < 2e-4);
+    }
+}
+
+#[test]
+fn flutter_speed_scales_with_mass_ratio_like_the_exact_solve() {
+    // a teacher's check: heavier sections flutter faster; p-k follows the exact answer
+    for mu in [10.0, 40.0] {
+        let ts = TypicalSection { mu, ..Default::default() };
+        let model = ts.model().unwrap();
+        let (vpk, _) = flutter_v(&model, &settings(&model, Method::PK, Windows::Full));
+        let (ue, _, _) = ts.exact_flutter().unwrap();
+        assert!(rel(vpk, ue) < 1e-3, "mu = {mu}: p-k {vpk} vs exact {ue}");
+    }
+}
