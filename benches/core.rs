@@ -1,1 +1,78 @@
-fn main() {}
+//! Criterion benchmarks: one non-Padé fit, one quadratic eigensolve at n = 10, 20, 40, and one
+//! 50-point velocity sweep of the BAH data (non-Padé, auto windows at V_ref = 394 m/s).
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use flutterlab::eigen::Quadratic;
+use flutterlab::fit::{self, NonPadeOptions};
+use flutterlab::flutter::{self, Method, Settings, Structure, System, Windows};
+use nalgebra::DMatrix;
+use num_complex::Complex64 as C64;
+use std::collections::HashMap;
+use std::hint::black_box;
+
+fn bah() -> flutterlab::Model {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/bah_plane");
+    let mut files = HashMap::new();
+    for f in ["bah_plane_qhh.bdf", "bah_plane_qhh.op4", "bah_plane_qhh.f06", "aero_bah.inc", "structure_bah.inc", "interface_bah.inc"] {
+        files.insert(f.to_string(), std::fs::read_to_string(format!("{dir}/{f}")).unwrap());
+    }
+    flutterlab::nastran::import(Some("bah_plane_qhh.bdf"), "bah_plane_qhh.op4", Some("bah_plane_qhh.f06"), &files, &Default::default()).unwrap()
+}
+
+fn quad(n: usize) -> Quadratic {
+    let mut s = 0x2545F4914F6CDD1Du64;
+    let mut r = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let mut m = DMatrix::from_fn(n, n, |_, _| C64::new(0.02 * r(), 0.02 * r()));
+    let mut k = DMatrix::from_fn(n, n, |_, _| C64::new(20.0 * r(), 20.0 * r()));
+    for i in 0..n {
+        m[(i, i)] += C64::new(1.0, 0.0);
+        let w = 10.0 + 300.0 * i as f64 / n as f64;
+        k[(i, i)] += C64::new(w * w, 0.0);
+    }
+    let b = DMatrix::from_fn(n, n, |_, _| C64::new(r(), r()));
+    Quadratic { m, b, k }
+}
+
+fn benches(c: &mut Criterion) {
+    let model = bah();
+    let block = &model.aero[1];
+    let w = flutter::auto_windows(&model, block, 394.0);
+    let opts = NonPadeOptions { windows: w.clone(), real_coefficients: false, zero_c0: vec![] };
+    c.bench_function("fit/nonpade_bah_10_rows", |b| b.iter(|| fit::nonpade(black_box(&model), block, &opts).unwrap()));
+    let mut f = fit::nonpade(&model, block, &opts).unwrap();
+    c.bench_function("fit/nonpade_refit_one_row", |b| b.iter(|| f.refit_row(&model, block, 3, (0.05, 0.5)).unwrap()));
+    let mut g = c.benchmark_group("eigen/quadratic_eigenvalues");
+    for n in [10usize, 20, 40] {
+        let q = quad(n);
+        g.bench_with_input(BenchmarkId::from_parameter(n), &q, |b, q| b.iter(|| q.eigenvalues().unwrap()));
+    }
+    g.finish();
+    let mut g = c.benchmark_group("eigen/quadratic_eigenpairs");
+    for n in [10usize, 20, 40] {
+        let q = quad(n);
+        g.bench_with_input(BenchmarkId::from_parameter(n), &q, |b, q| b.iter(|| q.eigenpairs().unwrap()));
+    }
+    g.finish();
+    let mut s = Settings::defaults(&model);
+    s.mach = Some(0.2);
+    s.method = Method::NonPade;
+    s.windows = Windows::Given(w.clone());
+    s.sweep.points = 50;
+    let st = Structure::new(&model);
+    let sys = System::NonPade { fit: fit::nonpade(&model, block, &opts).unwrap() };
+    let mut g = c.benchmark_group("sweep");
+    g.sample_size(20);
+    g.bench_function("bah_nonpade_50_points_with_refinement", |b| b.iter(|| flutter::run_sweep(&model, block, &st, &sys, &s, w.clone(), 1).unwrap()));
+    let mut spk = s.clone();
+    spk.method = Method::PK;
+    g.sample_size(10);
+    g.bench_function("bah_pk_50_points_with_refinement", |b| b.iter(|| flutter::analyze(&model, &spk).unwrap()));
+    g.finish();
+}
+
+criterion_group!(core, benches);
+criterion_main!(core);

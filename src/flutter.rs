@@ -177,11 +177,11 @@ pub struct Settings {
 impl Settings {
     /// Defaults for a model: non-Padé, auto windows, the model's stored sweep or a velocity
     /// sweep from 0.02 V* to 2 V* (V* = omega_1 b / 0.1, omega_1 the lowest elastic
-    /// frequency) at the model's density (1.225 when absent), 50 points.
+    /// frequency) at the model's density (1.225 when absent), 50 points; cubic spline for p-k and k.
     pub fn defaults(model: &Model) -> Settings {
         let sweep = default_sweep(model);
         let mach = model.sweep.as_ref().and_then(|s| s.mach);
-        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Linear, lags: None }
+        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Cubic, lags: None }
     }
 }
 
@@ -431,6 +431,16 @@ fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hi
         }
         if let Some(r) = last {
             out.push(r);
+        }
+    }
+    // real (non-oscillatory) roots at k = 0, for divergence
+    let quad = pk_quadratic(st, interp, kfloor, c, 0.0);
+    for p in quad.eigenvalues()? {
+        if p.im.abs() <= 1e-9 * st.omega_scale.max(p.norm()) {
+            let p = C64::new(p.re, 0.0);
+            if !out.iter().any(|r| (r.p - p).norm() <= 1e-9 * (1.0 + p.norm())) {
+                out.push(Root { p, x: quad.eigenvector(p) });
+            }
         }
     }
     Ok(out)
@@ -744,6 +754,12 @@ pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windo
 }
 
 /// Run an analysis.
+///
+/// Automatic windows: for a dynamic-pressure sweep the reference velocity is the sweep's
+/// velocity. For a velocity sweep the first pass uses the top of the sweep range (every
+/// flutter point in the range has a k at least that high); each later pass uses the flutter
+/// velocity the previous pass found, for at most 5 passes, stopping early when the windows no
+/// longer change or a pass finds no flutter.
 pub fn analyze(model: &Model, settings: &Settings) -> Result<Analysis> {
     settings.sweep.check()?;
     let bi = model.block_index(settings.mach)?;
@@ -765,7 +781,7 @@ pub fn analyze(model: &Model, settings: &Settings) -> Result<Analysis> {
             let sw = &settings.sweep;
             let mut vref = match sw.kind {
                 SweepKind::DynamicPressure => sw.velocity,
-                SweepKind::Velocity => 0.5 * (sw.from + sw.to),
+                SweepKind::Velocity => sw.to,
             };
             let mut last: Option<Analysis> = None;
             for pass in 1..=5 {

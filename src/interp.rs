@@ -2,10 +2,10 @@
 //! k methods.
 //!
 //! Two schemes, applied entry by entry to the real and the imaginary parts:
-//! - [`Spline::Linear`]: piecewise linear in k. This is the default: it reproduces the BAH
-//!   f06 flutter summary best (see `docs/methods.md`), which matches MSC Nastran's default
-//!   linear matrix interpolation for the PK method.
-//! - [`Spline::Cubic`]: natural cubic spline in k.
+//! - [`Spline::Cubic`]: natural cubic spline in k. This is the default: on the BAH data it
+//!   reproduces the f06 flutter summary best (p-k 394.12 m/s, 3.1781 Hz against Nastran's
+//!   394.03 m/s, 3.178 Hz; linear gives 393.25 m/s), see `docs/methods.md`.
+//! - [`Spline::Linear`]: piecewise linear in k.
 //!
 //! Outside the table both extrapolate linearly from the end interval, so k = 0 is reachable
 //! from a table that starts at k = 0.001.
@@ -17,9 +17,9 @@ use num_complex::Complex64 as C64;
 /// Interpolation scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Spline {
-    /// Piecewise linear (default).
+    /// Piecewise linear.
     Linear,
-    /// Natural cubic spline.
+    /// Natural cubic spline (default).
     Cubic,
 }
 
@@ -126,4 +126,35 @@ fn natural_second_derivatives(k: &[f64], q: &[DMatrix<C64>]) -> Vec<DMatrix<C64>
         d2[j + 1] = x[j].clone();
     }
     d2
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_splines_reproduce_linear_data_and_extrapolate_linearly() {
+        let k = [0.1, 0.2, 0.5, 1.0];
+        let f = |k: f64| DMatrix::from_element(1, 2, C64::new(2.0 - 3.0 * k, 0.5 * k));
+        let q: Vec<_> = k.iter().map(|&x| f(x)).collect();
+        for s in [Spline::Linear, Spline::Cubic] {
+            let it = Interpolant::new(&k, &q, s);
+            for x in [0.0, 0.1, 0.15, 0.33, 0.8, 1.0, 1.4] {
+                assert!((it.eval(x) - f(x)).norm() < 1e-12, "{s:?} at {x}");
+            }
+        }
+    }
+
+    #[test]
+    fn cubic_spline_passes_through_the_table_and_is_smooth() {
+        let k: Vec<f64> = (0..8).map(|i| 0.1 * i as f64 + 0.05).collect();
+        let q: Vec<_> = k.iter().map(|&x: &f64| DMatrix::from_element(1, 1, C64::new(x.sin(), x.cos()))).collect();
+        let it = Interpolant::new(&k, &q, Spline::Cubic);
+        for (x, y) in k.iter().zip(&q) {
+            assert!((it.eval(*x) - y).norm() < 1e-14);
+        }
+        // between points it follows sin/cos far better than the chord
+        let x = 0.4;
+        assert!((it.eval(x)[(0, 0)] - C64::new(x.sin(), x.cos())).norm() < 1e-4);
+    }
 }

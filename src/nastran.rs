@@ -596,3 +596,54 @@ fn flutter_sweep(cards: &[Card], deck: &str, rhoref: Option<f64>) -> Result<Opti
         mach: mach.first().copied(),
     }))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nastran_numbers() {
+        assert_eq!(parse_real("1.5"), Some(1.5));
+        assert_eq!(parse_real(".2"), Some(0.2));
+        assert_eq!(parse_real("10."), Some(10.0));
+        assert_eq!(parse_real("1.-3"), Some(1e-3));
+        assert_eq!(parse_real("-2.5+2"), Some(-250.0));
+        assert_eq!(parse_real("1.0D-3"), Some(1e-3));
+        assert_eq!(parse_real(" 7 "), Some(7.0));
+        assert_eq!(parse_real(""), None);
+        assert_eq!(parse_real("THRU"), None);
+    }
+
+    #[test]
+    fn op4_real_and_complex_with_partial_columns() {
+        let text = "       2       2       1       2A       1P,5E16.9\n       1       1       2\n 1.000000000E+00 2.000000000E+00\n       2       2       1\n 4.000000000E+00\n       3       1       1\n 1.000000000E+00\n       1       1       1       4C       1P,5E16.9\n       1       1       2\n 1.500000000E+00-2.500000000E-01\n       2       1       1\n 1.000000000E+00\n";
+        let m = read_op4("t.op4", text).unwrap();
+        assert_eq!(m.len(), 2);
+        assert_eq!(m[0].name, "A");
+        assert_eq!(m[0].data[(1, 0)], C64::new(2.0, 0.0));
+        assert_eq!(m[0].data[(0, 1)], C64::new(0.0, 0.0));
+        assert_eq!(m[0].data[(1, 1)], C64::new(4.0, 0.0));
+        assert_eq!(m[1].data[(0, 0)], C64::new(1.5, -0.25));
+        let bad = "       2       2       1       2A       1P,5E16.9\n       1       1       2\n 1.000000000E+00 x.000000000E+00\n";
+        let e = read_op4("t.op4", bad).unwrap_err().to_string();
+        assert!(e.starts_with("t.op4:3:"), "{e}");
+    }
+
+    #[test]
+    fn bulk_cards_free_small_field_continuations_and_include() {
+        let mut files = HashMap::new();
+        files.insert("deck.bdf".to_string(), "SOL 145\nBEGIN BULK\nINCLUDE 'inc.bdf'\nMKAERO1,0.,.2, , , , , , ,+MK1\n+MK1,0.001,0.05,0.10\n$ comment\nENDDATA\n".to_string());
+        files.insert("inc.bdf".to_string(), "AERO           2      1.      4.   1.225       1\n".to_string());
+        let cards = read_bulk("deck.bdf", &files).unwrap();
+        assert_eq!(cards.len(), 2);
+        assert_eq!(cards[0].name, "AERO");
+        assert_eq!(cards[0].fields[2], "4.");
+        assert_eq!(cards[1].name, "MKAERO1");
+        assert_eq!(&cards[1].fields[..2], &["0.".to_string(), ".2".to_string()]);
+        assert_eq!(cards[1].fields[8], "0.001");
+        let mut missing = HashMap::new();
+        missing.insert("deck.bdf".to_string(), "BEGIN BULK\nINCLUDE 'nope.bdf'\n".to_string());
+        let e = read_bulk("deck.bdf", &missing).unwrap_err().to_string();
+        assert!(e.contains("deck.bdf:2") && e.contains("nope.bdf"), "{e}");
+    }
+}

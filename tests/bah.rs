@@ -35,9 +35,14 @@ fn pk_reproduces_the_nastran_flutter_summary() {
     let hz = f.frequency / (2.0 * std::f64::consts::PI);
     assert!(rel(f.velocity, 394.03) < 3e-3, "V = {}", f.velocity);
     assert!(rel(hz, 3.178) < 3e-3, "f = {hz}");
+    assert_eq!(f.kind, flutter::CrossingKind::Onset);
     assert!((f.k - 0.101).abs() < 1e-3);
     // the two air-free modes (5 and 10, 1-based) never flutter
-    assert!(an.flutter.iter().all(|x| x.branch != 4 && x.branch != 9));
+    // (8.7026 Hz and 56.557 Hz: the air does not load them)
+    for x in &an.flutter {
+        let fx = x.frequency / (2.0 * std::f64::consts::PI);
+        assert!((fx - 8.7026).abs() > 1e-3 && (fx - 56.557).abs() > 1e-3, "unloaded mode reported at {fx} Hz");
+    }
     // the k-method is exact at g = 0 and must agree with p-k on the same interpolated table
     s.method = Method::K;
     let fk = flutter::analyze(&m, &s).unwrap().flutter_point().unwrap().clone();
@@ -47,7 +52,7 @@ fn pk_reproduces_the_nastran_flutter_summary() {
 #[test]
 fn pk_damping_at_the_f06_velocities() {
     // f06 rows either side of the crossing: V = 392.069 (g = -0.00149) and V = 406.552
-    // (g = +0.00952); p-k here gives the same signs and magnitudes within 0.002
+    // (g = +0.00952); p-k with the default cubic spline gives them within 3e-4
     let m = bah_model();
     let mut s = settings(&m, Method::PK, Windows::Full);
     s.mach = Some(0.2);
@@ -59,8 +64,8 @@ fn pk_damping_at_the_f06_velocities() {
     let br = &an.branches[f.branch];
     let g0 = flutter::damping(br.roots[0].p);
     let g1 = flutter::damping(br.roots[1].p);
-    assert!((g0 - -0.00149).abs() < 2e-3, "g(392.069) = {g0}");
-    assert!((g1 - 0.00952).abs() < 2e-3, "g(406.552) = {g1}");
+    assert!((g0 - -0.00149).abs() < 3e-4, "g(392.069) = {g0}");
+    assert!((g1 - 0.00952).abs() < 3e-4, "g(406.552) = {g1}");
 }
 
 #[test]

@@ -84,3 +84,21 @@ fn flutter_speed_scales_with_mass_ratio_like_the_exact_solve() {
         assert!(rel(vpk, ue) < 1e-3, "mu = {mu}: p-k {vpk} vs exact {ue}");
     }
 }
+
+#[test]
+fn pk_divergence_matches_the_static_formula() {
+    // static: [K - q Re Q(0)] singular; for the typical section Q_hh(0) = Q_th(0) = 0, so
+    // q_div = K_tt / Q_tt(0) = K_tt / (4 pi b^2 (a + 1/2))
+    let ts = TypicalSection::default();
+    let model = ts.model().unwrap();
+    let q0 = ts.q(0.0);
+    assert!(q0[(0, 0)].norm() < 1e-15 && q0[(1, 0)].norm() < 1e-15);
+    let qdiv = model.stiffness[(1, 1)] / q0[(1, 1)].re;
+    let vdiv = (2.0 * qdiv / ts.density).sqrt();
+    let mut s = settings(&model, Method::PK, Windows::Full);
+    s.sweep.to = 1.5 * vdiv;
+    let an = flutter::analyze(&model, &s).unwrap();
+    let d = an.divergence.first().expect("a divergence point");
+    assert!(rel(d.velocity, vdiv) < 1e-6, "V_div {} vs {vdiv}", d.velocity);
+    assert!(rel(d.dynamic_pressure, qdiv) < 1e-6);
+}
