@@ -433,16 +433,6 @@ fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hi
             out.push(r);
         }
     }
-    // real (non-oscillatory) roots at k = 0, for divergence
-    let quad = pk_quadratic(st, interp, kfloor, c, 0.0);
-    for p in quad.eigenvalues()? {
-        if p.im.abs() <= 1e-9 * st.omega_scale.max(p.norm()) {
-            let p = C64::new(p.re, 0.0);
-            if !out.iter().any(|r| (r.p - p).norm() <= 1e-9 * (1.0 + p.norm())) {
-                out.push(Root { p, x: quad.eigenvector(p) });
-            }
-        }
-    }
     Ok(out)
 }
 
@@ -821,7 +811,10 @@ pub fn run_sweep(model: &Model, block: &AeroBlock, st: &Structure, sys: &System,
         points.push(sys.roots(st, &sweep.condition(s), hint)?);
     }
     let branches = track(&points, st.omega_scale);
-    let (flutter, divergence) = crossings(st, sys, sweep, &params, &branches)?;
+    let (flutter, mut divergence) = crossings(st, sys, sweep, &params, &branches)?;
+    if let System::PK { interp, .. } = sys {
+        divergence = static_divergence(model, st, interp, sweep, &params)?;
+    }
     Ok(Analysis {
         method: settings.method,
         mach: block.mach,
@@ -835,6 +828,50 @@ pub fn run_sweep(model: &Model, block: &AeroBlock, st: &Structure, sys: &System,
         divergence,
         window_passes: passes,
     })
+}
+
+/// p-k divergence: the p-k equation at k = 0 has the root p = 0 exactly when
+/// `det(K - q_D Re Q(0))` vanishes, so a real root crosses zero where that determinant, taken
+/// over the elastic (structural) rows and columns, changes sign along the sweep. Each change is
+/// refined with Brent's method to a relative 1e-9. Rigid rows are left out: their zero
+/// stiffness makes the determinant vanish identically.
+fn static_divergence(model: &Model, st: &Structure, interp: &Interpolant, sweep: &Sweep, params: &[f64]) -> Result<Vec<DivergencePoint>> {
+    let el: Vec<usize> = (0..model.n()).filter(|&i| model.modes[i].kind == ModeKind::Structural && st.omega[i] > 0.0).collect();
+    if el.is_empty() {
+        return Ok(vec![]);
+    }
+    let q0 = interp.eval(0.0).map(|z| z.re);
+    let kbar = |s: f64| -> DMatrix<f64> {
+        let qd = sweep.condition(s).dynamic_pressure();
+        DMatrix::from_fn(el.len(), el.len(), |a, b| st.k[(el[a], el[b])] - qd * q0[(el[a], el[b])])
+    };
+    // scale by the diagonal so the determinant stays in range
+    let det = |s: f64| -> f64 {
+        let m = kbar(s);
+        let scale: f64 = (0..el.len()).map(|i| st.k[(el[i], el[i])].abs().max(1e-300).ln()).sum();
+        let d = m.determinant();
+        d.signum() * (d.abs().ln() - scale).exp()
+    };
+    let mut out = Vec::new();
+    let mut prev: Option<(f64, f64)> = None;
+    for &s in params {
+        let d = det(s);
+        if let Some((sa, da)) = prev {
+            if da != 0.0 && d != 0.0 && (da > 0.0) != (d > 0.0) {
+                let sr = brent(|x| Ok(det(x)), sa, s, da, d, REFINE_TOL)?;
+                let kb = kbar(sr).map(|x| C64::new(x, 0.0));
+                let x = schur::null_vector(&kb);
+                let mut full = DVector::<C64>::zeros(model.n());
+                for (a, &i) in el.iter().enumerate() {
+                    full[i] = x[a];
+                }
+                let c = sweep.condition(sr);
+                out.push(DivergencePoint { velocity: c.velocity, density: c.density, dynamic_pressure: c.dynamic_pressure(), mode: dominant_mode(st, &full) });
+            }
+        }
+        prev = Some((s, d));
+    }
+    Ok(out)
 }
 
 /// The root at parameter s best matching a reference root.

@@ -102,3 +102,15 @@ fn pk_divergence_matches_the_static_formula() {
     assert!(rel(d.velocity, vdiv) < 1e-6, "V_div {} vs {vdiv}", d.velocity);
     assert!(rel(d.dynamic_pressure, qdiv) < 1e-6);
 }
+
+#[test]
+fn k_method_reports_the_static_divergence_too() {
+    let ts = TypicalSection::default();
+    let model = ts.model().unwrap();
+    let vdiv = (2.0 * model.stiffness[(1, 1)] / ts.q(0.0)[(1, 1)].re / ts.density).sqrt();
+    let mut s = settings(&model, Method::K, Windows::Full);
+    s.sweep.to = 450.0;
+    let b = flutter::analyze(&model, &s).unwrap();
+    assert_eq!(b.divergence.len(), 1);
+    assert!(rel(b.divergence[0].velocity, vdiv) < 1e-6);
+}

@@ -144,6 +144,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
     let windows = full_windows(model, block);
     match sweep.kind {
         SweepKind::Velocity => {
+            let divergence = static_divergence(model, &st, &interp, sweep, &sweep.values())?;
             let ks = KSolver { st: &st, interp, density: sweep.density };
             let res = ksweep(&ks, block)?;
             let mut flutter: Vec<FlutterPoint> = res
@@ -168,7 +169,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
                 branches: res.branches,
                 branch_params,
                 flutter,
-                divergence: vec![],
+                divergence,
                 window_passes: 1,
             })
         }
