@@ -514,6 +514,20 @@ pub enum CrossingKind {
     Recovery,
 }
 
+/// The kind of damping crossing between two consecutive values of g on one root, if any;
+/// roots the air does not load (|g| < [`UNLOADED_G`] at both ends) never cross.
+pub fn crossing_kind(ga: f64, gb: f64) -> Option<CrossingKind> {
+    if ga.abs() < UNLOADED_G && gb.abs() < UNLOADED_G {
+        None
+    } else if ga < 0.0 && gb >= 0.0 {
+        Some(CrossingKind::Onset)
+    } else if ga >= 0.0 && gb < 0.0 {
+        Some(CrossingKind::Recovery)
+    } else {
+        None
+    }
+}
+
 /// A refined flutter crossing.
 #[derive(Debug, Clone)]
 pub struct FlutterPoint {
@@ -899,15 +913,9 @@ fn crossings(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64], branch
             let oscill = ra.p.im > wtol && rb.p.im > wtol;
             if oscill {
                 let (ga, gb) = (damping(ra.p), damping(rb.p));
-                if ga.abs() < UNLOADED_G && gb.abs() < UNLOADED_G {
-                    continue;
-                }
-                let kind = if ga < 0.0 && gb >= 0.0 {
-                    CrossingKind::Onset
-                } else if ga >= 0.0 && gb < 0.0 {
-                    CrossingKind::Recovery
-                } else {
-                    continue;
+                let kind = match crossing_kind(ga, gb) {
+                    Some(k) => k,
+                    None => continue,
                 };
                 let mut last = ra.clone();
                 let s = brent(

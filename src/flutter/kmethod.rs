@@ -102,15 +102,9 @@ fn ksweep(ks: &KSolver, block: &AeroBlock) -> Result<KSweep> {
             let (ra, rb) = (&br.roots[j], &br.roots[j + 1]);
             let (ka, kb) = (grid[br.start + j], grid[br.start + j + 1]);
             let (ga, gb) = (damping(ra.p), damping(rb.p));
-            if ga.abs() < UNLOADED_G && gb.abs() < UNLOADED_G {
-                continue;
-            }
-            let kind = if ga < 0.0 && gb >= 0.0 {
-                CrossingKind::Onset
-            } else if ga >= 0.0 && gb < 0.0 {
-                CrossingKind::Recovery
-            } else {
-                continue;
+            let kind = match crossing_kind(ga, gb) {
+                Some(k) => k,
+                None => continue,
             };
             let pick = |k: f64| -> Result<Root> {
                 let reference = if (k - ka).abs() < (kb - k).abs() { ra } else { rb };
