@@ -2,7 +2,7 @@
 //! the page share the same argument handling).
 
 use crate::error::{Error, Result};
-use crate::examples::typical::{self, TypicalSection};
+use crate::examples::typical::TypicalSection;
 use crate::flutter::{self, Method, Settings, Windows};
 use crate::interp::Spline;
 use crate::model::{Model, SweepKind};
@@ -274,7 +274,6 @@ pub fn run(args: &[String]) -> Result<String> {
                         t.k = k;
                     }
                     let model = t.model()?;
-                    let _ = typical::default_k;
                     emit(&a, &model)
                 }
                 other => Err(Error::Settings(format!("generate {other:?}: expected typical-section"))),

@@ -808,7 +808,7 @@ pub fn analyze(model: &Model, settings: &Settings) -> Result<Analysis> {
             last.ok_or_else(|| Error::Numeric("no analysis pass ran".into()))
         }
         _ => {
-            let w = if uses_windows { full_windows(model, block) } else { full_windows(model, block) };
+            let w = full_windows(model, block);
             let sys = build_system(model, block, settings, &w)?;
             run_sweep(model, block, &st, &sys, settings, w, 1)
         }
