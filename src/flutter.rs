@@ -860,10 +860,9 @@ fn static_divergence(model: &Model, st: &Structure, interp: &Interpolant, sweep:
         DMatrix::from_fn(el.len(), el.len(), |a, b| st.k[(el[a], el[b])] - qd * q0[(el[a], el[b])])
     };
     // scale by the diagonal so the determinant stays in range
+    let scale: f64 = el.iter().map(|&i| st.k[(i, i)].abs().max(1e-300).ln()).sum();
     let det = |s: f64| -> f64 {
-        let m = kbar(s);
-        let scale: f64 = (0..el.len()).map(|i| st.k[(el[i], el[i])].abs().max(1e-300).ln()).sum();
-        let d = m.determinant();
+        let d = kbar(s).determinant();
         d.signum() * (d.abs().ln() - scale).exp()
     };
     let mut out = Vec::new();
