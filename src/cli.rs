@@ -2,7 +2,7 @@
 //! the page share the same argument handling).
 
 use crate::error::{Error, Result};
-use crate::examples::typical::TypicalSection;
+use crate::examples::typical::{Flap, TypicalSection};
 use crate::flutter::{self, Method, Settings, Windows};
 use crate::interp::Spline;
 use crate::model::{Model, SweepKind};
@@ -20,7 +20,10 @@ usage:
   flutterlab import nastran --bdf DECK.bdf --op4 QHH.op4 [--f06 RUN.f06] -o OUT.json
       [--name NAME] [--description TEXT] [--refc C --rhoref RHO --mach M --k K1,K2,...]
   flutterlab generate typical-section [--a A --x-theta X --mu MU --r2 R2 --sigma S --b B
-      --omega-theta W --density RHO --k K1,K2,...] -o OUT.json
+      --omega-theta W --density RHO --k K1,K2,...]
+      [--flap | --flap-as-control] [--c C --x-beta XB --r2-beta RB2 --omega-beta WB] -o OUT.json
+  flutterlab generate goland [--modes N] [--elements E] [--density RHO] [--k K1,K2,...]
+      [--control-surface] [--gust] [--units SI|US] -o OUT.json
   flutterlab --help | --version
 
 Conventions: M q'' + B q' + K q = q_D Q(ik) q, q_D = rho V^2/2, k = omega b/V, g = 2 Re p/Im p.
@@ -263,7 +266,7 @@ pub fn run(args: &[String]) -> Result<String> {
             let sub = args.get(1).map(String::as_str).unwrap_or("");
             match sub {
                 "typical-section" => {
-                    let a = parse_args(&args[2..], &["--a", "--x-theta", "--mu", "--r2", "--sigma", "--b", "--omega-theta", "--density", "--k", "-o"], &[])?;
+                    let a = parse_args(&args[2..], &["--a", "--x-theta", "--mu", "--r2", "--sigma", "--b", "--omega-theta", "--density", "--k", "--c", "--x-beta", "--r2-beta", "--omega-beta", "-o"], &["--flap", "--flap-as-control"])?;
                     let mut t = TypicalSection::default();
                     for (key, slot) in [("--a", &mut t.a), ("--x-theta", &mut t.x_theta), ("--mu", &mut t.mu), ("--r2", &mut t.r2), ("--sigma", &mut t.sigma), ("--b", &mut t.b), ("--omega-theta", &mut t.omega_theta), ("--density", &mut t.density)] {
                         if let Some(v) = a.num(key)? {
@@ -272,6 +275,19 @@ pub fn run(args: &[String]) -> Result<String> {
                     }
                     if let Some(k) = a.list("--k")? {
                         t.k = k;
+                    }
+                    let as_control = a.flags.iter().any(|f| f == "--flap-as-control");
+                    let flap_keys = ["--c", "--x-beta", "--r2-beta", "--omega-beta"];
+                    if as_control || a.flags.iter().any(|f| f == "--flap") {
+                        let mut f = Flap { omega_beta: 3.0 * t.omega_theta, as_control, ..Flap::default() };
+                        for (key, slot) in [("--c", &mut f.c), ("--x-beta", &mut f.x_beta), ("--r2-beta", &mut f.r2_beta), ("--omega-beta", &mut f.omega_beta)] {
+                            if let Some(v) = a.num(key)? {
+                                *slot = v;
+                            }
+                        }
+                        t.flap = Some(f);
+                    } else if let Some(k) = flap_keys.iter().find(|k| a.vals.contains_key(**k)) {
+                        return Err(Error::Settings(format!("{k} describes the flap; add --flap or --flap-as-control")));
                     }
                     let model = t.model()?;
                     emit(&a, &model)

@@ -41,13 +41,69 @@ pub struct TypicalSection {
     pub density: f64,
     /// Tabular reduced frequencies.
     pub k: Vec<f64>,
+    /// Optional trailing-edge flap.
+    pub flap: Option<Flap>,
+}
+
+/// A trailing-edge flap on the typical section (Theodorsen 1935, NACA 496).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Flap {
+    /// Hinge position c, semichords aft of midchord (-1 < c < 1).
+    pub c: f64,
+    /// Flap centre of gravity aft of the hinge, semichords (S_beta = m b x_beta).
+    pub x_beta: f64,
+    /// Flap radius of gyration squared about the hinge, semichords^2 (I_beta = m b^2 r_beta^2).
+    pub r2_beta: f64,
+    /// Flap (hinge-spring) frequency, rad/s.
+    pub omega_beta: f64,
+    /// The flap is a control column (an input deflection) instead of a third structural mode.
+    pub as_control: bool,
+}
+
+impl Default for Flap {
+    /// Hinge at 60% chord (c = 0.2), x_beta = 0.0125, r_beta^2 = 0.00625, omega_beta = 3 omega_theta
+    /// (set by the caller), a structural mode.
+    fn default() -> Self {
+        Flap { c: 0.2, x_beta: 0.0125, r2_beta: 0.00625, omega_beta: 300.0, as_control: false }
+    }
+}
+
+/// Theodorsen's T-functions T1 ... T14 for hinge c and elastic axis a (index 0 unused).
+pub fn t_functions(c: f64, a: f64) -> [f64; 15] {
+    let s = (1.0 - c * c).max(0.0).sqrt();
+    let ac = c.clamp(-1.0, 1.0).acos();
+    let mut t = [0.0; 15];
+    t[1] = -(2.0 + c * c) * s / 3.0 + c * ac;
+    t[2] = c * (1.0 - c * c) - (1.0 + c * c) * s * ac + c * ac * ac;
+    t[3] = -(0.125 + c * c) * ac * ac + 0.25 * c * s * ac * (7.0 + 2.0 * c * c) - 0.125 * (1.0 - c * c) * (5.0 * c * c + 4.0);
+    t[4] = -ac + c * s;
+    t[5] = -(1.0 - c * c) - ac * ac + 2.0 * c * s * ac;
+    t[6] = t[2];
+    t[7] = -(0.125 + c * c) * ac + 0.125 * c * s * (7.0 + 2.0 * c * c);
+    t[8] = -(2.0 * c * c + 1.0) * s / 3.0 + c * ac;
+    t[9] = 0.5 * (s * s * s / 3.0 + a * t[4]);
+    t[10] = s + ac;
+    t[11] = ac * (1.0 - 2.0 * c) + s * (2.0 - c);
+    t[12] = s * (2.0 + c) - ac * (2.0 * c + 1.0);
+    t[13] = 0.5 * (-t[7] - (c - a) * t[1]);
+    t[14] = 1.0 / 16.0 + 0.5 * a * c;
+    t
+}
+
+/// Sears' function S(k) = [J0(k) - i J1(k)] C(k) + i J1(k), referred to midchord; S(0) = 1.
+pub fn sears(k: f64) -> C64 {
+    if k <= 0.0 {
+        return C64::new(1.0, 0.0);
+    }
+    let (j0, j1) = (libm::j0(k), libm::j1(k));
+    C64::new(j0, -j1) * theodorsen(k) + C64::new(0.0, j1)
 }
 
 impl Default for TypicalSection {
     /// Hodges and Pierce's case: a = -0.2, x_theta = 0.1, mu = 20, r^2 = 0.24, sigma = 0.4,
     /// with b = 1 m, omega_theta = 100 rad/s, rho = 1.225 kg/m^3 and k = 0, 0.02, ..., 2.
     fn default() -> Self {
-        TypicalSection { a: -0.2, x_theta: 0.1, mu: 20.0, r2: 0.24, sigma: 0.4, b: 1.0, omega_theta: 100.0, density: 1.225, k: default_k() }
+        TypicalSection { a: -0.2, x_theta: 0.1, mu: 20.0, r2: 0.24, sigma: 0.4, b: 1.0, omega_theta: 100.0, density: 1.225, k: default_k(), flap: None }
     }
 }
 
@@ -73,6 +129,25 @@ impl TypicalSection {
         if self.k.len() < 3 || self.k.windows(2).any(|w| w[1] <= w[0]) || self.k[0] < 0.0 {
             return Err(Error::Settings("typical section: the k list needs at least 3 increasing values >= 0".into()));
         }
+        if let Some(f) = &self.flap {
+            if !(f.c > -1.0 && f.c < 1.0) {
+                return Err(Error::Settings(format!("typical section: flap hinge c = {} must lie inside the chord (-1 < c < 1)", f.c)));
+            }
+            if !f.x_beta.is_finite() {
+                return Err(Error::Settings("typical section: x_beta must be finite".into()));
+            }
+            if !f.as_control {
+                for (n, v) in [("r2_beta", f.r2_beta), ("omega_beta", f.omega_beta)] {
+                    if !(v > 0.0 && v.is_finite()) {
+                        return Err(Error::Settings(format!("typical section: {n} = {v} must be > 0")));
+                    }
+                }
+                let (m, _) = self.structure();
+                if m.clone().cholesky().is_none() {
+                    return Err(Error::Settings("typical section: the flap's x_beta and r2_beta make the mass matrix indefinite".into()));
+                }
+            }
+        }
         Ok(())
     }
 
@@ -81,28 +156,71 @@ impl TypicalSection {
         self.mu * PI * self.density * self.b * self.b
     }
 
-    /// Exact Q(k) (2 x 2).
+    /// Exact Q(k) as the model stores it: 2 x 2 without a flap, 3 x 3 with a structural flap,
+    /// 2 x 3 with the flap as a control column.
     pub fn q(&self, k: f64) -> DMatrix<C64> {
-        let c = theodorsen(k);
-        let ik = C64::new(0.0, k);
-        let a = self.a;
-        let f = 2.0 * PI * self.b * self.b;
-        let one = C64::new(1.0, 0.0);
-        let w = one + ik * (0.5 - a);
-        let hh = -f * (-k * k + 2.0 * c * ik);
-        let ht = -f * (ik + a * k * k + 2.0 * c * w);
-        let th = f * (-a * k * k + 2.0 * (a + 0.5) * c * ik);
-        let tt = f * (-ik * (0.5 - a) + (0.125 + a * a) * k * k + 2.0 * (a + 0.5) * c * w);
-        DMatrix::from_row_slice(2, 2, &[hh, ht, th, tt])
+        let full = self.q_full(k);
+        match &self.flap {
+            None => full.view((0, 0), (2, 2)).into_owned(),
+            Some(f) if f.as_control => full.view((0, 0), (2, 3)).into_owned(),
+            Some(_) => full,
+        }
     }
 
-    /// Structural mass and stiffness matrices.
+    /// Theodorsen's forces on (h/b, theta, beta), 3 x 3, rows the generalized forces
+    /// (b P, M_alpha, M_beta) divided by q_D, for q = (h/b, theta, beta) e^{i omega t}.
+    /// P is positive down like h; beta is positive trailing edge down. Without a flap the
+    /// hinge sits at c = 1 (a flap of zero chord, whose entries vanish).
+    pub fn q_full(&self, k: f64) -> DMatrix<C64> {
+        let a = self.a;
+        let c = self.flap.as_ref().map(|f| f.c).unwrap_or(1.0);
+        let t = t_functions(c, a);
+        let cc = theodorsen(k);
+        let p = C64::new(0.0, k); // ik, the non-dimensional p b / V
+        let p2 = p * p;
+        let b2 = self.b * self.b;
+        let one = C64::new(1.0, 0.0);
+        // circulatory downwash at 3/4 chord, per unit of each coordinate
+        let rh = p;
+        let ra = one + p * (0.5 - a);
+        let rb = (one * t[10] + p * (t[11] / 2.0)) / PI;
+        let pi = PI;
+        // b P / q_D
+        let hh = -2.0 * b2 * pi * p2 - 4.0 * pi * b2 * cc * rh;
+        let ha = -2.0 * b2 * (pi * p - pi * a * p2) - 4.0 * pi * b2 * cc * ra;
+        let hb = -2.0 * b2 * (-t[4] * p - t[1] * p2) - 4.0 * pi * b2 * cc * rb;
+        // M_alpha / q_D
+        let e = 4.0 * pi * b2 * (a + 0.5) * cc;
+        let ah = -2.0 * b2 * (-a * pi * p2) + e * rh;
+        let aa = -2.0 * b2 * (pi * (0.5 - a) * p + pi * (0.125 + a * a) * p2) + e * ra;
+        let ab = -2.0 * b2 * (one * (t[4] + t[10]) + (t[1] - t[8] - (c - a) * t[4] + 0.5 * t[11]) * p - (t[7] + (c - a) * t[1]) * p2) + e * rb;
+        // M_beta / q_D
+        let f = 2.0 * b2 * t[12] * cc;
+        let bh = -2.0 * b2 * (-t[1] * p2) - f * rh;
+        let ba = -2.0 * b2 * ((-2.0 * t[9] - t[1] + t[4] * (a - 0.5)) * p + 2.0 * t[13] * p2) - f * ra;
+        let bb = -2.0 * b2 * ((one * (t[5] - t[4] * t[10]) - p * (0.5 * t[4] * t[11]) - p2 * t[3]) / pi) - f * rb;
+        DMatrix::from_row_slice(3, 3, &[hh, ha, hb, ah, aa, ab, bh, ba, bb])
+    }
+
+    /// Structural mass and stiffness matrices (2 x 2, or 3 x 3 with a structural flap).
     pub fn structure(&self) -> (DMatrix<f64>, DMatrix<f64>) {
         let mb2 = self.mass() * self.b * self.b;
         let wh = self.sigma * self.omega_theta;
-        let m = DMatrix::from_row_slice(2, 2, &[mb2, mb2 * self.x_theta, mb2 * self.x_theta, mb2 * self.r2]);
-        let k = DMatrix::from_row_slice(2, 2, &[mb2 * wh * wh, 0.0, 0.0, mb2 * self.r2 * self.omega_theta * self.omega_theta]);
-        (m, k)
+        match &self.flap {
+            Some(f) if !f.as_control => {
+                let xa = self.x_theta;
+                let (xb, rb) = (f.x_beta, f.r2_beta);
+                let cab = rb + (f.c - self.a) * xb;
+                let m = DMatrix::from_row_slice(3, 3, &[1.0, xa, xb, xa, self.r2, cab, xb, cab, rb]) * mb2;
+                let k = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![wh * wh, self.r2 * self.omega_theta * self.omega_theta, rb * f.omega_beta * f.omega_beta])) * mb2;
+                (m, k)
+            }
+            _ => {
+                let m = DMatrix::from_row_slice(2, 2, &[mb2, mb2 * self.x_theta, mb2 * self.x_theta, mb2 * self.r2]);
+                let k = DMatrix::from_row_slice(2, 2, &[mb2 * wh * wh, 0.0, 0.0, mb2 * self.r2 * self.omega_theta * self.omega_theta]);
+                (m, k)
+            }
+        }
     }
 
     /// The `flutter-aero/1` model.
@@ -111,20 +229,39 @@ impl TypicalSection {
         let (m, k) = self.structure();
         let q = self.k.iter().map(|&k| self.q(k)).collect();
         let uf_guess = 2.2 * self.b * self.omega_theta * (self.mu / 20.0).sqrt();
+        let mut modes = vec![Mode { name: "plunge h/b".into(), kind: ModeKind::Structural }, Mode { name: "pitch theta".into(), kind: ModeKind::Structural }];
+        let mut description = format!(
+            "Typical section (plunge h/b, pitch theta) with exact Theodorsen aerodynamics, per unit span. a = {}, x_theta = {}, mu = {}, r^2 = {}, sigma = {}, b = {} m, omega_theta = {} rad/s, rho = {} kg/m^3.",
+            self.a, self.x_theta, self.mu, self.r2, self.sigma, self.b, self.omega_theta, self.density
+        );
+        let name = match &self.flap {
+            None => {
+                description.push_str(" Hodges & Pierce's defaults flutter at U_F ~ 2.18 b omega_theta, omega_F ~ 0.65 omega_theta.");
+                "typical-section"
+            }
+            Some(f) if f.as_control => {
+                modes.push(Mode { name: "flap beta".into(), kind: ModeKind::Control });
+                description.push_str(&format!(" Trailing-edge flap (Theodorsen's T-functions) as a control column: hinge c = {} semichords aft of midchord; beta in rad, trailing edge down. The flap's own inertia is left out (an actuator drives it).", f.c));
+                "typical-section-flap"
+            }
+            Some(f) => {
+                modes.push(Mode { name: "flap beta".into(), kind: ModeKind::Structural });
+                description.push_str(&format!(" Third mode: trailing-edge flap (Theodorsen's T-functions), hinge c = {}, x_beta = {}, r_beta^2 = {}, omega_beta = {} rad/s.", f.c, f.x_beta, f.r2_beta, f.omega_beta));
+                "typical-section-flap3"
+            }
+        };
+        let n = m.nrows();
         Ok(Model {
-            name: "typical-section".into(),
-            description: format!(
-                "2-DOF typical section (plunge h/b, pitch theta) with exact Theodorsen aerodynamics, per unit span. a = {}, x_theta = {}, mu = {}, r^2 = {}, sigma = {}, b = {} m, omega_theta = {} rad/s, rho = {} kg/m^3. Hodges & Pierce's defaults flutter at U_F ~ 2.18 b omega_theta, omega_F ~ 0.65 omega_theta.",
-                self.a, self.x_theta, self.mu, self.r2, self.sigma, self.b, self.omega_theta, self.density
-            ),
+            name: name.into(),
+            description,
+            modes,
+            damping: DMatrix::zeros(n, n),
             units: Units::SI,
             reference_length: self.b,
             density: Some(self.density),
             velocity: Some(uf_guess),
-            modes: vec![Mode { name: "plunge h/b".into(), kind: ModeKind::Structural }, Mode { name: "pitch theta".into(), kind: ModeKind::Structural }],
             mass: m,
             stiffness: k,
-            damping: DMatrix::zeros(2, 2),
             aero: vec![AeroBlock { mach: 0.0, k: self.k.clone(), q }],
             sweep: Some(SweepSpec { kind: SweepKind::Velocity, from: 0.1 * uf_guess, to: 1.6 * uf_guess, points: 60, density: Some(self.density), velocity: None, mach: None }),
             control: None,
@@ -141,7 +278,8 @@ impl TypicalSection {
         let kc = kk.map(|x| C64::new(x, 0.0));
         // g of each root at k: K x = lambda (M + rho b^2 Q / (2 k^2)) x, lambda = (1 + i g) / w^2
         let roots = |k: f64| -> Result<Vec<(f64, f64)>> {
-            let a = &mc + self.q(k) * C64::new(0.5 * self.density * self.b * self.b / (k * k), 0.0);
+            let n = mc.nrows();
+            let a = &mc + self.q(k).columns(0, n) * C64::new(0.5 * self.density * self.b * self.b / (k * k), 0.0);
             let ak = a.lu().solve(&kc).ok_or_else(|| Error::Numeric("singular".into()))?;
             let mus = crate::eigen::schur::eigenvalues(ak)?;
             let mut out: Vec<(f64, f64)> = mus.into_iter().filter_map(|mu| {
