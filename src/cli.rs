@@ -3,9 +3,10 @@
 
 use crate::error::{Error, Result};
 use crate::examples::typical::{Flap, TypicalSection};
+use crate::examples::Goland;
 use crate::flutter::{self, Method, Settings, Windows};
 use crate::interp::Spline;
-use crate::model::{Model, SweepKind};
+use crate::model::{Model, SweepKind, Units};
 use crate::nastran;
 use std::collections::HashMap;
 
@@ -292,7 +293,36 @@ pub fn run(args: &[String]) -> Result<String> {
                     let model = t.model()?;
                     emit(&a, &model)
                 }
-                other => Err(Error::Settings(format!("generate {other:?}: expected typical-section"))),
+                "goland" => {
+                    let a = parse_args(&args[2..], &["--modes", "--elements", "--density", "--k", "--units", "-o"], &["--control-surface", "--gust"])?;
+                    let mut g = Goland::default();
+                    let whole = |key: &str| -> Result<Option<usize>> {
+                        a.vals.get(key).map(|v| v.trim().parse::<usize>().map_err(|_| Error::Settings(format!("{key} {v:?}: expected a whole number")))).transpose()
+                    };
+                    if let Some(n) = whole("--modes")? {
+                        g.modes = n;
+                    }
+                    if let Some(n) = whole("--elements")? {
+                        g.elements = n;
+                    }
+                    let units = a.vals.get("--units").map(String::as_str).unwrap_or("US");
+                    g.units = match units {
+                        "US" | "us" => Units::US,
+                        "SI" | "si" => Units::SI,
+                        other => return Err(Error::Settings(format!("--units {other:?}: expected SI or US"))),
+                    };
+                    if let Some(d) = a.num("--density")? {
+                        // given in the output units; the generator keeps US internally
+                        g.density = if g.units == Units::SI { d / 515.378_818_393_195_8 } else { d };
+                    }
+                    if let Some(k) = a.list("--k")? {
+                        g.k = k;
+                    }
+                    g.control_surface = a.flags.iter().any(|f| f == "--control-surface");
+                    g.gust = a.flags.iter().any(|f| f == "--gust");
+                    emit(&a, &g.model()?)
+                }
+                other => Err(Error::Settings(format!("generate {other:?}: expected typical-section or goland"))),
             }
         }
         other => Err(Error::Settings(format!("unknown command {other:?}; see flutterlab --help"))),

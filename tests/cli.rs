@@ -101,3 +101,24 @@ fn generate_then_analyze_typical_section() {
     let u = v["flutter"][0]["velocity"].as_f64().unwrap();
     assert!((u / 100.0 - 2.18).abs() < 0.01, "U_F / b w_theta = {}", u / 100.0);
 }
+
+#[test]
+fn readme_goland_commands_show_the_published_flutter_point() {
+    let out = tmp("goland.json");
+    let o = flutterlab(&["generate", "goland", "-o", &out]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = flutterlab(&["analyze", &out, "--method", "pk", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let f = &v["flutter"][0];
+    // published strip-theory Goland flutter: about 450 ft/s, 70 rad/s
+    assert!(rel(f["velocity"].as_f64().unwrap(), 450.0) < 0.015);
+    assert!(rel(f["frequency"].as_f64().unwrap(), 70.0) < 0.015);
+    // the readable table names the flutter mode
+    let o = flutterlab(&["analyze", &out]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("FLUTTER POINTS"));
+    // a bad generator option is one clear line and exit status 2
+    let o = flutterlab(&["generate", "goland", "--units", "imperial", "-o", &out]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--units"));
+}

@@ -1,6 +1,8 @@
-//! Example models built from first principles: Theodorsen's function and the typical section.
+//! Example models built from first principles: Theodorsen's function, the typical section
+//! (with an optional flap) and the Goland wing.
 //! Their flutter behaviour is known independently, so they serve as checks and as samples.
 
+pub mod goland;
 pub mod typical;
 
 use num_complex::Complex64 as C64;
@@ -17,4 +19,5 @@ pub fn theodorsen(k: f64) -> C64 {
     h1 / (h1 + C64::new(0.0, 1.0) * h0)
 }
 
+pub use goland::Goland;
 pub use typical::{typical_section, TypicalSection};
