@@ -20,6 +20,7 @@ usage:
       [--from X --to Y] [--points N] [--spline linear|cubic] [--lags B1,B2,...] [--json]
   flutterlab import nastran --bdf DECK.bdf --op4 QHH.op4 [--f06 RUN.f06] -o OUT.json
       [--name NAME] [--description TEXT] [--refc C --rhoref RHO --mach M --k K1,K2,...]
+      [--units SI|US] [--length-unit m|ft|in]
   flutterlab generate typical-section [--a A --x-theta X --mu MU --r2 R2 --sigma S --b B
       --omega-theta W --density RHO --k K1,K2,...]
       [--flap | --flap-as-control] [--c C --x-beta XB --r2-beta RB2 --omega-beta WB] -o OUT.json
@@ -223,7 +224,7 @@ pub fn run(args: &[String]) -> Result<String> {
             if sub != "nastran" {
                 return Err(Error::Settings(format!("import {sub:?}: only `import nastran` is supported")));
             }
-            let a = parse_args(&args[2..], &["--bdf", "--op4", "--f06", "-o", "--name", "--description", "--refc", "--rhoref", "--mach", "--k", "--matrix"], &[])?;
+            let a = parse_args(&args[2..], &["--bdf", "--op4", "--f06", "-o", "--name", "--description", "--refc", "--rhoref", "--mach", "--k", "--matrix", "--units", "--length-unit"], &[])?;
             let op4 = a.vals.get("--op4").ok_or_else(|| Error::Settings("import nastran needs --op4".into()))?;
             let out = a.vals.get("-o").ok_or_else(|| Error::Settings("import nastran needs -o OUT.json".into()))?;
             let mut files = HashMap::new();
@@ -255,6 +256,13 @@ pub fn run(args: &[String]) -> Result<String> {
                 files.insert(f.clone(), read_file(f)?);
             }
             let mut opts = nastran::ImportOptions { name: a.vals.get("--name").cloned(), description: a.vals.get("--description").cloned(), matrix: a.vals.get("--matrix").cloned(), refc: a.num("--refc")?, rhoref: a.num("--rhoref")?, ..Default::default() };
+            opts.units = match a.vals.get("--units").map(String::as_str) {
+                None => None,
+                Some("SI") | Some("si") => Some(Units::SI),
+                Some("US") | Some("us") => Some(Units::US),
+                Some(other) => return Err(Error::Settings(format!("--units {other:?}: expected SI or US"))),
+            };
+            opts.length_unit = a.vals.get("--length-unit").cloned();
             if let Some(ks) = a.list("--k")? {
                 let m = a.num("--mach")?.unwrap_or(0.0);
                 opts.mach_k = Some(ks.into_iter().map(|k| (m, k)).collect());

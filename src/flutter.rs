@@ -128,7 +128,8 @@ impl Sweep {
     pub fn values(&self) -> Vec<f64> {
         (0..self.points).map(|i| self.from + (self.to - self.from) * i as f64 / (self.points - 1) as f64).collect()
     }
-    fn check(&self) -> Result<()> {
+    /// Check the range and point count.
+    pub fn check(&self) -> Result<()> {
         let ok = self.from.is_finite() && self.to.is_finite() && self.to > self.from && self.points >= 2 && self.points <= 100_000;
         if !ok {
             return Err(Error::Settings(format!("sweep range {} to {} with {} points: need from < to and 2 to 100000 points", self.from, self.to, self.points)));

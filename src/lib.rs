@@ -21,6 +21,7 @@ pub mod interp;
 pub mod model;
 pub mod nastran;
 pub mod report;
+pub mod session;
 pub mod cli;
 
 #[cfg(target_arch = "wasm32")]

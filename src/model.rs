@@ -111,6 +111,9 @@ pub struct Model {
     pub description: String,
     /// Unit system.
     pub units: Units,
+    /// Length unit of the stored numbers: "m" (SI), "ft" or "in" (US). None: m for SI, ft
+    /// for US.
+    pub length_unit: Option<String>,
     /// b, with k = omega b / V (Nastran: REFC / 2).
     pub reference_length: f64,
     /// Default density for sweeps.
@@ -134,6 +137,22 @@ pub struct Model {
 }
 
 impl Model {
+    /// The length unit: the stored one, or m for SI and ft for US.
+    pub fn length(&self) -> &str {
+        match (&self.length_unit, self.units) {
+            (Some(u), _) => u,
+            (None, Units::SI) => "m",
+            (None, Units::US) => "ft",
+        }
+    }
+    /// Metres per stored length unit.
+    pub fn metres_per_length(&self) -> f64 {
+        match self.length() {
+            "in" => 0.0254,
+            "ft" => 0.3048,
+            _ => 1.0,
+        }
+    }
     /// Number of structural plus rigid modes (rows of Q).
     pub fn n(&self) -> usize {
         self.mass.nrows()
@@ -207,6 +226,14 @@ impl Model {
             Some("SI") => Units::SI,
             Some("US") => Units::US,
             _ => return Err(Error::invalid("units", "expected \"SI\" or \"US\"")),
+        };
+        let length_unit = match obj.get("length_unit") {
+            None | Some(Value::Null) => None,
+            Some(Value::String(u)) => match (units, u.as_str()) {
+                (Units::SI, "m") | (Units::US, "ft") | (Units::US, "in") => Some(u.clone()),
+                _ => return Err(Error::invalid("length_unit", format!("{u:?} does not fit units {}: use \"m\" for SI, \"ft\" or \"in\" for US", if units == Units::SI { "SI" } else { "US" }))),
+            },
+            Some(_) => return Err(Error::invalid("length_unit", "expected a string")),
         };
         let reference_length = positive(obj.get("reference_length"), "reference_length")?;
         let density = match obj.get("density") {
@@ -307,7 +334,7 @@ impl Model {
             Some(s) => Some(parse_sweep(s)?),
         };
         let control = obj.get("control").filter(|c| !c.is_null()).cloned();
-        Ok(Model { name, description, units, reference_length, density, velocity, modes, mass, stiffness, damping, aero, sweep, control })
+        Ok(Model { name, description, units, length_unit, reference_length, density, velocity, modes, mass, stiffness, damping, aero, sweep, control })
     }
 
     /// The document as a JSON value (numbers written with round-trip precision).
@@ -317,6 +344,9 @@ impl Model {
         o.insert("name".into(), json!(self.name));
         o.insert("description".into(), json!(self.description));
         o.insert("units".into(), json!(match self.units { Units::SI => "SI", Units::US => "US" }));
+        if let Some(u) = &self.length_unit {
+            o.insert("length_unit".into(), json!(u));
+        }
         o.insert("reference_length".into(), json!(self.reference_length));
         if let Some(d) = self.density {
             o.insert("density".into(), json!(d));

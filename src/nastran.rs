@@ -359,6 +359,8 @@ pub struct ImportOptions {
     pub mach_k: Option<Vec<(f64, f64)>>,
     /// Unit system label.
     pub units: Option<Units>,
+    /// Length unit for US data ("in" or "ft").
+    pub length_unit: Option<String>,
 }
 
 fn num_field(c: &Card, idx: usize, what: &str) -> Result<Option<f64>> {
@@ -523,6 +525,7 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
         name: opts.name.clone().unwrap_or_else(|| bdf.unwrap_or(op4).rsplit(['/', '\\']).next().unwrap_or("nastran").trim_end_matches(".bdf").to_string()),
         description,
         units: opts.units.unwrap_or(Units::SI),
+        length_unit: opts.length_unit.clone(),
         reference_length: refc / 2.0,
         density: rhoref,
         velocity: None,

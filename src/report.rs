@@ -86,3 +86,67 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
     }
     s
 }
+
+/// What the page shows of a data set: names, kinds, units, blocks, frequencies.
+pub fn model_info(model: &Model) -> Value {
+    json!({
+        "name": model.name,
+        "description": model.description,
+        "units": match model.units { crate::model::Units::SI => "SI", crate::model::Units::US => "US" },
+        "length_unit": model.length(),
+        "metres_per_length": model.metres_per_length(),
+        "reference_length": model.reference_length,
+        "density": model.density,
+        "velocity": model.velocity,
+        "n": model.n(),
+        "ncols": model.ncols(),
+        "modes": model.modes.iter().map(|m| json!({"name": m.name, "kind": m.kind.as_str()})).collect::<Vec<_>>(),
+        "natural_frequencies": model.natural_frequencies(),
+        "blocks": model.aero.iter().map(|b| json!({"mach": b.mach, "k": b.k})).collect::<Vec<_>>(),
+        "has_control": model.control.is_some(),
+    })
+}
+
+/// The tracked roots as flat lists per branch: for branch b, `param[j]`, `re[j]`, `im[j]`
+/// and `g[j]` (the swept parameter, Re p, Im p and the damping g = 2 Re p / Im p, or 0 for
+/// non-oscillatory roots), with the branch's dominant mode at its first point.
+pub struct BranchData {
+    /// First sweep index.
+    pub start: usize,
+    /// Swept parameter per point.
+    pub param: Vec<f64>,
+    /// Re p per point.
+    pub re: Vec<f64>,
+    /// Im p per point.
+    pub im: Vec<f64>,
+    /// g per point.
+    pub g: Vec<f64>,
+    /// Dominant mode (row) at the first point.
+    pub mode: usize,
+}
+
+/// Flatten the branches of an analysis.
+pub fn branch_data(an: &Analysis) -> Vec<BranchData> {
+    an.branches
+        .iter()
+        .enumerate()
+        .map(|(b, br)| {
+            let param = (0..br.roots.len()).map(|j| an.param_of(b, j)).collect();
+            let re = br.roots.iter().map(|r| r.p.re).collect();
+            let im = br.roots.iter().map(|r| r.p.im).collect();
+            let g = br.roots.iter().map(|r| if r.p.im.abs() > 1e-9 { damping(r.p) } else { 0.0 }).collect();
+            let mode = br.roots.first().map(|r| {
+                let mut best = 0;
+                let mut bv = -1.0;
+                for i in 0..r.x.len() {
+                    if r.x[i].norm() > bv {
+                        bv = r.x[i].norm();
+                        best = i;
+                    }
+                }
+                best
+            }).unwrap_or(0);
+            BranchData { start: br.start, param, re, im, g, mode }
+        })
+        .collect()
+}

@@ -385,6 +385,7 @@ impl Goland {
             name: "goland".into(),
             description,
             units: self.units,
+            length_unit: Some(if self.units == Units::US { "ft" } else { "m" }.into()),
             reference_length: b,
             density: Some(rho),
             velocity: Some(vf),

@@ -257,6 +257,7 @@ impl TypicalSection {
             modes,
             damping: DMatrix::zeros(n, n),
             units: Units::SI,
+            length_unit: Some("m".into()),
             reference_length: self.b,
             density: Some(self.density),
             velocity: Some(uf_guess),

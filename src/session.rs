@@ -1,0 +1,255 @@
+//! The state behind the live page: one data set, its sweep settings and the current non-Padé
+//! windows, with the fit cached so that a drag refits only the row it moved. The wasm bindings
+//! are a thin conversion layer over this module; the command line gives the same numbers for
+//! the same windows (`flutterlab analyze DATA --windows W.json`).
+
+use crate::error::{Error, Result};
+use crate::fit::{self, NonPadeFit, NonPadeOptions, PadeFit, Window};
+use crate::flutter::{self, Analysis, Method, Settings, Structure, System, Windows};
+use crate::model::Model;
+use num_complex::Complex64 as C64;
+
+/// One data set under analysis.
+pub struct Session {
+    /// The data.
+    pub model: Model,
+    /// Sweep, Mach block, spline and the zero-C0 flags (the method and windows are chosen per
+    /// call).
+    pub settings: Settings,
+    /// Current windows, one per row.
+    pub windows: Vec<Window>,
+    /// The windows of the seed's rule at the current sweep (the Auto button).
+    pub auto: Vec<Window>,
+    fit: Option<NonPadeFit>,
+    st: Structure,
+}
+
+/// Curves of the fit-quality plot for one entry Q_ij.
+#[derive(Debug, Clone)]
+pub struct FitCurves {
+    /// Tabular k.
+    pub k: Vec<f64>,
+    /// Tabular Q_ij.
+    pub table: Vec<C64>,
+    /// k of the non-Padé curve (over the row's window).
+    pub k_fit: Vec<f64>,
+    /// Non-Padé Q_ij at `k_fit`.
+    pub nonpade: Vec<C64>,
+    /// k of the Padé curve: the window widened by two tabular k on each side (the view).
+    pub k_pade: Vec<f64>,
+    /// The view's k range (the plot shows tabular points inside it).
+    pub view: (f64, f64),
+    /// Padé n_L = 2 Q_ij at `k_pade`.
+    pub pade: Vec<C64>,
+    /// RMS of |fit - table| over the window's tabular points, divided by the RMS of |table|
+    /// there (non-Padé), and over the whole table (Padé).
+    pub rel_error: (f64, f64),
+}
+
+impl Session {
+    /// Open a data set: defaults from the data, then the automatic (seed) windows.
+    pub fn new(model: Model) -> Result<Session> {
+        let settings = Settings::defaults(&model);
+        let st = Structure::new(&model);
+        let mut s = Session { windows: vec![], auto: vec![], fit: None, st, settings, model };
+        s.windows = s.compute_auto()?;
+        s.auto = s.windows.clone();
+        Ok(s)
+    }
+
+    /// The aero block of the current settings.
+    pub fn block_index(&self) -> Result<usize> {
+        self.model.block_index(self.settings.mach)
+    }
+
+    /// The seed's windows at the current sweep, from the automatic-window analysis (which
+    /// iterates on the flutter velocity for velocity sweeps, as `analyze --windows auto`).
+    fn compute_auto(&self) -> Result<Vec<Window>> {
+        let mut s = self.settings.clone();
+        s.method = Method::NonPade;
+        s.windows = Windows::Auto;
+        match flutter::analyze(&self.model, &s) {
+            Ok(an) => Ok(an.windows),
+            Err(_) => {
+                // a failing pass (for example no flutter at all) still leaves the first rule
+                let b = &self.model.aero[self.block_index()?];
+                let sw = &self.settings.sweep;
+                let vref = match sw.kind {
+                    crate::model::SweepKind::DynamicPressure => sw.velocity,
+                    crate::model::SweepKind::Velocity => sw.to,
+                };
+                Ok(flutter::auto_windows(&self.model, b, vref))
+            }
+        }
+    }
+
+    /// Replace the settings (sweep, Mach, spline, zero-C0); recomputes the automatic windows.
+    /// When `keep_windows` is false the current windows become the new automatic ones.
+    pub fn set_settings(&mut self, settings: Settings, keep_windows: bool) -> Result<()> {
+        settings.sweep.check()?;
+        self.model.block_index(settings.mach)?;
+        let old = std::mem::replace(&mut self.settings, settings);
+        match self.compute_auto() {
+            Ok(a) => {
+                self.auto = a;
+                if !keep_windows {
+                    self.windows = self.auto.clone();
+                }
+                self.fit = None;
+                Ok(())
+            }
+            Err(e) => {
+                self.settings = old;
+                Err(e)
+            }
+        }
+    }
+
+    /// Set the windows of every row (validated: finite, increasing, at least 3 tabular k).
+    pub fn set_windows(&mut self, windows: Vec<Window>) -> Result<()> {
+        if windows.len() != self.model.n() {
+            return Err(Error::Settings(format!("{} windows given for {} mode rows", windows.len(), self.model.n())));
+        }
+        let b = self.block_index()?;
+        let mut trial = match &self.fit {
+            Some(f) => f.clone(),
+            None => self.fresh_fit(&self.windows)?,
+        };
+        for (i, &w) in windows.iter().enumerate() {
+            trial.refit_row(&self.model, &self.model.aero[b], i, w)?;
+        }
+        self.windows = windows;
+        self.fit = Some(trial);
+        Ok(())
+    }
+
+    /// Move one row's window; only that row is refitted. On error nothing changes.
+    pub fn set_window(&mut self, row: usize, w: Window) -> Result<()> {
+        if row >= self.model.n() {
+            return Err(Error::Settings(format!("window row {row} does not exist (0 to {})", self.model.n() - 1)));
+        }
+        let b = self.block_index()?;
+        if self.fit.is_none() {
+            self.fit = Some(self.fresh_fit(&self.windows)?);
+        }
+        let fit = self.fit.as_mut().expect("fit present");
+        let old = fit.options.windows[row];
+        if let Err(e) = fit.refit_row(&self.model, &self.model.aero[b], row, w) {
+            // refit_row validates before it writes, but keep the row consistent regardless
+            let _ = fit.refit_row(&self.model, &self.model.aero[b], row, old);
+            return Err(e);
+        }
+        self.windows[row] = w;
+        Ok(())
+    }
+
+    /// Force C0 of column j to zero (or not); refits every row.
+    pub fn set_zero_c0(&mut self, col: usize, on: bool) -> Result<()> {
+        let nc = self.model.ncols();
+        if col >= nc {
+            return Err(Error::Settings(format!("zero-C0 column {col} does not exist (0 to {})", nc - 1)));
+        }
+        let mut flags = self.settings.zero_c0.clone();
+        flags.resize(nc, false);
+        flags[col] = on;
+        let old = std::mem::replace(&mut self.settings.zero_c0, flags);
+        match self.fresh_fit(&self.windows) {
+            Ok(f) => {
+                self.fit = Some(f);
+                Ok(())
+            }
+            Err(e) => {
+                self.settings.zero_c0 = old;
+                Err(e)
+            }
+        }
+    }
+
+    fn fresh_fit(&self, windows: &[Window]) -> Result<NonPadeFit> {
+        let b = self.block_index()?;
+        let opts = NonPadeOptions { windows: windows.to_vec(), real_coefficients: false, zero_c0: self.settings.zero_c0.clone() };
+        fit::nonpade(&self.model, &self.model.aero[b], &opts)
+    }
+
+    /// Settings for a method over the current windows (what the command line would use).
+    pub fn settings_for(&self, method: Method, windows: Windows) -> Settings {
+        let mut s = self.settings.clone();
+        s.method = method;
+        s.windows = windows;
+        s
+    }
+
+    /// The live result: non-Padé over the current windows, from the cached fit.
+    pub fn analyze(&mut self) -> Result<Analysis> {
+        if self.fit.is_none() {
+            self.fit = Some(self.fresh_fit(&self.windows)?);
+        }
+        let b = self.block_index()?;
+        let block = &self.model.aero[b];
+        let settings = self.settings_for(Method::NonPade, Windows::Given(self.windows.clone()));
+        settings.sweep.check()?;
+        let sys = System::NonPade { fit: self.fit.clone().expect("fit present") };
+        flutter::run_sweep(&self.model, block, &self.st, &sys, &settings, self.windows.clone(), 1)
+    }
+
+    /// One row of the comparison table by name: `pk`, `nonpade` (current windows),
+    /// `nonpade-full`, `nonpade-real` (current windows), `pade:N`, `k`.
+    pub fn analyze_method(&mut self, name: &str) -> Result<Analysis> {
+        match name {
+            "nonpade" => self.analyze(),
+            "nonpade-full" => flutter::analyze(&self.model, &self.settings_for(Method::NonPade, Windows::Full)),
+            other => {
+                let m = Method::parse(other)?;
+                flutter::analyze(&self.model, &self.settings_for(m, Windows::Given(self.windows.clone())))
+            }
+        }
+    }
+
+    /// Fit-quality curves for entry (i, j): the table, the non-Padé parabola over row i's
+    /// window and the Padé n_L = 2 fit (fitted to the whole table, drawn over the view).
+    pub fn fit_curves(&mut self, i: usize, j: usize, points: usize) -> Result<FitCurves> {
+        let (n, nc) = (self.model.n(), self.model.ncols());
+        if i >= n || j >= nc {
+            return Err(Error::Settings(format!("entry Q[{i}][{j}] does not exist ({n} rows, {nc} columns)")));
+        }
+        if self.fit.is_none() {
+            self.fit = Some(self.fresh_fit(&self.windows)?);
+        }
+        let b = self.block_index()?;
+        let block = &self.model.aero[b];
+        let fit = self.fit.as_ref().expect("fit present");
+        let pade: PadeFit = fit::pade(&self.model, block, 2, self.settings.lags.as_deref())?;
+        let pts = points.clamp(2, 2000);
+        let lin = |a: f64, b: f64| -> Vec<f64> { (0..pts).map(|t| a + (b - a) * t as f64 / (pts - 1) as f64).collect() };
+        let w = self.windows[i];
+        let k_fit = lin(w.0, w.1);
+        let nk = block.k.len();
+        let a = block.k.iter().position(|&k| k >= w.0 * (1.0 - 1e-12)).unwrap_or(0).saturating_sub(2);
+        let b = (block.k.iter().rposition(|&k| k <= w.1 * (1.0 + 1e-12)).unwrap_or(nk - 1) + 2).min(nk - 1);
+        let (k0, k1) = (block.k[a], block.k[b]);
+        let k_pade = lin(k0, k1);
+        let table: Vec<C64> = block.q.iter().map(|q| q[(i, j)]).collect();
+        let mut num = (0.0, 0.0);
+        let mut den = (0.0, 0.0);
+        for (t, &k) in block.k.iter().enumerate() {
+            let qt = table[t];
+            if k >= w.0 * (1.0 - 1e-12) && k <= w.1 * (1.0 + 1e-12) {
+                num.0 += (fit.eval_entry(i, j, k) - qt).norm_sqr();
+                den.0 += qt.norm_sqr();
+            }
+            num.1 += (pade.eval_entry(i, j, k) - qt).norm_sqr();
+            den.1 += qt.norm_sqr();
+        }
+        let ratio = |a: f64, b: f64| if b > 0.0 { (a / b).sqrt() } else { 0.0 };
+        Ok(FitCurves {
+            nonpade: k_fit.iter().map(|&k| fit.eval_entry(i, j, k)).collect(),
+            pade: k_pade.iter().map(|&k| pade.eval_entry(i, j, k)).collect(),
+            k: block.k.clone(),
+            table,
+            k_fit,
+            k_pade,
+            view: (k0, k1),
+            rel_error: (ratio(num.0, den.0), ratio(num.1, den.1)),
+        })
+    }
+}

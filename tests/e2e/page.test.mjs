@@ -1,0 +1,185 @@
+// End-to-end tests of the page in a real headless Chromium (Debian's chromium, driven by
+// playwright-core), against the command line on the same data and settings.
+import test, { before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { chromium } from 'playwright-core';
+import { serve } from '../../scripts/serve.mjs';
+import { root } from '../../scripts/lib.mjs';
+import { CHROMIUM_ARGS } from '../../scripts/chromium.mjs';
+
+const dist = path.join(root, 'dist');
+const artifacts = path.join(root, 'test-results');
+const bin = path.join(root, 'target', 'release', 'flutterlab');
+const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-e2e-'));
+let server, context, page, origin;
+const consoleErrors = [];
+const foreign = [];
+
+function cli(args) {
+  const r = spawnSync(bin, args, { encoding: 'utf8', cwd: root });
+  assert.equal(r.status, 0, `flutterlab ${args.join(' ')}: ${r.stderr}`);
+  return args.includes('--json') ? JSON.parse(r.stdout) : r.stdout;
+}
+const onset = (report) => report.flutter.find((f) => f.kind === 'onset');
+const rel = (a, b) => Math.abs(a - b) / Math.abs(b);
+const value = async (id) => parseFloat(await page.getAttribute(`[data-testid=${id}]`, 'data-value'));
+
+async function flutterChange(before) {
+  await page.waitForFunction((b) => document.querySelector('[data-testid=flutter-velocity]').dataset.value !== b, before, { timeout: 20000 });
+}
+
+before(async () => {
+  if (!fs.existsSync(bin)) spawnSync('cargo', ['build', '--release', '--bin', 'flutterlab'], { cwd: root, stdio: 'inherit' });
+  assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is built (npm run build)');
+  fs.mkdirSync(artifacts, { recursive: true });
+  server = await serve(dist, 0);
+  origin = new URL(server.url).origin;
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-chromium-'));
+  context = await chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true, viewport: { width: 1400, height: 1000 } });
+  page = context.pages()[0] || (await context.newPage());
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', (e) => consoleErrors.push(`pageerror: ${e.message}`));
+  context.on('request', (r) => {
+    const u = new URL(r.url());
+    if (!['data:', 'blob:'].includes(u.protocol) && u.origin !== origin) foreign.push(r.url());
+  });
+  await page.goto(server.url);
+  await page.waitForSelector('body[data-ready=true]', { timeout: 60000 });
+  await page.waitForFunction(() => document.querySelector('[data-testid=flutter-velocity]').dataset.value !== '', null, { timeout: 30000 });
+});
+
+after(async () => {
+  if (context) await context.close();
+  if (server) server.server.close();
+});
+
+test('the default load shows the command line\'s flutter point for the BAH plane', async () => {
+  assert.equal(await page.inputValue('[data-testid=sample-select]'), 'bah-plane.json');
+  const want = onset(cli(['analyze', 'www/data/bah-plane.json', '--json']));
+  assert.ok(rel(await value('flutter-velocity'), want.velocity) < 1e-6, `V ${await value('flutter-velocity')} vs ${want.velocity}`);
+  assert.ok(rel(await value('flutter-frequency'), want.frequency) < 1e-6);
+  assert.ok(rel(await value('flutter-dynamic-pressure'), want.dynamic_pressure) < 1e-6);
+  // the p-k reference and the difference are shown once the table has run
+  await page.waitForFunction(() => /m\/s/.test(document.querySelector('[data-testid=pk-velocity]').textContent), null, { timeout: 60000 });
+  const pk = onset(cli(['analyze', 'www/data/bah-plane.json', '--method', 'pk', '--json']));
+  const row = page.locator('[data-testid=method-table] tr[data-method=pk]');
+  assert.ok(rel(parseFloat(await row.getAttribute('data-velocity')), pk.velocity) < 1e-6);
+  assert.match(await page.textContent('[data-testid=update-ms]'), /ms/);
+  await page.waitForFunction(() => !document.querySelector('#table-status').textContent, null, { timeout: 120000 });
+  const orders = await page.$$eval('[data-testid=method-table] tr[data-method]', (trs) => Object.fromEntries(trs.map((t) => [t.dataset.method, t.dataset.order])));
+  assert.deepEqual(orders, { pk: '20', nonpade: '20', 'nonpade-full': '20', 'nonpade-real': '20', 'pade:1': '30', 'pade:2': '40', 'pade:3': '50', 'pade:4': '60', k: '10' });
+  await page.screenshot({ path: path.join(artifacts, 'main-view.png'), fullPage: true });
+});
+
+test('moving the flutter mode\'s window updates the point to the command line\'s value', async () => {
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  const mode = onset(cli(['analyze', 'www/data/bah-plane.json', '--json'])).mode;
+  await page.fill(`[data-testid=window-kmin-${mode}]`, '0.05');
+  await page.fill(`[data-testid=window-kmax-${mode}]`, '0.2');
+  await page.dispatchEvent(`[data-testid=window-kmax-${mode}]`, 'change');
+  await flutterChange(before);
+  const n = await page.$$eval('.strip', (s) => s.length);
+  const windows = [];
+  for (let i = 0; i < n; i++) windows.push([parseFloat(await page.inputValue(`[data-testid=window-kmin-${i}]`)), parseFloat(await page.inputValue(`[data-testid=window-kmax-${i}]`))]);
+  assert.deepEqual(windows[mode], [0.05, 0.2]);
+  const wfile = path.join(tmp, 'windows.json');
+  fs.writeFileSync(wfile, JSON.stringify(windows));
+  const want = onset(cli(['analyze', 'www/data/bah-plane.json', '--windows', wfile, '--json']));
+  assert.ok(rel(await value('flutter-velocity'), want.velocity) < 1e-6, `V ${await value('flutter-velocity')} vs ${want.velocity}`);
+  assert.ok(rel(await value('flutter-frequency'), want.frequency) < 1e-6);
+  // a drag on the strip moves the window too, snapping to tabular k
+  const strip = page.locator('.strip-canvas').nth(mode);
+  const box = await strip.boundingBox();
+  const v0 = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  const hiX = await page.evaluate(([i]) => {
+    const c = document.querySelectorAll('.strip-canvas')[i];
+    return c.getBoundingClientRect().width; // the right end of the axis is the largest tabular k
+  }, [mode]);
+  await page.mouse.move(box.x + box.width * 0.6, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + hiX - 6, box.y + box.height / 2, { steps: 8 });
+  await page.mouse.up();
+  await flutterChange(v0);
+  const hi = parseFloat(await page.inputValue(`[data-testid=window-kmax-${mode}]`));
+  const table = JSON.parse(fs.readFileSync(path.join(root, 'www/data/bah-plane.json'), 'utf8')).aero[1].k;
+  assert.ok(table.includes(hi), `dragged k_max ${hi} is a tabular k`);
+  // the arrow key steps the active end to the next tabular k
+  await strip.focus();
+  await page.keyboard.press('ArrowLeft');
+  const hi2 = parseFloat(await page.inputValue(`[data-testid=window-kmax-${mode}]`));
+  assert.equal(hi2, table[table.indexOf(hi) - 1]);
+  await page.screenshot({ path: path.join(artifacts, 'after-window-change.png'), fullPage: true });
+});
+
+test('a sample switch loads that sample and its flutter point', async () => {
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.selectOption('[data-testid=sample-select]', 'goland.json');
+  await flutterChange(before);
+  const want = onset(cli(['analyze', 'www/data/goland.json', '--json']));
+  // Goland is stored in US units (ft/s); data-value is SI (m/s)
+  assert.ok(rel(await value('flutter-velocity'), want.velocity * 0.3048) < 1e-6, `V ${await value('flutter-velocity')} vs ${want.velocity * 0.3048}`);
+  assert.ok(rel(await value('flutter-frequency'), want.frequency) < 1e-6);
+  assert.ok(rel(await value('flutter-dynamic-pressure'), want.dynamic_pressure * 47.88025898033584) < 1e-6);
+  await page.selectOption('[data-testid=units]', 'US');
+  assert.match(await page.textContent('[data-testid=flutter-velocity]'), /ft\/s.*kn/);
+  assert.ok(rel(await value('flutter-velocity'), want.velocity * 0.3048) < 1e-6, 'display units never change data-value');
+  await page.selectOption('[data-testid=units]', 'SI');
+  await page.screenshot({ path: path.join(artifacts, 'goland.png'), fullPage: true });
+});
+
+test('a Nastran set loaded through the file input is imported in the page', async () => {
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  const dir = path.join(root, 'tests', 'data', 'bah_plane');
+  const files = fs.readdirSync(dir).filter((f) => /\.(bdf|inc|op4|f06)$/.test(f)).map((f) => path.join(dir, f));
+  await page.setInputFiles('[data-testid=file-input]', files);
+  await flutterChange(before);
+  const out = path.join(tmp, 'bah-import.json');
+  cli(['import', 'nastran', '--bdf', path.join(dir, 'bah_plane_qhh.bdf'), '--op4', path.join(dir, 'bah_plane_qhh.op4'), '--f06', path.join(dir, 'bah_plane_qhh.f06'), '-o', out]);
+  const want = onset(cli(['analyze', out, '--json']));
+  assert.ok(rel(await value('flutter-velocity'), want.velocity) < 1e-6);
+  assert.equal(await page.isHidden('[data-testid=error]'), true);
+});
+
+test('a malformed file shows an error naming file and field, and the loaded data keeps working', async () => {
+  const v = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  const bad = { schema: 'flutter-aero/1', units: 'SI', reference_length: 2, modes: [{ name: 'a', kind: 'structural' }], mass: [[1]], stiffness: [[1]], aero: [{ mach: 0, k: [0, 0.1, 0.2], q: [{ re: [[0]], im: [[0]] }, { re: [[0]], im: [[0]] }] }] };
+  await page.setInputFiles('[data-testid=file-input]', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(bad)) });
+  await page.waitForSelector('[data-testid=error]:not([hidden])');
+  const msg = await page.textContent('[data-testid=error]');
+  assert.match(msg, /broken\.json/);
+  assert.match(msg, /aero\[0\]/);
+  assert.equal(await page.getAttribute('[data-testid=flutter-velocity]', 'data-value'), v, 'the previous data set stays');
+  // not JSON at all
+  await page.setInputFiles('[data-testid=file-input]', { name: 'junk.json', mimeType: 'application/json', buffer: Buffer.from('{ not json') });
+  await page.waitForFunction(() => /junk\.json/.test(document.querySelector('[data-testid=error]').textContent));
+  // the previous data set still responds to its windows
+  await page.fill('[data-testid=window-kmax-3]', '1');
+  await page.dispatchEvent('[data-testid=window-kmax-3]', 'change');
+  await flutterChange(v);
+  assert.ok(Number.isFinite(await value('flutter-velocity')));
+  await page.screenshot({ path: path.join(artifacts, 'error.png'), fullPage: true });
+});
+
+test('no flutter in the range says so and leaves data-value empty', async () => {
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.selectOption('[data-testid=sample-select]', 'typical-section.json');
+  await flutterChange(before);
+  const want = onset(cli(['analyze', 'www/data/typical-section.json', '--json']));
+  assert.ok(rel(await value('flutter-velocity'), want.velocity) < 1e-6);
+  // a sweep that stops below the flutter speed
+  await page.fill('[data-testid=sweep-to]', String(0.5 * want.velocity));
+  await page.click('#sweep-form button[type=submit]');
+  await page.waitForFunction(() => document.querySelector('[data-testid=flutter-velocity]').dataset.value === '');
+  assert.match(await page.textContent('[data-testid=flutter-velocity]'), /no flutter/);
+  assert.equal(await page.getAttribute('[data-testid=flutter-frequency]', 'data-value'), '');
+  assert.doesNotMatch(await page.textContent('main'), /NaN/);
+});
+
+test('no console errors and no request outside the page\'s origin', () => {
+  assert.deepEqual(consoleErrors, []);
+  assert.deepEqual(foreign, []);
+});

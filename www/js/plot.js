@@ -1,0 +1,201 @@
+// A small canvas chart: lines and points, nice ticks, pixel-ratio-aware, with a hover readout.
+// Drawing happens only when draw() is called (the page calls it once per animation frame).
+
+export const COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#393b79', '#637939'];
+
+/** Nice tick values covering [a, b]. */
+export function ticks(a, b, n = 6) {
+  if (!(Number.isFinite(a) && Number.isFinite(b)) || a === b) return [a];
+  const span = b - a;
+  const raw = span / n;
+  const mag = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 2.5, 5, 10].map((m) => m * mag).find((s) => span / s <= n) || 10 * mag;
+  const out = [];
+  for (let t = Math.ceil(a / step) * step; t <= b + step * 1e-9; t += step) out.push(Math.abs(t) < step * 1e-9 ? 0 : t);
+  return out;
+}
+
+function tickText(t) {
+  const a = Math.abs(t);
+  if (a === 0) return '0';
+  if (a >= 1e5 || a < 1e-3) return t.toExponential(1);
+  return String(+t.toPrecision(6));
+}
+
+export class Plot {
+  constructor(container, opts) {
+    this.opts = { xlabel: '', ylabel: '', readout: null, ...opts };
+    this.root = container;
+    this.canvas = document.createElement('canvas');
+    this.canvas.className = 'plot-canvas';
+    this.tip = document.createElement('div');
+    this.tip.className = 'plot-tip';
+    this.tip.hidden = true;
+    container.append(this.canvas, this.tip);
+    this.series = [];
+    this.marks = [];
+    this.hover = null;
+    this.dirty = true;
+    this.canvas.addEventListener('pointermove', (e) => this.onMove(e));
+    this.canvas.addEventListener('pointerleave', () => { this.hover = null; this.tip.hidden = true; this.dirty = true; this.draw(); });
+    new ResizeObserver(() => { this.dirty = true; this.draw(); }).observe(container);
+  }
+
+  /** series: [{name, color, x, y, mode: 'line' | 'points', dash, width, labels}], marks: [{x, y, label, color}] */
+  setData(series, marks = []) {
+    this.series = series;
+    this.marks = marks;
+    this.dirty = true;
+  }
+
+  bounds() {
+    let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+    const add = (x, y) => {
+      if (!Number.isFinite(x) || !Number.isFinite(y)) return;
+      if (x < x0) x0 = x; if (x > x1) x1 = x; if (y < y0) y0 = y; if (y > y1) y1 = y;
+    };
+    for (const s of this.series) for (let i = 0; i < s.x.length; i++) add(s.x[i], s.y[i]);
+    for (const m of this.marks) add(m.x, m.y);
+    if (this.opts.ylim) [y0, y1] = this.opts.ylim(y0, y1);
+    if (!Number.isFinite(x0)) { x0 = 0; x1 = 1; y0 = 0; y1 = 1; }
+    if (x0 === x1) { x0 -= 1; x1 += 1; }
+    if (y0 === y1) { y0 -= 1; y1 += 1; }
+    const px = 0.03 * (x1 - x0), py = 0.05 * (y1 - y0);
+    return [x0 - px, x1 + px, y0 - py, y1 + py];
+  }
+
+  layout() {
+    const dpr = window.devicePixelRatio || 1;
+    const w = Math.max(100, this.root.clientWidth);
+    const h = Math.max(100, this.opts.height || 260);
+    if (this.canvas.width !== Math.round(w * dpr) || this.canvas.height !== Math.round(h * dpr)) {
+      this.canvas.width = Math.round(w * dpr);
+      this.canvas.height = Math.round(h * dpr);
+      this.canvas.style.width = `${w}px`;
+      this.canvas.style.height = `${h}px`;
+    }
+    const [x0, x1, y0, y1] = this.bounds();
+    const pad = { l: 62, r: 12, t: 22, b: 38 };
+    this.frame = { w, h, dpr, x0, x1, y0, y1, pad };
+    const fx = (x) => pad.l + ((x - x0) / (x1 - x0)) * (w - pad.l - pad.r);
+    const fy = (y) => h - pad.b - ((y - y0) / (y1 - y0)) * (h - pad.t - pad.b);
+    this.fx = fx; this.fy = fy;
+  }
+
+  draw() {
+    if (!this.dirty) return;
+    this.dirty = false;
+    this.layout();
+    const { w, h, dpr, x0, x1, y0, y1, pad } = this.frame;
+    const c = this.canvas.getContext('2d');
+    c.setTransform(dpr, 0, 0, dpr, 0, 0);
+    c.clearRect(0, 0, w, h);
+    c.font = '11px system-ui, sans-serif';
+    c.fillStyle = '#fff';
+    c.fillRect(pad.l, pad.t, w - pad.l - pad.r, h - pad.t - pad.b);
+    // grid and ticks
+    c.strokeStyle = '#e3e3e3';
+    c.fillStyle = '#444';
+    c.lineWidth = 1;
+    c.textAlign = 'center';
+    for (const t of ticks(x0, x1, Math.max(3, Math.floor((w - pad.l) / 80)))) {
+      const X = Math.round(this.fx(t)) + 0.5;
+      c.beginPath(); c.moveTo(X, pad.t); c.lineTo(X, h - pad.b); c.stroke();
+      c.fillText(tickText(t), X, h - pad.b + 14);
+    }
+    c.textAlign = 'right';
+    for (const t of ticks(y0, y1, 5)) {
+      const Y = Math.round(this.fy(t)) + 0.5;
+      c.beginPath(); c.moveTo(pad.l, Y); c.lineTo(w - pad.r, Y); c.stroke();
+      c.fillText(tickText(t), pad.l - 5, Y + 4);
+    }
+    if (this.opts.zeroLine && y0 < 0 && y1 > 0) {
+      c.strokeStyle = '#888';
+      const Y = Math.round(this.fy(0)) + 0.5;
+      c.beginPath(); c.moveTo(pad.l, Y); c.lineTo(w - pad.r, Y); c.stroke();
+    }
+    c.strokeStyle = '#999';
+    c.strokeRect(pad.l + 0.5, pad.t + 0.5, w - pad.l - pad.r, h - pad.t - pad.b);
+    c.fillStyle = '#222';
+    c.textAlign = 'center';
+    c.fillText(this.opts.xlabel, pad.l + (w - pad.l - pad.r) / 2, h - 6);
+    c.save();
+    c.translate(12, pad.t + (h - pad.t - pad.b) / 2);
+    c.rotate(-Math.PI / 2);
+    c.fillText(this.opts.ylabel, 0, 0);
+    c.restore();
+    // data, clipped to the frame
+    c.save();
+    c.beginPath();
+    c.rect(pad.l, pad.t, w - pad.l - pad.r, h - pad.t - pad.b);
+    c.clip();
+    for (const s of this.series) {
+      c.strokeStyle = s.color; c.fillStyle = s.color;
+      c.lineWidth = s.width || 1.5;
+      c.setLineDash(s.dash || []);
+      if (s.mode !== 'points') {
+        c.beginPath();
+        let pen = false;
+        for (let i = 0; i < s.x.length; i++) {
+          const X = this.fx(s.x[i]), Y = this.fy(s.y[i]);
+          if (!Number.isFinite(X) || !Number.isFinite(Y)) { pen = false; continue; }
+          if (pen) c.lineTo(X, Y); else c.moveTo(X, Y);
+          pen = true;
+        }
+        c.stroke();
+      }
+      c.setLineDash([]);
+      if (s.mode === 'points' || s.mode === 'both') {
+        const r = s.radius || 2.5;
+        const placed = [];
+        for (let i = 0; i < s.x.length; i++) {
+          const X = this.fx(s.x[i]), Y = this.fy(s.y[i]);
+          if (!Number.isFinite(X) || !Number.isFinite(Y)) continue;
+          c.beginPath(); c.arc(X, Y, r, 0, 2 * Math.PI); c.fill();
+          // labels only where they do not overlap an earlier one (hover shows every k)
+          if (s.labels && s.labels[i] && placed.every(([a, b]) => Math.abs(a - X) > 28 || Math.abs(b - Y) > 12)) {
+            placed.push([X, Y]);
+            c.fillStyle = '#333'; c.textAlign = 'left'; c.fillText(s.labels[i], X + 4, Y - 4); c.fillStyle = s.color;
+          }
+        }
+      }
+    }
+    for (const m of this.marks) {
+      const X = this.fx(m.x), Y = this.fy(m.y);
+      c.strokeStyle = m.color || '#000'; c.lineWidth = 2;
+      c.beginPath(); c.arc(X, Y, 7, 0, 2 * Math.PI); c.stroke();
+      c.beginPath(); c.moveTo(X - 10, Y); c.lineTo(X + 10, Y); c.moveTo(X, Y - 10); c.lineTo(X, Y + 10); c.stroke();
+      if (m.label) { c.fillStyle = m.color || '#000'; c.textAlign = 'left'; c.font = 'bold 11px system-ui, sans-serif'; c.fillText(m.label, X + 10, Y - 8); c.font = '11px system-ui, sans-serif'; }
+    }
+    if (this.hover) {
+      const { X, Y, color } = this.hover;
+      c.strokeStyle = color; c.lineWidth = 2;
+      c.beginPath(); c.arc(X, Y, 5, 0, 2 * Math.PI); c.stroke();
+    }
+    c.restore();
+  }
+
+  onMove(e) {
+    if (!this.frame) return;
+    const r = this.canvas.getBoundingClientRect();
+    const mx = e.clientX - r.left, my = e.clientY - r.top;
+    let best = null, bd = 144;
+    for (const s of this.series) {
+      for (let i = 0; i < s.x.length; i++) {
+        const X = this.fx(s.x[i]), Y = this.fy(s.y[i]);
+        const d = (X - mx) ** 2 + (Y - my) ** 2;
+        if (d < bd) { bd = d; best = { s, i, X, Y, color: s.color }; }
+      }
+    }
+    this.hover = best;
+    if (best) {
+      const text = this.opts.readout ? this.opts.readout(best.s, best.i) : `${best.s.name}: ${best.s.x[best.i].toPrecision(5)}, ${best.s.y[best.i].toPrecision(5)}`;
+      this.tip.textContent = text;
+      this.tip.hidden = false;
+      this.tip.style.left = `${Math.min(best.X + 12, this.frame.w - 200)}px`;
+      this.tip.style.top = `${Math.max(best.Y - 30, 0)}px`;
+    } else this.tip.hidden = true;
+    this.dirty = true;
+    this.draw();
+  }
+}

@@ -1,0 +1,191 @@
+// One strip per mode row: the tabular k as ticks, the window as a band whose ends and body
+// drag (mouse, pen, touch) and snap to tabular k; arrow keys step the active end; numeric
+// inputs mirror both ends.
+import { axis, countIn, snap, step, nearestIndex, shiftWindow } from './windows.js';
+
+export class Strips {
+  /** handlers: {onWindow(i, lo, hi), onZeroC0(i, on), onReset(i)} */
+  constructor(container, handlers) {
+    this.root = container;
+    this.h = handlers;
+    this.rows = [];
+    this.log = true;
+    this.kMark = null;
+  }
+
+  /** modes: [{name}], ks: tabular k, windows: [[lo, hi]], zero: [bool] */
+  build(modes, ks, windows, zero) {
+    this.ks = ks;
+    this.root.replaceChildren();
+    this.rows = modes.map((m, i) => {
+      const el = document.createElement('div');
+      el.className = 'strip';
+      el.innerHTML = `
+        <span class="strip-name" title="${escapeHtml(m.name)}">${i}: ${escapeHtml(m.name)}</span>
+        <canvas class="strip-canvas" tabindex="0" aria-label="k window of row ${i}; arrow keys step the active end, up and down switch ends"></canvas>
+        <input type="number" step="any" class="kin" data-testid="window-kmin-${i}" aria-label="k min of row ${i}">
+        <input type="number" step="any" class="kin" data-testid="window-kmax-${i}" aria-label="k max of row ${i}">
+        <span class="strip-count"></span>
+        <label class="zc" title="force C0 of this mode's column to zero in every row"><input type="checkbox" class="zero-c0" data-testid="zero-c0-${i}"> C0=0</label>
+        <button type="button" class="reset" title="back to the automatic window">reset</button>`;
+      this.root.append(el);
+      const row = {
+        el,
+        canvas: el.querySelector('canvas'),
+        kmin: el.querySelector(`[data-testid=window-kmin-${i}]`),
+        kmax: el.querySelector(`[data-testid=window-kmax-${i}]`),
+        count: el.querySelector('.strip-count'),
+        zero: el.querySelector('.zero-c0'),
+        lo: windows[i][0],
+        hi: windows[i][1],
+        active: 'hi',
+      };
+      row.zero.checked = !!zero[i];
+      row.zero.addEventListener('change', () => this.h.onZeroC0(i, row.zero.checked));
+      el.querySelector('.reset').addEventListener('click', () => this.h.onReset(i));
+      for (const [inp, end] of [[row.kmin, 'lo'], [row.kmax, 'hi']]) {
+        inp.addEventListener('change', () => {
+          const v = parseFloat(inp.value);
+          if (!Number.isFinite(v)) { this.sync(i); return; }
+          const lo = end === 'lo' ? v : row.lo;
+          const hi = end === 'hi' ? v : row.hi;
+          this.set(i, lo, hi);
+        });
+      }
+      this.attachPointer(i, row);
+      return row;
+    });
+    this.rows.forEach((_, i) => this.sync(i));
+  }
+
+  set(i, lo, hi) {
+    const row = this.rows[i];
+    row.lo = lo; row.hi = hi;
+    this.sync(i);
+    this.h.onWindow(i, lo, hi);
+  }
+
+  setWindows(windows) {
+    windows.forEach((w, i) => { if (this.rows[i]) { this.rows[i].lo = w[0]; this.rows[i].hi = w[1]; this.sync(i); } });
+  }
+
+  sync(i) {
+    const row = this.rows[i];
+    row.kmin.value = +row.lo.toPrecision(12);
+    row.kmax.value = +row.hi.toPrecision(12);
+    const n = countIn(this.ks, row.lo, row.hi);
+    row.count.textContent = `${n} pts`;
+    const bad = n < 3 || !(row.hi >= row.lo);
+    row.count.classList.toggle('warn', bad);
+    row.count.title = bad ? 'a window needs at least 3 tabular k; this row keeps its last valid fit' : '';
+    this.drawRow(i);
+  }
+
+  attachPointer(i, row) {
+    const c = row.canvas;
+    let drag = null;
+    const kAt = (e) => {
+      const r = c.getBoundingClientRect();
+      const u = Math.min(1, Math.max(0, (e.clientX - r.left - 6) / (r.width - 12)));
+      return { k: axis(this.ks, this.log).from(u), x: e.clientX - r.left };
+    };
+    const px = (k) => 6 + axis(this.ks, this.log).to(k) * (c.getBoundingClientRect().width - 12);
+    c.addEventListener('pointerdown', (e) => {
+      e.preventDefault();
+      c.focus();
+      c.setPointerCapture(e.pointerId);
+      const { k, x } = kAt(e);
+      const dlo = Math.abs(x - px(row.lo)), dhi = Math.abs(x - px(row.hi));
+      const grab = e.pointerType === 'touch' ? 14 : 8;
+      if (Math.min(dlo, dhi) <= grab) drag = { end: dlo < dhi ? 'lo' : 'hi' };
+      else if (k > row.lo && k < row.hi) drag = { end: 'body', k0: nearestIndex(this.ks, k), lo: row.lo, hi: row.hi };
+      else drag = { end: k < row.lo ? 'lo' : 'hi' };
+      if (drag.end !== 'body') row.active = drag.end;
+      move(e);
+    });
+    const move = (e) => {
+      if (!drag) return;
+      const { k } = kAt(e);
+      if (drag.end === 'body') {
+        const [lo, hi] = shiftWindow(this.ks, drag.lo, drag.hi, nearestIndex(this.ks, k) - drag.k0);
+        if (lo !== row.lo || hi !== row.hi) this.set(i, lo, hi);
+        return;
+      }
+      const ks = snap(this.ks, k);
+      let lo = row.lo, hi = row.hi;
+      if (drag.end === 'lo') lo = Math.min(ks, row.hi); else hi = Math.max(ks, row.lo);
+      if (lo !== row.lo || hi !== row.hi) this.set(i, lo, hi);
+    };
+    c.addEventListener('pointermove', move);
+    const end = () => { drag = null; this.drawRow(i); };
+    c.addEventListener('pointerup', end);
+    c.addEventListener('pointercancel', end);
+    c.addEventListener('keydown', (e) => {
+      if (e.key === 'ArrowUp' || e.key === 'ArrowDown') {
+        row.active = row.active === 'hi' ? 'lo' : 'hi';
+        this.drawRow(i);
+        e.preventDefault();
+        return;
+      }
+      const dir = e.key === 'ArrowRight' ? 1 : e.key === 'ArrowLeft' ? -1 : 0;
+      if (!dir) return;
+      e.preventDefault();
+      let lo = row.lo, hi = row.hi;
+      if (row.active === 'lo') lo = Math.min(step(this.ks, row.lo, dir), row.hi);
+      else hi = Math.max(step(this.ks, row.hi, dir), row.lo);
+      this.set(i, lo, hi);
+    });
+    new ResizeObserver(() => this.drawRow(i)).observe(c);
+  }
+
+  setLog(log) {
+    this.log = log;
+    this.rows.forEach((_, i) => this.drawRow(i));
+  }
+
+  /** The flutter reduced frequency, drawn as a red line on every strip (null: none). */
+  setMark(k) {
+    this.kMark = k;
+    this.rows.forEach((_, i) => this.drawRow(i));
+  }
+
+  drawRow(i) {
+    const row = this.rows[i];
+    if (!row) return;
+    const c = row.canvas;
+    const dpr = window.devicePixelRatio || 1;
+    const w = c.clientWidth || 300, h = c.clientHeight || 28;
+    if (c.width !== Math.round(w * dpr) || c.height !== Math.round(h * dpr)) { c.width = Math.round(w * dpr); c.height = Math.round(h * dpr); }
+    const g = c.getContext('2d');
+    g.setTransform(dpr, 0, 0, dpr, 0, 0);
+    g.clearRect(0, 0, w, h);
+    const ax = axis(this.ks, this.log);
+    const X = (k) => 6 + ax.to(k) * (w - 12);
+    g.fillStyle = '#f4f6f8';
+    g.fillRect(0, 0, w, h);
+    const bad = countIn(this.ks, row.lo, row.hi) < 3;
+    g.fillStyle = bad ? 'rgba(214,39,40,0.25)' : 'rgba(31,119,180,0.25)';
+    g.fillRect(X(row.lo), 3, Math.max(1, X(row.hi) - X(row.lo)), h - 6);
+    g.strokeStyle = '#555';
+    g.lineWidth = 1;
+    for (const k of this.ks) {
+      const x = Math.round(X(k)) + 0.5;
+      g.beginPath(); g.moveTo(x, h - 9); g.lineTo(x, h - 2); g.stroke();
+    }
+    if (this.kMark !== null && Number.isFinite(this.kMark)) {
+      g.strokeStyle = '#d62728'; g.lineWidth = 1.5;
+      const x = X(this.kMark);
+      g.beginPath(); g.moveTo(x, 0); g.lineTo(x, h); g.stroke();
+    }
+    for (const end of ['lo', 'hi']) {
+      const x = X(row[end]);
+      g.strokeStyle = bad ? '#d62728' : '#1f4e79';
+      g.lineWidth = row.active === end && document.activeElement === c ? 4 : 2.5;
+      g.beginPath(); g.moveTo(x, 1); g.lineTo(x, h - 1); g.stroke();
+    }
+  }
+}
+
+function escapeHtml(s) {
+  return String(s).replace(/[&<>"']/g, (ch) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[ch]));
+}

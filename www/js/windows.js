@@ -1,0 +1,64 @@
+// Pure logic of the window strips: snapping to tabular k, stepping, counting, axis mapping.
+
+const TOL = 1e-9;
+
+/** Number of tabular k inside [lo, hi] (the same tolerance as the Rust fit). */
+export function countIn(ks, lo, hi) {
+  const t = TOL * (1 + Math.abs(hi));
+  return ks.filter((k) => k >= lo - t && k <= hi + t).length;
+}
+
+/** The tabular k nearest to x. */
+export function snap(ks, x) {
+  let best = ks[0];
+  for (const k of ks) if (Math.abs(k - x) < Math.abs(best - x)) best = k;
+  return best;
+}
+
+/** Index of the tabular k nearest to x. */
+export function nearestIndex(ks, x) {
+  let bi = 0;
+  for (let i = 1; i < ks.length; i++) if (Math.abs(ks[i] - x) < Math.abs(ks[bi] - x)) bi = i;
+  return bi;
+}
+
+/** The next tabular k above (dir = +1) or below (dir = -1) x, or x itself at the end. */
+export function step(ks, x, dir) {
+  const t = TOL * (1 + Math.abs(x));
+  if (dir > 0) {
+    const k = ks.find((k) => k > x + t);
+    return k === undefined ? x : k;
+  }
+  for (let i = ks.length - 1; i >= 0; i--) if (ks[i] < x - t) return ks[i];
+  return x;
+}
+
+/** Move the window by a body drag from its position at drag start: both ends shift by the same
+ * number of tabular points, clamped to the table. */
+export function shiftWindow(ks, lo, hi, dx) {
+  const i0 = nearestIndex(ks, lo);
+  const i1 = nearestIndex(ks, hi);
+  let d = dx;
+  if (i0 + d < 0) d = -i0;
+  if (i1 + d > ks.length - 1) d = ks.length - 1 - i1;
+  return [ks[i0 + d], ks[i1 + d]];
+}
+
+/** An axis mapping k to [0, 1], linear or logarithmic (k <= 0 sits at the left edge). */
+export function axis(ks, log) {
+  const kmax = ks[ks.length - 1];
+  const kmin = ks[0];
+  if (!log) {
+    const span = kmax - kmin || 1;
+    return { to: (k) => (k - kmin) / span, from: (u) => kmin + u * span };
+  }
+  const pos = ks.filter((k) => k > 0);
+  const floor = pos.length ? (pos[0] * 0.5) : 1e-3;
+  const a = Math.log(Math.max(kmin, floor));
+  const b = Math.log(Math.max(kmax, floor * 10));
+  const span = b - a || 1;
+  return {
+    to: (k) => (Math.log(Math.max(k, floor)) - a) / span,
+    from: (u) => Math.exp(a + u * span),
+  };
+}
