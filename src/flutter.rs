@@ -888,9 +888,22 @@ fn static_divergence(model: &Model, st: &Structure, interp: &Interpolant, sweep:
     Ok(out)
 }
 
-/// The root at parameter s best matching a reference root.
+/// The root at parameter s best matching a reference root. For the non-Padé quadratic the
+/// root is first sought by Newton's method from the prediction (one small bordered solve per
+/// step instead of the whole eigenproblem); it is accepted only when it converges close to the
+/// prediction with an eigenvector correlated to the reference's, and otherwise the full
+/// eigenproblem decides.
 fn matched_root(st: &Structure, sys: &System, sweep: &Sweep, s: f64, pred: C64, reference: &Root) -> Result<Root> {
     let c = sweep.condition(s);
+    if let System::NonPade { fit } = sys {
+        let quad = System::nonpade_quadratic(st, fit, &c);
+        if let Some(r) = newton_root(&quad, pred, &reference.x) {
+            let near = (r.p - pred).norm() <= 0.02 * pred.norm() + 1e-6 * st.omega_scale;
+            if near && mac(&r.x, &reference.x) >= 0.9 {
+                return Ok(r);
+            }
+        }
+    }
     let hint = vec![Root { p: pred, x: reference.x.clone() }];
     let roots = sys.roots(st, &c, Some(&hint))?;
     roots
@@ -899,6 +912,53 @@ fn matched_root(st: &Structure, sys: &System, sweep: &Sweep, s: f64, pred: C64, 
         .max_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal))
         .map(|x| x.1)
         .ok_or_else(|| Error::Numeric(format!("no root found at sweep value {s}")))
+}
+
+/// Newton's method on `P(p) x = 0, v^H x = 1` (v the reference vector) from p0: the bordered
+/// Jacobian `[[P(p), P'(p) x], [v^H, 0]]` is solved at each step. Returns the converged root
+/// with a unit eigenvector, or None when it does not converge in 30 steps.
+fn newton_root(q: &Quadratic, p0: C64, v: &DVector<C64>) -> Option<Root> {
+    let n = q.m.nrows();
+    let vn = v.dotc(v);
+    if vn.norm() == 0.0 {
+        return None;
+    }
+    let mut x: DVector<C64> = v / vn;
+    let mut p = p0;
+    for it in 0..30 {
+        let pm = q.eval(p);
+        let dp_mat = &q.m * (p * 2.0) + &q.b;
+        let mut jac = DMatrix::<C64>::zeros(n + 1, n + 1);
+        jac.view_mut((0, 0), (n, n)).copy_from(&pm);
+        let col = &dp_mat * &x;
+        let res = &pm * &x;
+        let mut rhs = DVector::<C64>::zeros(n + 1);
+        for i in 0..n {
+            jac[(i, n)] = col[i];
+            jac[(n, i)] = v[i].conj();
+            rhs[i] = -res[i];
+        }
+        rhs[n] = C64::new(1.0, 0.0) - v.dotc(&x);
+        let d = jac.lu().solve(&rhs)?;
+        for i in 0..n {
+            x[i] += d[i];
+        }
+        let step = d[n];
+        p += step;
+        if !(p.re.is_finite() && p.im.is_finite()) {
+            return None;
+        }
+        // converged: a step at rounding level (or, late, one that can no longer matter)
+        let tol = if it < 8 { 1e-14 } else { 1e-11 };
+        if step.norm() <= tol * p.norm().max(1e-300) {
+            let nrm = x.norm();
+            if !(nrm > 0.0 && nrm.is_finite()) {
+                return None;
+            }
+            return Some(Root { p, x: x / C64::new(nrm, 0.0) });
+        }
+    }
+    None
 }
 
 fn crossings(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64], branches: &[Branch]) -> Result<(Vec<FlutterPoint>, Vec<DivergencePoint>)> {

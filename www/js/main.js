@@ -237,7 +237,7 @@ const METHODS = [
 function updateLiveRow(ms) {
   if (!app.result) return;
   app.table.set('nonpade', { an: app.result, ms });
-  renderTable();
+  renderTable('nonpade');
 }
 
 function scheduleTable(which) {
@@ -267,12 +267,12 @@ function computeTable(which, gen) {
   next();
 }
 
-function renderTable() {
+function renderTable(only) {
   const body = $('method-table').querySelector('tbody');
   const refRow = app.table.get('pk');
   const ref = refRow && refRow.an && refRow.an.flutter.find((f) => f.kind === 'onset');
   const key = app.settings && app.settings.sweep.kind === 'dynamic-pressure' ? 'dynamic_pressure' : 'velocity';
-  const rows = METHODS.map(([m, label]) => {
+  const rows = METHODS.filter(([m]) => !only || m === only).map(([m, label]) => {
     const tr = document.createElement('tr');
     tr.dataset.method = m;
     if (m === 'pk') tr.className = 'ref';
@@ -300,7 +300,13 @@ function renderTable() {
     }
     return tr;
   });
-  body.replaceChildren(...rows);
+  if (only) {
+    const old = body.querySelector(`tr[data-method="${only}"]`);
+    if (old) { old.replaceWith(rows[0]); return; }
+    if (body.children.length) return;
+  }
+  if (!only) body.replaceChildren(...rows);
+  else renderTable();
 }
 
 // ---------- data sets ----------
@@ -492,4 +498,5 @@ async function main() {
   if ('serviceWorker' in navigator && location.protocol !== 'file:') navigator.serviceWorker.register('sw.js').catch(() => {});
 }
 
+window.flutterlab = app; app.debug = { drawPlots: () => drawPlots(), renderSummary: () => renderSummary(), renderTable: () => renderTable(), drawFit: () => drawFit(), plots: () => plots }; // for the benchmark script and for curious users (the console)
 main().catch((e) => showError(describe(e)));

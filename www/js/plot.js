@@ -38,7 +38,12 @@ export class Plot {
     this.dirty = true;
     this.canvas.addEventListener('pointermove', (e) => this.onMove(e));
     this.canvas.addEventListener('pointerleave', () => { this.hover = null; this.tip.hidden = true; this.dirty = true; this.draw(); });
-    new ResizeObserver(() => { this.dirty = true; this.draw(); }).observe(container);
+    // sizes come from the observer, so drawing never forces a layout
+    this.width = 0;
+    new ResizeObserver((entries) => {
+      const w = Math.round(entries[entries.length - 1].contentRect.width);
+      if (w !== this.width) { this.width = w; this.dirty = true; this.draw(); }
+    }).observe(container);
   }
 
   /** series: [{name, color, x, y, mode: 'line' | 'points', dash, width, labels}], marks: [{x, y, label, color}] */
@@ -66,7 +71,8 @@ export class Plot {
 
   layout() {
     const dpr = window.devicePixelRatio || 1;
-    const w = Math.max(100, this.root.clientWidth);
+    if (!this.width) this.width = this.root.clientWidth;
+    const w = Math.max(100, this.width);
     const h = Math.max(100, this.opts.height || 260);
     if (this.canvas.width !== Math.round(w * dpr) || this.canvas.height !== Math.round(h * dpr)) {
       this.canvas.width = Math.round(w * dpr);

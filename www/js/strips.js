@@ -135,7 +135,11 @@ export class Strips {
       else hi = Math.max(step(this.ks, row.hi, dir), row.lo);
       this.set(i, lo, hi);
     });
-    new ResizeObserver(() => this.drawRow(i)).observe(c);
+    new ResizeObserver((entries) => {
+      const r = entries[entries.length - 1].contentRect;
+      row.w = Math.round(r.width); row.h = Math.round(r.height);
+      this.drawRow(i);
+    }).observe(c);
   }
 
   setLog(log) {
@@ -154,7 +158,7 @@ export class Strips {
     if (!row) return;
     const c = row.canvas;
     const dpr = window.devicePixelRatio || 1;
-    const w = c.clientWidth || 300, h = c.clientHeight || 28;
+    const w = row.w || 300, h = row.h || 28;
     if (c.width !== Math.round(w * dpr) || c.height !== Math.round(h * dpr)) { c.width = Math.round(w * dpr); c.height = Math.round(h * dpr); }
     const g = c.getContext('2d');
     g.setTransform(dpr, 0, 0, dpr, 0, 0);
