@@ -1,0 +1,58 @@
+//! The page's session (what the wasm bindings call) against the command-line path: the cached
+//! fit with one-row refits must give the numbers a fresh analysis gives for the same windows.
+mod common;
+use common::*;
+use flutterlab::examples::TypicalSection;
+use flutterlab::flutter::{self, Method, Windows};
+use flutterlab::session::Session;
+
+#[test]
+fn session_matches_fresh_analyses_after_one_row_refits() {
+    let model = bah_model();
+    let mut s = Session::new(model.clone()).unwrap();
+    let auto = flutter::analyze(&model, &flutter::Settings::defaults(&model)).unwrap();
+    assert_eq!(s.windows, auto.windows, "the page opens on the command line's automatic windows");
+    let a = s.analyze().unwrap();
+    let fa = a.flutter_point().unwrap();
+    assert!(rel(fa.velocity, auto.flutter_point().unwrap().velocity) < 1e-12);
+    // move two rows, one at a time (the drag path), then compare with a fresh fit
+    let mode = fa.mode;
+    s.set_window(mode, (0.05, 0.2)).unwrap();
+    s.set_window(0, (0.001, 0.5)).unwrap();
+    let b = s.analyze().unwrap();
+    let fresh = flutter::analyze(&model, &s.settings_for(Method::NonPade, Windows::Given(s.windows.clone()))).unwrap();
+    let (fb, ff) = (b.flutter_point().unwrap(), fresh.flutter_point().unwrap());
+    assert!(rel(fb.velocity, ff.velocity) < 1e-12 && rel(fb.frequency, ff.frequency) < 1e-12);
+    assert!(rel(fb.velocity, fa.velocity) > 1e-4, "the window change moved the point");
+}
+
+#[test]
+fn a_window_with_too_few_points_is_refused_and_changes_nothing() {
+    let mut s = Session::new(bah_model()).unwrap();
+    let before = s.windows.clone();
+    let v0 = s.analyze().unwrap().flutter_point().unwrap().velocity;
+    let e = s.set_window(3, (0.05, 0.1)).unwrap_err().to_string();
+    assert!(e.contains("mode 3") || e.contains("row 3") || e.contains("3"), "{e}");
+    assert!(e.contains("at least 3"), "{e}");
+    assert!(s.set_window(3, (0.5, 0.2)).is_err());
+    assert!(s.set_window(99, (0.05, 0.5)).is_err());
+    assert_eq!(s.windows, before);
+    assert_eq!(s.analyze().unwrap().flutter_point().unwrap().velocity, v0);
+}
+
+#[test]
+fn fit_curves_follow_the_analytic_forces_over_a_tight_window() {
+    let ts = TypicalSection::default();
+    let mut s = Session::new(ts.model().unwrap()).unwrap();
+    s.set_window(1, (0.26, 0.34)).unwrap();
+    let c = s.fit_curves(1, 1, 9).unwrap();
+    assert_eq!((c.k_fit[0], c.k_fit[8]), (0.26, 0.34));
+    for (k, z) in c.k_fit.iter().zip(&c.nonpade) {
+        // independent route: Theodorsen's exact Q_tt(k)
+        let exact = ts.q(*k)[(1, 1)];
+        assert!((z - exact).norm() < 2e-4 * exact.norm(), "k = {k}: fit {z} vs exact {exact}");
+    }
+    assert!(c.rel_error.0 < 1e-4);
+    // the view is the window widened by two tabular k on each side
+    assert!((c.view.0 - 0.22).abs() < 1e-12 && (c.view.1 - 0.38).abs() < 1e-12, "{:?}", c.view);
+}
