@@ -2,7 +2,7 @@
 // any static host serves it as is).
 import fs from 'node:fs';
 import path from 'node:path';
-import { root, run, ensureWasmTools } from './lib.mjs';
+import { root, run, ensureWasmTools, targetDir } from './lib.mjs';
 
 export function build() {
   const bindgen = ensureWasmTools();
@@ -10,7 +10,7 @@ export function build() {
   const dist = path.join(root, 'dist');
   fs.rmSync(dist, { recursive: true, force: true });
   fs.cpSync(path.join(root, 'www'), dist, { recursive: true });
-  run(bindgen, ['--target', 'web', '--no-typescript', '--out-dir', path.join(dist, 'pkg'), path.join(root, 'target', 'wasm32-unknown-unknown', 'release', 'flutterlab.wasm')]);
+  run(bindgen, ['--target', 'web', '--no-typescript', '--out-dir', path.join(dist, 'pkg'), path.join(targetDir, 'wasm32-unknown-unknown', 'release', 'flutterlab.wasm')]);
   console.log(`\nflutterlab: built ${path.relative(process.cwd(), dist) || 'dist'}/ (open index.html through any static server)`);
   return dist;
 }

@@ -17,7 +17,8 @@ usage:
   flutterlab analyze DATA.json [--mach M] [--method nonpade|nonpade-real|pade:N|pk|k]
       [--windows auto|full|WINDOWS.json] [--zero-c0 I,J,...]
       [--sweep velocity --density RHO | --sweep dynamic-pressure --velocity V]
-      [--from X --to Y] [--points N] [--spline linear|cubic] [--lags B1,B2,...] [--json]
+      [--from X --to Y] [--points N] [--spline linear|cubic] [--lags B1,B2,...]
+      [--closed-loop [--gain G]] [--json]
   flutterlab import nastran --bdf DECK.bdf --op4 QHH.op4 [--f06 RUN.f06] -o OUT.json
       [--name NAME] [--description TEXT] [--refc C --rhoref RHO --mach M --k K1,K2,...]
       [--units SI|US] [--length-unit m|ft|in]
@@ -140,6 +141,13 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
     if let Some(l) = a.list("--lags")? {
         s.lags = Some(l);
     }
+    s.closed_loop = a.flags.iter().any(|f| f == "--closed-loop");
+    if let Some(g) = a.num("--gain")? {
+        if !s.closed_loop {
+            return Err(Error::Settings("--gain needs --closed-loop".into()));
+        }
+        s.gain = Some(g);
+    }
     if let Some(z) = a.vals.get("--zero-c0") {
         let mut flags = vec![false; model.ncols()];
         for t in z.split(',').filter(|t| !t.trim().is_empty()) {
@@ -204,7 +212,7 @@ pub fn run(args: &[String]) -> Result<String> {
         "--help" | "-h" | "help" => Ok(USAGE.to_string()),
         "--version" | "-V" => Ok(format!("flutterlab {}\n", env!("CARGO_PKG_VERSION"))),
         "analyze" => {
-            let a = parse_args(&args[1..], &["--mach", "--method", "--windows", "--sweep", "--density", "--velocity", "--from", "--to", "--points", "--spline", "--lags", "--zero-c0"], &["--json"])?;
+            let a = parse_args(&args[1..], &["--mach", "--method", "--windows", "--sweep", "--density", "--velocity", "--from", "--to", "--points", "--spline", "--lags", "--zero-c0", "--gain"], &["--json", "--closed-loop"])?;
             let path = match a.pos.as_slice() {
                 [p] => p.clone(),
                 [] => return Err(Error::Settings("analyze needs a DATA.json file".into())),

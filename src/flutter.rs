@@ -9,6 +9,7 @@
 //! together with eigenvalue proximity; flutter points are refined with Brent's method on the
 //! sweep parameter to a relative 1e-9.
 
+use crate::control::Control;
 use crate::eigen::{self, schur, Quadratic};
 use crate::error::{Error, Result};
 use crate::fit::{self, NonPadeFit, NonPadeOptions, PadeFit, Window};
@@ -173,6 +174,10 @@ pub struct Settings {
     pub spline: Spline,
     /// Padé lag roots (default rule when None).
     pub lags: Option<Vec<f64>>,
+    /// Close the loop with the data's control section.
+    pub closed_loop: bool,
+    /// Gain of the closed loop (the data's gain when None).
+    pub gain: Option<f64>,
 }
 
 impl Settings {
@@ -182,7 +187,7 @@ impl Settings {
     pub fn defaults(model: &Model) -> Settings {
         let sweep = default_sweep(model);
         let mach = model.sweep.as_ref().and_then(|s| s.mach);
-        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Cubic, lags: None }
+        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Cubic, lags: None, closed_loop: false, gain: None }
     }
 }
 
@@ -254,14 +259,36 @@ pub struct Structure {
     pub omega_scale: f64,
     /// Natural frequencies of the rows.
     pub omega: Vec<f64>,
+    /// The closed loop, when the analysis closes it.
+    pub control: Option<Control>,
 }
 
 impl Structure {
+    /// The structure of an analysis: open loop, or closed with the data's control section
+    /// (and the settings' gain) when the settings ask for it.
+    pub fn for_settings(model: &Model, settings: &Settings) -> Result<Structure> {
+        let mut st = Structure::new(model);
+        if settings.closed_loop {
+            let mut c = Control::from_model(model)?;
+            if let Some(g) = settings.gain {
+                if !g.is_finite() {
+                    return Err(Error::Settings(format!("gain {g} is not a finite number")));
+                }
+                c.gain = g;
+            }
+            if matches!(settings.method, Method::NonPade | Method::NonPadeReal | Method::Pade(_)) {
+                c.check_state_form()?;
+            }
+            st.control = Some(c);
+        }
+        Ok(st)
+    }
+
     /// From a model.
     pub fn new(model: &Model) -> Structure {
         let omega = model.natural_frequencies();
         let omega_scale = omega.iter().cloned().fold(1e-6, f64::max);
-        Structure { m: model.mass.clone(), b: model.damping.clone(), k: model.stiffness.clone(), bref: model.reference_length, omega_scale, omega }
+        Structure { m: model.mass.clone(), b: model.damping.clone(), k: model.stiffness.clone(), bref: model.reference_length, omega_scale, omega, control: None }
     }
 }
 
@@ -279,6 +306,27 @@ impl System {
         match self {
             System::NonPade { .. } | System::PK { .. } => 2 * n,
             System::Pade { fit } => 2 * n + n * fit.lags(),
+        }
+    }
+
+    /// Size of the eigenproblem with a closed loop: the actuator and law states, and for Padé
+    /// one lag state per lag term for the control column. p-k stays 2n (the loop enters
+    /// through its transfer function at the current root).
+    pub fn order_closed(&self, n: usize, ctl: &Control) -> usize {
+        match self {
+            System::NonPade { .. } => 2 * n + ctl.states(),
+            System::PK { .. } => 2 * n,
+            System::Pade { fit } => 2 * n + n * fit.lags() + fit.lags() + ctl.states(),
+        }
+    }
+
+    /// The control column of the fitted Q at s = p b / V (zeros for p-k).
+    fn control_column(&self, st: &Structure, s: C64, col: usize) -> DVector<C64> {
+        let n = st.m.nrows();
+        match self {
+            System::NonPade { fit } => DVector::from_fn(n, |i, _| fit.c0[(i, col)] + fit.c1[(i, col)] * s + fit.c2[(i, col)] * (s * s)),
+            System::Pade { fit } => fit.eval_s(s).column(col).into_owned(),
+            System::PK { .. } => DVector::zeros(n),
         }
     }
 
@@ -305,7 +353,89 @@ impl System {
             System::Pade { fit } => square(&fit.eval_s(s), n),
             System::PK { .. } => DMatrix::zeros(n, n),
         };
-        cplx(&st.m) * (p * p) + cplx(&st.b) * p + cplx(&st.k) - q * C64::new(qd, 0.0)
+        let mut out = cplx(&st.m) * (p * p) + cplx(&st.b) * p + cplx(&st.k) - q * C64::new(qd, 0.0);
+        if let Some(ctl) = &st.control {
+            let qc = self.control_column(st, s, ctl.surface) * (ctl.h(p) * qd);
+            for i in 0..n {
+                for j in 0..n {
+                    out[(i, j)] -= qc[i] * ctl.shape[j];
+                }
+            }
+        }
+        out
+    }
+
+    /// The closed-loop state matrix (complex) at a condition: non-Padé or Padé plant with the
+    /// actuator and the law (see [`Control::close`]).
+    pub fn closed_state(&self, st: &Structure, ctl: &Control, c: &Condition) -> Result<DMatrix<C64>> {
+        let n = st.m.nrows();
+        let h = 0.5 * c.density;
+        let (b, v) = (st.bref, c.velocity);
+        let qd = c.dynamic_pressure();
+        let col = ctl.surface;
+        let [d0, d1, d2] = ctl.delta_rows();
+        let na = ctl.actuator.states();
+        // structural coefficient matrices and the control-force coefficients (n x 1 each)
+        let (mb, bb, kb, a0c, a1c, a2c, lags): (DMatrix<C64>, DMatrix<C64>, DMatrix<C64>, DVector<C64>, DVector<C64>, DVector<C64>, Vec<(f64, DMatrix<C64>, DVector<C64>)>) = match self {
+            System::NonPade { fit } => {
+                let q = Self::nonpade_quadratic(st, fit, c);
+                let colv = |m: &DMatrix<C64>| m.column(col).into_owned();
+                (q.m, q.b, q.k, colv(&fit.c0), colv(&fit.c1), colv(&fit.c2), vec![])
+            }
+            System::Pade { fit } => {
+                let sq = |m: &DMatrix<f64>| cplx(&m.view((0, 0), (n, n)).into_owned());
+                let colv = |m: &DMatrix<f64>| DVector::from_fn(n, |i, _| C64::new(m[(i, col)], 0.0));
+                let lags = fit.betas.iter().enumerate().map(|(j, &beta)| (beta, sq(&fit.a[3 + j]), colv(&fit.a[3 + j]))).collect();
+                (
+                    cplx(&st.m) - sq(&fit.a[2]) * C64::new(h * b * b, 0.0),
+                    cplx(&st.b) - sq(&fit.a[1]) * C64::new(h * b * v, 0.0),
+                    cplx(&st.k) - sq(&fit.a[0]) * C64::new(h * v * v, 0.0),
+                    colv(&fit.a[0]),
+                    colv(&fit.a[1]),
+                    colv(&fit.a[2]),
+                    lags,
+                )
+            }
+            System::PK { .. } => return Err(Error::Settings("p-k has no closed-loop state matrix".into())),
+        };
+        let nl = lags.len();
+        // plant states: q, q', n lag states per term, one control lag state per term
+        let np = 2 * n + n * nl + nl;
+        let one = C64::new(1.0, 0.0);
+        let mut ep = DMatrix::<C64>::identity(np, np);
+        ep.view_mut((n, n), (n, n)).copy_from(&mb);
+        let mut ap = DMatrix::<C64>::zeros(np, np);
+        let mut g = DMatrix::<C64>::zeros(np, na);
+        for i in 0..n {
+            ap[(i, n + i)] = one;
+        }
+        ap.view_mut((n, 0), (n, n)).copy_from(&(-kb));
+        ap.view_mut((n, n), (n, n)).copy_from(&(-bb));
+        // control force on the structure: q_D (A0c delta + A1c (b/V) delta' + A2c (b/V)^2 delta'')
+        for i in 0..n {
+            for t in 0..na {
+                g[(n + i, t)] = (a0c[i] * d0[t] + a1c[i] * (b / v * d1[t]) + a2c[i] * (b * b / (v * v) * d2[t])) * qd;
+            }
+        }
+        for (j, (beta, al, alc)) in lags.iter().enumerate() {
+            let off = 2 * n + j * n;
+            let offc = 2 * n + n * nl + j;
+            for i in 0..n {
+                for r in 0..n {
+                    ap[(n + i, off + r)] = al[(i, r)] * qd;
+                }
+                ap[(off + i, n + i)] = one;
+                ap[(off + i, off + i)] = C64::new(-v / b * beta, 0.0);
+                ap[(n + i, offc)] = alc[i] * qd;
+            }
+            // control lag: z' = -(V/b) beta z + delta'
+            ap[(offc, offc)] = C64::new(-v / b * beta, 0.0);
+            for t in 0..na {
+                g[(offc, t)] = C64::new(d1[t], 0.0);
+            }
+        }
+        let (hs, js) = ctl.sensor_rows(n, np);
+        ctl.close(&ep, &ap, &g, &hs, &js)
     }
 
     /// The Padé state matrix at a condition (states q, q', then n lag states per term).
@@ -346,6 +476,11 @@ impl System {
     /// roots (used by p-k as starting values).
     pub fn roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
         let tol = 1e-6 * st.omega_scale;
+        if let (Some(ctl), false) = (&st.control, matches!(self, System::PK { .. })) {
+            let a = self.closed_state(st, ctl, c)?;
+            let ps = schur::eigenvalues(a)?;
+            return Ok(ps.into_iter().filter(|p| p.im > -tol).map(|p| Root { p, x: schur::null_vector(&self.transfer(st, c, p)) }).collect());
+        }
         match self {
             System::NonPade { fit } => {
                 let quad = Self::nonpade_quadratic(st, fit, c);
@@ -367,19 +502,26 @@ impl System {
 }
 
 /// The real p-k quadratic at a condition and reduced frequency.
-fn pk_quadratic(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, k: f64) -> Quadratic {
+fn pk_quadratic(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, k: f64, p: C64) -> Quadratic {
     let n = st.m.nrows();
-    let q = square(&interp.eval(k.max(0.0)), n);
+    let full = interp.eval(k.max(0.0));
+    let q = square(&full, n);
     let ke = k.max(kfloor);
     let h = 0.5 * c.density;
     let v = c.velocity;
     let qr = q.map(|z| z.re);
     let qi = q.map(|z| z.im);
-    Quadratic {
-        m: cplx(&st.m),
-        b: cplx(&(&st.b - qi * (h * v * st.bref / ke))),
-        k: cplx(&(&st.k - qr * (h * v * v))),
+    let mut kk = cplx(&(&st.k - qr * (h * v * v)));
+    if let Some(ctl) = &st.control {
+        // the loop at the current root: - q_D Q_c(ik) h(p) shape^T
+        let f = ctl.h(p) * c.dynamic_pressure();
+        for i in 0..n {
+            for j in 0..n {
+                kk[(i, j)] -= full[(i, ctl.surface)] * f * ctl.shape[j];
+            }
+        }
     }
+    Quadratic { m: cplx(&st.m), b: cplx(&(&st.b - qi * (h * v * st.bref / ke))), k: kk }
 }
 
 fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
@@ -399,7 +541,7 @@ fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hi
         let mut k = p.im.max(0.0) * st.bref / c.velocity;
         let mut last = None;
         for _ in 0..100 {
-            let quad = pk_quadratic(st, interp, kfloor, c, k);
+            let quad = pk_quadratic(st, interp, kfloor, c, k, p);
             let ps = quad.eigenvalues()?;
             // nearest root in the upper half plane, eigenvector correlation breaking near-ties
             let mut best = None;
@@ -421,11 +563,12 @@ fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hi
                 None => break,
             };
             let knew = q.im.max(0.0) * st.bref / c.velocity;
+            let moved = (q - p).norm();
             p = q;
             let xv = quad.eigenvector(q);
             x = Some(xv.clone());
             last = Some(Root { p: q, x: xv });
-            if (knew - k).abs() <= 1e-8 {
+            if (knew - k).abs() <= 1e-8 && (st.control.is_none() || moved <= 1e-10 * q.norm()) {
                 break;
             }
             k = knew;
@@ -591,6 +734,8 @@ pub struct Analysis {
     pub divergence: Vec<DivergencePoint>,
     /// Number of auto-window passes (velocity sweeps).
     pub window_passes: usize,
+    /// The loop was closed with the data's control section.
+    pub closed_loop: bool,
 }
 
 impl Analysis {
@@ -772,7 +917,7 @@ pub fn analyze(model: &Model, settings: &Settings) -> Result<Analysis> {
     if settings.method == Method::K {
         return kmethod::analyze(model, block, settings);
     }
-    let st = Structure::new(model);
+    let st = Structure::for_settings(model, settings)?;
     let uses_windows = matches!(settings.method, Method::NonPade | Method::NonPadeReal);
     match (&settings.windows, uses_windows) {
         (Windows::Given(w), true) => {
@@ -833,7 +978,11 @@ pub fn run_sweep(model: &Model, block: &AeroBlock, st: &Structure, sys: &System,
     Ok(Analysis {
         method: settings.method,
         mach: block.mach,
-        order: sys.order(model.n()),
+        order: match &st.control {
+            Some(ctl) => sys.order_closed(model.n(), ctl),
+            None => sys.order(model.n()),
+        },
+        closed_loop: st.control.is_some(),
         windows,
         sweep: sweep.clone(),
         params,
@@ -855,7 +1004,17 @@ fn static_divergence(model: &Model, st: &Structure, interp: &Interpolant, sweep:
     if el.is_empty() {
         return Ok(vec![]);
     }
-    let q0 = interp.eval(0.0).map(|z| z.re);
+    let mut q0 = interp.eval(0.0).map(|z| z.re);
+    if let Some(ctl) = &st.control {
+        // the loop at p = 0 (zero for velocity and acceleration sensors)
+        let h0 = ctl.h(C64::new(0.0, 0.0));
+        let qc: Vec<f64> = (0..model.n()).map(|i| q0[(i, ctl.surface)]).collect();
+        for i in 0..model.n() {
+            for j in 0..model.n() {
+                q0[(i, j)] += qc[i] * (h0.re * ctl.shape[j]);
+            }
+        }
+    }
     let kbar = |s: f64| -> DMatrix<f64> {
         let qd = sweep.condition(s).dynamic_pressure();
         DMatrix::from_fn(el.len(), el.len(), |a, b| st.k[(el[a], el[b])] - qd * q0[(el[a], el[b])])
@@ -895,7 +1054,7 @@ fn static_divergence(model: &Model, st: &Structure, interp: &Interpolant, sweep:
 /// eigenproblem decides.
 fn matched_root(st: &Structure, sys: &System, sweep: &Sweep, s: f64, pred: C64, reference: &Root) -> Result<Root> {
     let c = sweep.condition(s);
-    if let System::NonPade { fit } = sys {
+    if let (System::NonPade { fit }, None) = (sys, &st.control) {
         let quad = System::nonpade_quadratic(st, fit, &c);
         if let Some(r) = newton_root(&quad, pred, &reference.x) {
             let near = (r.p - pred).norm() <= 0.02 * pred.norm() + 1e-6 * st.omega_scale;

@@ -23,6 +23,7 @@ pub mod nastran;
 pub mod report;
 pub mod session;
 pub mod cli;
+pub mod control;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

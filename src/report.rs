@@ -31,7 +31,7 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
         "method": an.method.name(),
         "mach": an.mach,
         "order": an.order,
-        "loop": "open",
+        "loop": if an.closed_loop { "closed" } else { "open" },
         "windows": an.windows.iter().map(|w| vec![w.0, w.1]).collect::<Vec<_>>(),
         "sweep": {
             "kind": match an.sweep.kind { SweepKind::Velocity => "velocity", SweepKind::DynamicPressure => "dynamic-pressure" },

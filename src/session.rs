@@ -189,6 +189,10 @@ impl Session {
         let settings = self.settings_for(Method::NonPade, Windows::Given(self.windows.clone()));
         settings.sweep.check()?;
         let sys = System::NonPade { fit: self.fit.clone().expect("fit present") };
+        if settings.closed_loop {
+            let st = Structure::for_settings(&self.model, &settings)?;
+            return flutter::run_sweep(&self.model, block, &st, &sys, &settings, self.windows.clone(), 1);
+        }
         flutter::run_sweep(&self.model, block, &self.st, &sys, &settings, self.windows.clone(), 1)
     }
 

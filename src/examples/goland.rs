@@ -374,6 +374,22 @@ impl Goland {
             self.elements,
             nm
         );
+        let control = if self.control_surface {
+            let mut shape = vec![0.0; nm];
+            if nm > 1 {
+                shape[1] = 1.0;
+            }
+            description.push_str(" Control law (closed loop): first-torsion rate feedback to the flap, delta = gain q_1', gain = 0.05 (q_1 the mass-normalized torsion coordinate), through a third-order actuator of 1000 rad/s; it raises the p-k flutter speed from about 449 to about 496 ft/s.");
+            Some(serde_json::json!({
+                "surface": "flap (outboard)",
+                "actuator": super::typical::actuator_tf(1000.0),
+                "sensor": {"shape": shape, "quantity": "velocity"},
+                "law": {"num": [1.0], "den": [1.0]},
+                "gain": 0.05
+            }))
+        } else {
+            None
+        };
         if self.control_surface {
             description.push_str(&format!(" Control column: outboard trailing-edge flap from {:.0}% semi-span to the tip, hinge at {:.0}% chord (Theodorsen's T-functions), deflection in rad, trailing edge down.", 100.0 * FLAP_START, 100.0 * FLAP_HINGE));
         }
@@ -395,7 +411,7 @@ impl Goland {
             damping: DMatrix::zeros(nm, nm),
             aero: vec![AeroBlock { mach: 0.0, k: self.k.clone(), q }],
             sweep: Some(SweepSpec { kind: SweepKind::Velocity, from: vf / 4.5, to: vf * 1.5, points: 60, density: Some(rho), velocity: None, mach: None }),
-            control: None,
+            control,
         })
     }
 

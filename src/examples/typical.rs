@@ -241,6 +241,7 @@ impl TypicalSection {
             }
             Some(f) if f.as_control => {
                 modes.push(Mode { name: "flap beta".into(), kind: ModeKind::Control });
+                description.push_str(" Control law (closed loop): plunge-rate feedback to the flap, beta = gain (h/b)', gain = -0.01 s, through a third-order actuator of 600 rad/s; it raises the p-k flutter speed from 218.4 to 226.2 m/s (+3.6 %), stable down to zero speed (larger plunge-rate gains destabilize the plunge mode at low speed: the exact zero-damping solve finds it).");
                 description.push_str(&format!(" Trailing-edge flap (Theodorsen's T-functions) as a control column: hinge c = {} semichords aft of midchord; beta in rad, trailing edge down. The flap's own inertia is left out (an actuator drives it).", f.c));
                 "typical-section-flap"
             }
@@ -251,6 +252,10 @@ impl TypicalSection {
             }
         };
         let n = m.nrows();
+        let control = match &self.flap {
+            Some(f) if f.as_control => Some(flap_control(n)),
+            _ => None,
+        };
         Ok(Model {
             name: name.into(),
             description,
@@ -265,7 +270,7 @@ impl TypicalSection {
             stiffness: k,
             aero: vec![AeroBlock { mach: 0.0, k: self.k.clone(), q }],
             sweep: Some(SweepSpec { kind: SweepKind::Velocity, from: 0.1 * uf_guess, to: 1.6 * uf_guess, points: 60, density: Some(self.density), velocity: None, mach: None }),
-            control: None,
+            control,
         })
     }
 
@@ -273,14 +278,32 @@ impl TypicalSection {
     /// solved directly, with Brent's method on k. Returns (U_F, omega_F, k_F) of the highest-k
     /// (lowest-speed) crossing.
     pub fn exact_flutter(&self) -> Result<(f64, f64, f64)> {
+        self.exact_flutter_with(None)
+    }
+
+    /// The exact zero-damping solve with a closed loop on the flap column (the flap as a
+    /// control column): at each k every root's omega is iterated to a fixed point of
+    /// `K x = omega^2 [M + rho b^2 / (2 k^2) (Q(k) + Q_flap(k) h(i omega) shape^T)] x`, with
+    /// `h` the loop's actuator, gain, law and sensor at `p = i omega` (exact at g = 0).
+    pub fn exact_flutter_with(&self, ctl: Option<&crate::control::Control>) -> Result<(f64, f64, f64)> {
         self.check()?;
         let (m, kk) = self.structure();
         let mc = m.map(|x| C64::new(x, 0.0));
         let kc = kk.map(|x| C64::new(x, 0.0));
+        let n = mc.nrows();
         // g of each root at k: K x = lambda (M + rho b^2 Q / (2 k^2)) x, lambda = (1 + i g) / w^2
-        let roots = |k: f64| -> Result<Vec<(f64, f64)>> {
-            let n = mc.nrows();
-            let a = &mc + self.q(k).columns(0, n) * C64::new(0.5 * self.density * self.b * self.b / (k * k), 0.0);
+        let solve = |k: f64, w: Option<f64>| -> Result<Vec<(f64, f64)>> {
+            let qk = self.q(k);
+            let f = 0.5 * self.density * self.b * self.b / (k * k);
+            let mut a = &mc + qk.columns(0, n) * C64::new(f, 0.0);
+            if let (Some(c), Some(w)) = (ctl, w) {
+                let h = c.h(C64::new(0.0, w)) * f;
+                for i in 0..n {
+                    for j in 0..n {
+                        a[(i, j)] += qk[(i, c.surface)] * h * c.shape[j];
+                    }
+                }
+            }
             let ak = a.lu().solve(&kc).ok_or_else(|| Error::Numeric("singular".into()))?;
             let mus = crate::eigen::schur::eigenvalues(ak)?;
             let mut out: Vec<(f64, f64)> = mus.into_iter().filter_map(|mu| {
@@ -290,9 +313,37 @@ impl TypicalSection {
             out.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
             Ok(out)
         };
-        let n = 4000;
+        let roots = |k: f64| -> Result<Vec<(f64, f64)>> {
+            let open = solve(k, None)?;
+            if ctl.is_none() {
+                return Ok(open);
+            }
+            let mut out = Vec::with_capacity(open.len());
+            for (w0, g0) in open {
+                let (mut w, mut g) = (w0, g0);
+                for _ in 0..200 {
+                    let cand = solve(k, Some(w))?;
+                    let best = cand.into_iter().min_by(|a, b| (a.0 - w).abs().partial_cmp(&(b.0 - w).abs()).unwrap_or(std::cmp::Ordering::Equal));
+                    match best {
+                        Some((wn, gn)) => {
+                            let done = (wn - w).abs() <= 1e-13 * w;
+                            w = wn;
+                            g = gn;
+                            if done {
+                                break;
+                            }
+                        }
+                        None => break,
+                    }
+                }
+                out.push((w, g));
+            }
+            out.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
+            Ok(out)
+        };
+        let ng = 4000;
         let (k_hi, k_lo) = (3.0f64, 0.005f64);
-        let grid: Vec<f64> = (0..n).map(|i| k_hi * (k_lo / k_hi).powf(i as f64 / (n - 1) as f64)).collect();
+        let grid: Vec<f64> = (0..ng).map(|i| k_hi * (k_lo / k_hi).powf(i as f64 / (ng - 1) as f64)).collect();
         let mut prev: Option<(f64, Vec<(f64, f64)>)> = None;
         for &k in &grid {
             let r = roots(k)?;
@@ -316,6 +367,25 @@ impl TypicalSection {
         }
         Err(Error::Numeric("no flutter crossing found for this typical section".into()))
     }
+}
+
+/// A third-order actuator `w^3 / ((s + w)(s^2 + 1.4 w s + w^2))` as a `flutter-aero/1`
+/// transfer function.
+pub fn actuator_tf(w: f64) -> serde_json::Value {
+    serde_json::json!({"num": [w * w * w], "den": [1.0, 2.4 * w, 2.4 * w * w, w * w * w]})
+}
+
+/// The typical section's documented law: plunge-rate feedback to the flap, gain -0.01.
+fn flap_control(n: usize) -> serde_json::Value {
+    let mut shape = vec![0.0; n];
+    shape[0] = 1.0;
+    serde_json::json!({
+        "surface": "flap beta",
+        "actuator": actuator_tf(600.0),
+        "sensor": {"shape": shape, "quantity": "velocity"},
+        "law": {"num": [1.0], "den": [1.0]},
+        "gain": -0.01
+    })
 }
 
 /// The default typical section as a model.

@@ -23,7 +23,8 @@ impl<'a> KSolver<'a> {
     fn roots(&self, k: f64) -> Result<Vec<Root>> {
         let st = self.st;
         let n = st.m.nrows();
-        let q = square(&self.interp.eval(k), n);
+        let full = self.interp.eval(k);
+        let q = square(&full, n);
         let base = cplx(&st.m) + q * C64::new(0.5 * self.density * st.bref * st.bref / (k * k), 0.0);
         let kc = cplx(&st.k);
         let solve = |a: &DMatrix<C64>| -> Result<Vec<(C64, DVector<C64>)>> {
@@ -46,7 +47,17 @@ impl<'a> KSolver<'a> {
             Some(Root { p: C64::new(0.5 * g * w, w), x })
         };
         let first = solve(&base)?;
-        let has_b = st.b.iter().any(|&x| x != 0.0);
+        let has_b = st.b.iter().any(|&x| x != 0.0) || st.control.is_some();
+        // the loop at p = i omega: rho b^2 / (2 k^2) Q_c(k) h(i omega) shape^T
+        let loop_term = |w: f64| -> DMatrix<C64> {
+            match &st.control {
+                None => DMatrix::zeros(n, n),
+                Some(ctl) => {
+                    let f = ctl.h(C64::new(0.0, w)) * (0.5 * self.density * st.bref * st.bref / (k * k));
+                    DMatrix::from_fn(n, n, |i, j| full[(i, ctl.surface)] * f * ctl.shape[j])
+                }
+            }
+        };
         let mut out = Vec::new();
         for (mu, x) in first {
             let mut r = match to_root(mu, x) {
@@ -55,7 +66,7 @@ impl<'a> KSolver<'a> {
             };
             if has_b {
                 for _ in 0..30 {
-                    let a = &base - cplx(&st.b) * C64::new(0.0, 1.0 / r.p.im);
+                    let a = &base - cplx(&st.b) * C64::new(0.0, 1.0 / r.p.im) + loop_term(r.p.im);
                     let cand = solve(&a)?;
                     let best = cand
                         .into_iter()
@@ -131,7 +142,7 @@ fn point(st: &Structure, density: f64, k: f64, r: &Root, kind: CrossingKind, bra
 
 /// Run the k-method for a sweep.
 pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<Analysis> {
-    let st = Structure::new(model);
+    let st = Structure::for_settings(model, settings)?;
     let sweep = &settings.sweep;
     let interp = Interpolant::new(&block.k, &block.q, settings.spline);
     let n = model.n();
@@ -154,6 +165,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
                 .map(|br| br.roots.iter().enumerate().map(|(j, r)| r.p.im * st.bref / res.grid[br.start + j]).collect())
                 .collect();
             Ok(Analysis {
+                closed_loop: st.control.is_some(),
                 method: Method::K,
                 mach: block.mach,
                 order: n,
@@ -198,6 +210,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
                 prev = hv.map(|x| (q, x));
             }
             Ok(Analysis {
+                closed_loop: st.control.is_some(),
                 method: Method::K,
                 mach: block.mach,
                 order: n,

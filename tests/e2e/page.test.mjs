@@ -8,12 +8,12 @@ import os from 'node:os';
 import path from 'node:path';
 import { chromium } from 'playwright-core';
 import { serve } from '../../scripts/serve.mjs';
-import { root } from '../../scripts/lib.mjs';
+import { root, targetDir } from '../../scripts/lib.mjs';
 import { CHROMIUM_ARGS } from '../../scripts/chromium.mjs';
 
 const dist = path.join(root, 'dist');
 const artifacts = path.join(root, 'test-results');
-const bin = path.join(root, 'target', 'release', 'flutterlab');
+const bin = path.join(targetDir, 'release', 'flutterlab');
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-e2e-'));
 let server, context, page, origin;
 const consoleErrors = [];
