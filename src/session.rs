@@ -197,16 +197,65 @@ impl Session {
     }
 
     /// One row of the comparison table by name: `pk`, `nonpade` (current windows),
-    /// `nonpade-full`, `nonpade-real` (current windows), `pade:N`, `k`.
-    pub fn analyze_method(&mut self, name: &str) -> Result<Analysis> {
-        match name {
+    /// `nonpade-full`, `nonpade-real` (current windows), `pade:N`, `k`; open or closed loop.
+    pub fn analyze_method(&mut self, name: &str, closed: bool) -> Result<Analysis> {
+        let saved = self.settings.closed_loop;
+        self.settings.closed_loop = closed;
+        let r = match name {
             "nonpade" => self.analyze(),
             "nonpade-full" => flutter::analyze(&self.model, &self.settings_for(Method::NonPade, Windows::Full)),
-            other => {
-                let m = Method::parse(other)?;
-                flutter::analyze(&self.model, &self.settings_for(m, Windows::Given(self.windows.clone())))
+            other => Method::parse(other).and_then(|m| flutter::analyze(&self.model, &self.settings_for(m, Windows::Given(self.windows.clone())))),
+        };
+        self.settings.closed_loop = saved;
+        r
+    }
+
+    /// Open or close the loop (with an optional gain that overrides the data's). On error
+    /// nothing changes.
+    pub fn set_loop(&mut self, closed: bool, gain: Option<f64>) -> Result<()> {
+        let mut s = self.settings.clone();
+        s.closed_loop = closed;
+        s.gain = gain;
+        if closed {
+            Structure::for_settings(&self.model, &s)?;
+        }
+        let old = std::mem::replace(&mut self.settings, s);
+        // windows still on the seed's rule follow it to the new loop's flutter velocity (as
+        // `analyze --windows auto` does); windows the user moved stay
+        let was_auto = self.windows == self.auto;
+        match self.compute_auto() {
+            Ok(a) => {
+                self.auto = a;
+                if was_auto && self.windows != self.auto {
+                    let w = self.auto.clone();
+                    self.set_windows(w)?;
+                }
+                Ok(())
+            }
+            Err(e) => {
+                self.settings = old;
+                Err(e)
             }
         }
+    }
+
+    /// Change only the gain (the live slider): the windows stay as they are.
+    pub fn set_gain(&mut self, gain: f64) -> Result<()> {
+        if !gain.is_finite() {
+            return Err(Error::Settings(format!("gain {gain} is not a finite number")));
+        }
+        self.settings.gain = Some(gain);
+        Ok(())
+    }
+
+    /// Replace the control section (validated against the data; nothing changes on error).
+    pub fn set_control(&mut self, control: serde_json::Value) -> Result<()> {
+        let c = crate::control::Control::parse(&control, &self.model)?;
+        if self.settings.closed_loop {
+            c.check_state_form()?;
+        }
+        self.model.control = Some(control);
+        Ok(())
     }
 
     /// Fit-quality curves for entry (i, j): the table, the non-Padé parabola over row i's

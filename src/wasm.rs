@@ -176,11 +176,37 @@ impl Session {
         analysis_js(&an, &self.inner.model)
     }
 
-    /// A comparison row: `pk`, `nonpade`, `nonpade-full`, `nonpade-real`, `pade:N` or `k`.
+    /// A comparison row: `pk`, `nonpade`, `nonpade-full`, `nonpade-real`, `pade:N` or `k`,
+    /// open (`closed` false) or closed loop.
     #[wasm_bindgen(js_name = analyzeMethod)]
-    pub fn analyze_method(&mut self, name: &str) -> Result<JsValue, JsError> {
-        let an = self.inner.analyze_method(name).map_err(err)?;
+    pub fn analyze_method(&mut self, name: &str, closed: bool) -> Result<JsValue, JsError> {
+        let an = self.inner.analyze_method(name, closed).map_err(err)?;
         analysis_js(&an, &self.inner.model)
+    }
+
+    /// Open or close the loop; `gain` overrides the data's gain (NaN: keep the data's).
+    #[wasm_bindgen(js_name = setLoop)]
+    pub fn set_loop(&mut self, closed: bool, gain: f64) -> Result<(), JsError> {
+        self.inner.set_loop(closed, if gain.is_nan() { None } else { Some(gain) }).map_err(err)
+    }
+
+    /// Change only the gain (live slider; windows stay).
+    #[wasm_bindgen(js_name = setGain)]
+    pub fn set_gain(&mut self, gain: f64) -> Result<(), JsError> {
+        self.inner.set_gain(gain).map_err(err)
+    }
+
+    /// The data's control section as JSON text ("" when it has none).
+    #[wasm_bindgen(js_name = controlJson)]
+    pub fn control_json(&self) -> String {
+        self.inner.model.control.as_ref().map(|c| c.to_string()).unwrap_or_default()
+    }
+
+    /// Replace the control section from JSON text (validated; errors name the field).
+    #[wasm_bindgen(js_name = setControl)]
+    pub fn set_control(&mut self, text: &str) -> Result<(), JsError> {
+        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| JsError::new(&format!("control: {e}")))?;
+        self.inner.set_control(v).map_err(err)
     }
 
     /// Fit-quality curves of entry Q_ij: typed arrays `k`, `table_re`, `table_im`, `k_fit`,

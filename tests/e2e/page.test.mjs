@@ -179,6 +179,32 @@ test('no flutter in the range says so and leaves data-value empty', async () => 
   assert.doesNotMatch(await page.textContent('main'), /NaN/);
 });
 
+test('closing the loop on the flap sample moves the point to the command line\'s closed-loop value', async () => {
+  let before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.selectOption('[data-testid=sample-select]', 'typical-section-flap.json');
+  await flutterChange(before);
+  const open = onset(cli(['analyze', 'www/data/typical-section-flap.json', '--json']));
+  assert.ok(rel(await value('flutter-velocity'), open.velocity) < 1e-6);
+  before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.check('[data-testid=loop-toggle]');
+  await flutterChange(before);
+  const cl = cli(['analyze', 'www/data/typical-section-flap.json', '--closed-loop', '--json']);
+  assert.equal(cl.loop, 'closed');
+  assert.ok(rel(await value('flutter-velocity'), onset(cl).velocity) < 1e-6, `closed loop ${await value('flutter-velocity')} vs ${onset(cl).velocity}`);
+  assert.ok(rel(await value('flutter-frequency'), onset(cl).frequency) < 1e-6);
+  assert.match(await page.textContent('#order'), new RegExp(`order ${cl.order}`));
+  // the gain input applies on change and matches --gain
+  before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.fill('[data-testid=gain]', '0.01');
+  await page.dispatchEvent('[data-testid=gain]', 'change');
+  await flutterChange(before);
+  const g = onset(cli(['analyze', 'www/data/typical-section-flap.json', '--closed-loop', '--gain', '0.01', '--json']));
+  assert.ok(rel(await value('flutter-velocity'), g.velocity) < 1e-6);
+  // the table gets closed-loop rows beside the open-loop ones
+  await page.waitForSelector('[data-testid=method-table] tr[data-method="pk@cl"][data-order]', { timeout: 60000 });
+  await page.screenshot({ path: path.join(artifacts, 'closed-loop.png'), fullPage: true });
+});
+
 test('no console errors and no request outside the page\'s origin', () => {
   assert.deepEqual(consoleErrors, []);
   assert.deepEqual(foreign, []);

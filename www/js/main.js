@@ -26,6 +26,9 @@ const app = {
   tableGen: 0,
   entry: [0, 0],
   fitDirty: true,
+  closed: false,
+  gain: NaN,
+  ctlOriginal: '',
 };
 
 // ---------- errors ----------
@@ -217,7 +220,7 @@ function update() {
   um.textContent = `${ms.toFixed(1)} ms`;
   um.dataset.value = String(ms);
   showError(err);
-  if (moved) scheduleTable(['nonpade-real']);
+  if (moved) scheduleTable(app.closed ? ['nonpade-real', 'nonpade-real@cl', 'nonpade'] : ['nonpade-real']);
   updateLiveRow(ms);
 }
 
@@ -234,10 +237,18 @@ const METHODS = [
   ['k', 'k-method'],
 ];
 
+const liveKey = () => (app.closed ? 'nonpade@cl' : 'nonpade');
+const refKey = () => (app.closed ? 'pk@cl' : 'pk');
+function tableKeys() {
+  const keys = [];
+  for (const [m] of METHODS) { keys.push(m); if (app.closed) keys.push(`${m}@cl`); }
+  return keys;
+}
+
 function updateLiveRow(ms) {
   if (!app.result) return;
-  app.table.set('nonpade', { an: app.result, ms });
-  renderTable('nonpade');
+  app.table.set(liveKey(), { an: app.result, ms });
+  renderTable(liveKey());
 }
 
 function scheduleTable(which) {
@@ -247,7 +258,7 @@ function scheduleTable(which) {
 }
 
 function computeTable(which, gen) {
-  const list = which.filter((m) => m !== 'nonpade');
+  const list = which.filter((m) => m !== liveKey());
   const next = () => {
     if (gen !== app.tableGen || !app.session) return;
     const m = list.shift();
@@ -255,9 +266,10 @@ function computeTable(which, gen) {
     $('table-status').textContent = `computing ${m}…`;
     const t0 = performance.now();
     try {
-      const an = app.session.analyzeMethod(m);
+      const [name, cl] = m.split('@');
+      const an = app.session.analyzeMethod(name, cl === 'cl');
       app.table.set(m, { an, ms: performance.now() - t0 });
-      if (m === 'pk') { app.pk = an; renderSummary(); drawPlots(); }
+      if (m === refKey()) { app.pk = an; renderSummary(); drawPlots(); }
     } catch (e) {
       app.table.set(m, { error: describe(e), ms: performance.now() - t0 });
     }
@@ -269,21 +281,24 @@ function computeTable(which, gen) {
 
 function renderTable(only) {
   const body = $('method-table').querySelector('tbody');
-  const refRow = app.table.get('pk');
+  const refRow = app.table.get(refKey());
   const ref = refRow && refRow.an && refRow.an.flutter.find((f) => f.kind === 'onset');
   const key = app.settings && app.settings.sweep.kind === 'dynamic-pressure' ? 'dynamic_pressure' : 'velocity';
-  const rows = METHODS.filter(([m]) => !only || m === only).map(([m, label]) => {
+  const labels = Object.fromEntries(METHODS);
+  const rows = tableKeys().filter((m) => !only || m === only).map((m) => {
+    const [name, cl] = m.split('@');
+    const label = `${labels[name]}${cl ? ' — closed loop' : app.closed ? ' — open loop' : ''}`;
     const tr = document.createElement('tr');
     tr.dataset.method = m;
-    if (m === 'pk') tr.className = 'ref';
-    if (m === 'nonpade') tr.className = 'live';
+    if (m === refKey()) tr.className = 'ref';
+    if (m === liveKey()) tr.className = 'live';
     const r = app.table.get(m);
     const cells = [label];
     if (!r) cells.push('…', '', '', '', '', '', '');
     else if (r.error) cells.push({ err: r.error });
     else {
       const f = r.an.flutter.find((x) => x.kind === 'onset');
-      if (f) cells.push(vText(velSI(f.velocity)), qText(presSI(f.dynamic_pressure)), fmt(f.frequency, 6), fmt(f.frequency / TWO_PI, 6), m === 'pk' ? '—' : ref ? pct(f[key], ref[key]) : '…');
+      if (f) cells.push(vText(velSI(f.velocity)), qText(presSI(f.dynamic_pressure)), fmt(f.frequency, 6), fmt(f.frequency / TWO_PI, 6), m === refKey() ? '—' : ref ? pct(f[key], ref[key]) : '…');
       else cells.push('no flutter', '', '', '', '');
       cells.push(String(r.an.order), r.ms.toFixed(1));
     }
@@ -321,6 +336,9 @@ function adopt(session) {
   app.table = new Map();
   app.invalid.clear();
   app.pending.clear();
+  app.closed = false;
+  app.gain = NaN;
+  fillControl();
   $('dataset-name').textContent = app.info.name || '(unnamed)';
   $('dataset-desc').textContent = app.info.description || '';
   $('dataset-desc').title = app.info.description || '';
@@ -332,7 +350,7 @@ function adopt(session) {
   update();
   fillEntries();
   drawFit();
-  scheduleTable(METHODS.map((m) => m[0]));
+  scheduleTable(tableKeys());
 }
 
 function currentBlock() {
@@ -438,7 +456,132 @@ function applySweep(ev) {
   app.table = new Map();
   app.fitDirty = true;
   update();
-  scheduleTable(METHODS.map((m) => m[0]));
+  scheduleTable(tableKeys());
+}
+
+// ---------- control ----------
+const PRESETS = [
+  ['data', "the data's own section", null],
+  ['act300', 'actuator: 3rd order, 300 rad/s', (c) => { c.actuator = act3(300); }],
+  ['act1000', 'actuator: 3rd order, 1000 rad/s', (c) => { c.actuator = act3(1000); }],
+  ['lag200', 'law: first-order lag 200 rad/s', (c) => { c.law = { num: [200], den: [1, 200] }; }],
+  ['unit', 'law: 1 (no dynamics)', (c) => { c.law = { num: [1], den: [1] }; }],
+];
+function act3(w) { return { num: [w ** 3], den: [1, 2.4 * w, 2.4 * w * w, w ** 3] }; }
+const polyText = (p) => (p ? p.map((x) => +x.toPrecision(10)).join(', ') : '');
+const polyParse = (t) => t.split(',').map((x) => x.trim()).filter((x) => x !== '').map(Number);
+
+function fillControl() {
+  const sec = $('control');
+  app.ctlOriginal = app.info.has_control ? app.session.controlJson() : '';
+  sec.hidden = !app.info.has_control;
+  if (!app.info.has_control) return;
+  $('loop').checked = false;
+  const sel = $('ctl-preset');
+  if (!sel.options.length) sel.append(...PRESETS.map(([v, t]) => { const o = document.createElement('option'); o.value = v; o.textContent = t; return o; }));
+  sel.value = 'data';
+  showControl(JSON.parse(app.ctlOriginal));
+}
+
+function showControl(c) {
+  $('act-num').value = polyText(c.actuator.num);
+  $('act-den').value = polyText(c.actuator.den);
+  const tf = c.law && c.law.num;
+  $('law-num').value = tf ? polyText(c.law.num) : '(state space)';
+  $('law-den').value = tf ? polyText(c.law.den) : '(state space)';
+  $('law-num').disabled = !tf; $('law-den').disabled = !tf;
+  const g = Number.isFinite(app.gain) ? app.gain : c.gain ?? 1;
+  $('gain').value = g;
+  const span = Math.max(1e-6, 3 * Math.abs(c.gain || 1));
+  const sl = $('gain-slider');
+  sl.min = String(-span); sl.max = String(span); sl.step = String(span / 500); sl.value = String(g);
+  const n = app.info.n;
+  const ms = $('sensor-mode');
+  ms.replaceChildren();
+  const shape = c.sensor.shape;
+  const one = shape.filter((x) => x !== 0).length === 1 ? shape.findIndex((x) => x !== 0) : -1;
+  const own = document.createElement('option'); own.value = 'data'; own.textContent = `the data's shape [${shape.map((x) => +x.toPrecision(4)).join(', ')}]`;
+  ms.append(own);
+  for (let i = 0; i < n; i++) { const o = document.createElement('option'); o.value = String(i); o.textContent = `mode ${i}: ${app.info.modes[i].name}`; ms.append(o); }
+  ms.value = one >= 0 && shape[one] === 1 ? String(one) : 'data';
+  $('sensor-qty').value = c.sensor.quantity;
+  $('ctl-desc').textContent = `(surface “${c.surface}”; u = gain · law(s) · y, δ = actuator(s) · u)`;
+}
+
+function currentControl() {
+  const c = JSON.parse(app.session.controlJson());
+  c.actuator = { num: polyParse($('act-num').value), den: polyParse($('act-den').value) };
+  if (!$('law-num').disabled) c.law = { num: polyParse($('law-num').value), den: polyParse($('law-den').value) };
+  const m = $('sensor-mode').value;
+  if (m !== 'data') c.sensor.shape = Array.from({ length: app.info.n }, (_, i) => (i === Number(m) ? 1 : 0));
+  c.sensor.quantity = $('sensor-qty').value;
+  return c;
+}
+
+function applyLoop() {
+  try {
+    app.session.setLoop(app.closed, app.gain);
+    const before = JSON.stringify(app.settings.windows);
+    app.settings = app.session.settings();
+    if (JSON.stringify(app.settings.windows) !== before) { app.strips.setWindows(app.settings.windows); app.fitDirty = true; }
+  } catch (e) {
+    showError(describe(e));
+    app.closed = false; $('loop').checked = false;
+    try { app.session.setLoop(false, NaN); } catch { /* open loop always works */ }
+    return false;
+  }
+  return true;
+}
+
+function loopChanged(full) {
+  if (!applyLoop()) return;
+  app.pk = null;
+  if (full) app.table = new Map();
+  renderTable();
+  update();
+  scheduleTable(full ? tableKeys() : tableKeys().filter((k) => k.endsWith('@cl')));
+}
+
+function wireControl() {
+  $('loop').addEventListener('change', () => { app.closed = $('loop').checked; loopChanged(true); });
+  // the slider is live (one update per frame, windows kept); a typed gain or the slider's
+  // release also lets automatic windows follow the new flutter point, as the command line does
+  const setGain = (g, from, live) => {
+    if (!Number.isFinite(g)) return;
+    app.gain = g;
+    if (from !== 'input') $('gain').value = String(+g.toPrecision(8));
+    if (from !== 'slider') $('gain-slider').value = String(g);
+    if (live) { try { app.session.setGain(g); } catch (e) { showError(describe(e)); return; } } else if (!applyLoop()) return;
+    if (!app.closed) return;
+    app.pk = null;
+    // closed-loop rows of the old gain are stale: show them as pending until recomputed
+    for (const k of [...app.table.keys()]) if (k.endsWith('@cl') && k !== liveKey()) app.table.delete(k);
+    renderTable();
+    schedule();
+    clearTimeout(app.gainTimer);
+    app.gainTimer = setTimeout(() => scheduleTable(tableKeys().filter((k) => k.endsWith('@cl'))), 200);
+  };
+  $('gain').addEventListener('change', () => setGain(parseFloat($('gain').value), 'input', false));
+  $('gain-slider').addEventListener('input', () => setGain(parseFloat($('gain-slider').value), 'slider', true));
+  $('gain-slider').addEventListener('change', () => setGain(parseFloat($('gain-slider').value), 'slider', false));
+  $('ctl-preset').addEventListener('change', () => {
+    const p = PRESETS.find((x) => x[0] === $('ctl-preset').value);
+    const c = p && p[2] ? currentControl() : JSON.parse(app.ctlOriginal);
+    if (p && p[2]) p[2](c);
+    if (!p || !p[2]) app.gain = NaN;
+    showControl(c);
+  });
+  $('ctl-apply').addEventListener('click', () => {
+    let c;
+    try {
+      c = currentControl();
+      if (c.actuator.num.some((x) => !Number.isFinite(x)) || c.actuator.den.some((x) => !Number.isFinite(x))) throw new Error('control.actuator: the coefficients must be numbers separated by commas');
+      if (c.law.num && (c.law.num.some((x) => !Number.isFinite(x)) || c.law.den.some((x) => !Number.isFinite(x)))) throw new Error('control.law: the coefficients must be numbers separated by commas');
+      app.session.setControl(JSON.stringify(c));
+    } catch (e) { showError(describe(e)); return; }
+    showError('');
+    loopChanged(true);
+  });
 }
 
 // ---------- wiring ----------
@@ -447,7 +590,7 @@ function wire() {
     onWindow: (i, lo, hi) => { app.pending.set(i, [lo, hi]); schedule(); },
     onZeroC0: (i, on) => {
       try { app.session.setZeroC0(i, on); app.settings = app.session.settings(); } catch (e) { showError(describe(e)); return; }
-      app.fitDirty = true; schedule(); scheduleTable(['nonpade-real']);
+      app.fitDirty = true; schedule(); scheduleTable(app.closed ? ['nonpade-real', 'nonpade-real@cl', 'nonpade'] : ['nonpade-real']);
     },
     onReset: (i) => { const w = app.settings.auto[i]; app.strips.rows[i].lo = w[0]; app.strips.rows[i].hi = w[1]; app.strips.sync(i); app.pending.set(i, w); schedule(); },
   });
@@ -456,11 +599,12 @@ function wire() {
     app.strips.setWindows(ws);
     app.fitDirty = true;
     schedule();
-    scheduleTable(['nonpade-real']);
+    scheduleTable(app.closed ? ['nonpade-real', 'nonpade-real@cl', 'nonpade'] : ['nonpade-real']);
   };
   $('w-auto').addEventListener('click', () => setAll(app.settings.auto));
   $('w-full').addEventListener('click', () => { const k = currentBlock().k; setAll(app.settings.windows.map(() => [k[0], k[k.length - 1]])); });
   $('w-log').addEventListener('change', () => app.strips.setLog($('w-log').checked));
+  wireControl();
   $('sweep-form').addEventListener('submit', applySweep);
   $('sw-kind').addEventListener('change', () => { $('sw-density-l').hidden = $('sw-kind').value !== 'velocity'; $('sw-velocity-l').hidden = $('sw-kind').value === 'velocity'; });
   $('units').addEventListener('change', () => {
