@@ -534,50 +534,79 @@ fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hi
             (C64::new(0.0, w), Some(x))
         }).collect(),
     };
-    let mut out = Vec::with_capacity(starts.len());
-    for (p0, x0) in starts {
-        let mut p = p0;
-        let mut x = x0;
-        let mut k = p.im.max(0.0) * st.bref / c.velocity;
-        let mut last = None;
-        for _ in 0..100 {
-            let quad = pk_quadratic(st, interp, kfloor, c, k, p);
-            let ps = quad.eigenvalues()?;
-            // nearest root in the upper half plane, eigenvector correlation breaking near-ties
-            let mut best = None;
-            let mut bscore = f64::INFINITY;
-            for &q in ps.iter().filter(|q| q.im >= -1e-9 * st.omega_scale) {
-                let d = (q - p).norm() / (0.05 * p.norm() + 1e-3 * st.omega_scale);
-                let mac = match &x {
-                    Some(xv) => mac(xv, &quad.eigenvector(q)),
-                    None => 1.0,
-                };
-                let score = d + 0.5 * (1.0 - mac);
-                if score < bscore {
-                    bscore = score;
-                    best = Some(q);
-                }
-            }
-            let q = match best {
-                Some(q) => q,
-                None => break,
-            };
-            let knew = q.im.max(0.0) * st.bref / c.velocity;
-            let moved = (q - p).norm();
-            p = q;
-            let xv = quad.eigenvector(q);
-            x = Some(xv.clone());
-            last = Some(Root { p: q, x: xv });
-            if (knew - k).abs() <= 1e-8 && (st.control.is_none() || moved <= 1e-10 * q.norm()) {
-                break;
-            }
-            k = knew;
-        }
-        if let Some(r) = last {
-            out.push(r);
+    let mut out: Vec<(usize, Root)> = Vec::with_capacity(starts.len());
+    for (i, (p0, x0)) in starts.iter().enumerate() {
+        if let Some(r) = pk_iterate(st, interp, kfloor, c, *p0, x0.clone(), &[])? {
+            out.push((i, r));
         }
     }
-    Ok(out)
+    // Two starts that converged to the same root lost one root: the start farther from the
+    // shared root is iterated again with that root excluded (this happens when a strong closed
+    // loop pulls two roots close together).
+    for a in 0..out.len() {
+        for b in a + 1..out.len() {
+            let (pa, pb) = (out[a].1.p, out[b].1.p);
+            if (pa - pb).norm() > 1e-7 * pa.norm().max(pb.norm()) {
+                continue;
+            }
+            let far = if (starts[out[a].0].0 - pa).norm() > (starts[out[b].0].0 - pb).norm() { a } else { b };
+            let (p0, x0) = &starts[out[far].0];
+            if let Some(r) = pk_iterate(st, interp, kfloor, c, *p0, x0.clone(), &[pa])? {
+                if (r.p - pa).norm() > 1e-7 * pa.norm() {
+                    out[far].1 = r;
+                }
+            }
+        }
+    }
+    Ok(out.into_iter().map(|(_, r)| r).collect())
+}
+
+/// The p-k iteration of one root from (p0, x0): solve the quadratic at the current k (and, with
+/// a closed loop, the loop at the current root), take the root nearest to the current one
+/// (eigenvector correlation breaking near-ties, roots within 1e-3 |p| of `exclude` skipped),
+/// until k and p settle.
+fn pk_iterate(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, p0: C64, x0: Option<DVector<C64>>, exclude: &[C64]) -> Result<Option<Root>> {
+    let mut p = p0;
+    let mut x = x0;
+    let mut k = p.im.max(0.0) * st.bref / c.velocity;
+    let mut last = None;
+    for _ in 0..100 {
+        let quad = pk_quadratic(st, interp, kfloor, c, k, p);
+        let ps = quad.eigenvalues()?;
+        // nearest root in the upper half plane, eigenvector correlation breaking near-ties
+        let mut best = None;
+        let mut bscore = f64::INFINITY;
+        for &q in ps.iter().filter(|q| q.im >= -1e-9 * st.omega_scale) {
+            if exclude.iter().any(|e| (q - e).norm() <= 1e-3 * e.norm()) {
+                continue;
+            }
+            let d = (q - p).norm() / (0.05 * p.norm() + 1e-3 * st.omega_scale);
+            let mac = match &x {
+                Some(xv) => mac(xv, &quad.eigenvector(q)),
+                None => 1.0,
+            };
+            let score = d + 0.5 * (1.0 - mac);
+            if score < bscore {
+                bscore = score;
+                best = Some(q);
+            }
+        }
+        let q = match best {
+            Some(q) => q,
+            None => break,
+        };
+        let knew = q.im.max(0.0) * st.bref / c.velocity;
+        let moved = (q - p).norm();
+        p = q;
+        let xv = quad.eigenvector(q);
+        x = Some(xv.clone());
+        last = Some(Root { p: q, x: xv });
+        if (knew - k).abs() <= 1e-8 && (st.control.is_none() || moved <= 1e-10 * q.norm()) {
+            break;
+        }
+        k = knew;
+    }
+    Ok(last)
 }
 
 /// Modal assurance criterion of two complex vectors.

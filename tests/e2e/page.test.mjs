@@ -205,6 +205,24 @@ test('closing the loop on the flap sample moves the point to the command line\'s
   await page.screenshot({ path: path.join(artifacts, 'closed-loop.png'), fullPage: true });
 });
 
+test('once loaded the page keeps working offline', async () => {
+  await context.setOffline(true);
+  try {
+    const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+    await page.fill('[data-testid=window-kmax-1]', '0.4');
+    await page.dispatchEvent('[data-testid=window-kmax-1]', 'change');
+    await flutterChange(before);
+    assert.ok(Number.isFinite(await value('flutter-velocity')));
+    // a sample fetched before is served by the page's service worker
+    const b2 = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+    await page.selectOption('[data-testid=sample-select]', 'goland.json');
+    await flutterChange(b2);
+    assert.equal(await page.isHidden('[data-testid=error]'), true);
+  } finally {
+    await context.setOffline(false);
+  }
+});
+
 test('no console errors and no request outside the page\'s origin', () => {
   assert.deepEqual(consoleErrors, []);
   assert.deepEqual(foreign, []);

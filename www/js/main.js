@@ -99,16 +99,18 @@ function branchSeries(an, dashed) {
   an.branches.forEach((b) => {
     const x = [], g = [], f = [], re = [], im = [], pt = [];
     for (let j = 0; j < b.im.length; j++) {
-      if (b.im[j] <= oscill) continue;
       const px = paramDisplay(b.param[j]);
-      x.push(px); g.push(b.g[j]); f.push(b.im[j] / TWO_PI); re.push(b.re[j]); im.push(b.im[j]); pt.push(fmt(px, 5));
+      // the locus shows every root (real ones too: divergence, rigid modes, actuator and law
+      // poles); V-g and V-f only the oscillatory ones
+      re.push(b.re[j]); im.push(b.im[j]); pt.push(fmt(px, 5));
+      if (b.im[j] <= oscill) continue;
+      x.push(px); g.push(b.g[j]); f.push(b.im[j] / TWO_PI);
     }
-    if (!x.length) return;
+    if (!re.length) return;
     const color = COLORS[b.mode % COLORS.length];
     const name = `${dashed ? 'p-k ' : ''}${modeLabel(b.mode)}`;
     const base = { color, name, dash: dashed ? [5, 4] : null, width: dashed ? 1.2 : 1.8 };
-    vg.push({ ...base, x, y: g });
-    vf.push({ ...base, x, y: f });
+    if (x.length) { vg.push({ ...base, x, y: g }); vf.push({ ...base, x, y: f }); }
     if (!dashed) loc.push({ ...base, x: re, y: im, mode: 'both', radius: 1.8, ptext: pt });
   });
   return { vg, vf, loc };
