@@ -68,7 +68,7 @@ fn closed_loop_pk_matches_the_exact_solve_with_analytic_flap_forces() {
     assert!(rel(w, we) < 3e-3, "closed-loop p-k {w} vs exact {we}");
     // the law moves the point: open loop flutters at 218 m/s
     let (uo, _, _) = ts.exact_flutter().unwrap();
-    assert!(ue > 1.03 * uo, "the documented law raises the flutter speed: {ue} vs {uo}");
+    assert!(ue > 1.05 * uo, "the documented law raises the flutter speed: {ue} vs {uo}");
     // the k-method is exact at g = 0 on the same table
     let (vk, _) = flutter_v(&model, &closed(&model, Method::K, Windows::Full, None));
     assert!(rel(vk, v) < 1e-4, "k {vk} vs p-k {v}");
@@ -112,7 +112,7 @@ fn a_law_of_the_opposite_sign_lowers_the_flutter_speed() {
     let model = flap_section().model().unwrap();
     let (open, _) = flutter_v(&model, &settings(&model, Method::PK, Windows::Full));
     let (good, _) = flutter_v(&model, &closed(&model, Method::PK, Windows::Full, None));
-    let (bad, _) = flutter_v(&model, &closed(&model, Method::PK, Windows::Full, Some(0.01)));
+    let (bad, _) = flutter_v(&model, &closed(&model, Method::PK, Windows::Full, Some(0.2)));
     assert!(good > open && bad < open, "documented law {good}, open {open}, opposite sign {bad}");
     let g = Goland { control_surface: true, ..Default::default() }.model().unwrap();
     let (open, _) = flutter_v(&g, &settings(&g, Method::PK, Windows::Full));

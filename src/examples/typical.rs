@@ -241,7 +241,7 @@ impl TypicalSection {
             }
             Some(f) if f.as_control => {
                 modes.push(Mode { name: "flap beta".into(), kind: ModeKind::Control });
-                description.push_str(" Control law (closed loop): plunge-rate feedback to the flap, beta = gain (h/b)', gain = -0.01 s, through a third-order actuator of 600 rad/s; it raises the p-k flutter speed from 218.4 to 226.2 m/s (+3.6 %), stable down to zero speed (larger plunge-rate gains destabilize the plunge mode at low speed: the exact zero-damping solve finds it).");
+                description.push_str(" Control law (closed loop): pitch feedback to the flap through a lead filter, beta = gain (s/10 + 1)/(s/100 + 1) theta, gain = -0.2 (trailing edge up for nose up), and a third-order actuator of 600 rad/s; it raises the p-k flutter speed from 218.4 to about 237 m/s (+8.6 %) and the static divergence from 282.8 to 286.4 m/s, stable down to zero speed.");
                 description.push_str(&format!(" Trailing-edge flap (Theodorsen's T-functions) as a control column: hinge c = {} semichords aft of midchord; beta in rad, trailing edge down. The flap's own inertia is left out (an actuator drives it).", f.c));
                 "typical-section-flap"
             }
@@ -375,16 +375,16 @@ pub fn actuator_tf(w: f64) -> serde_json::Value {
     serde_json::json!({"num": [w * w * w], "den": [1.0, 2.4 * w, 2.4 * w * w, w * w * w]})
 }
 
-/// The typical section's documented law: plunge-rate feedback to the flap, gain -0.01.
+/// The typical section's documented law: pitch through a lead filter to the flap, gain -0.2.
 fn flap_control(n: usize) -> serde_json::Value {
     let mut shape = vec![0.0; n];
-    shape[0] = 1.0;
+    shape[1] = 1.0;
     serde_json::json!({
         "surface": "flap beta",
         "actuator": actuator_tf(600.0),
-        "sensor": {"shape": shape, "quantity": "velocity"},
-        "law": {"num": [1.0], "den": [1.0]},
-        "gain": -0.01
+        "sensor": {"shape": shape, "quantity": "displacement"},
+        "law": {"num": [0.1, 1.0], "den": [0.01, 1.0]},
+        "gain": -0.2
     })
 }
 
