@@ -52,7 +52,7 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
         SweepKind::Velocity => ("VELOCITY", ""),
         SweepKind::DynamicPressure => ("DYN. PRESSURE", ""),
     };
-    let _ = writeln!(s, "flutterlab {} | {} | Mach {} | order {} | {} sweep {} to {} ({} points)", an.method.name(), model.name, an.mach, an.order,
+    let _ = writeln!(s, "flutterlab {} | {} | Mach {} | {} loop | order {} | {} sweep {} to {} ({} points)", an.method.name(), model.name, an.mach, if an.closed_loop { "closed" } else { "open" }, an.order,
         match an.sweep.kind { SweepKind::Velocity => format!("velocity (density {})", an.sweep.density), SweepKind::DynamicPressure => format!("dynamic-pressure (velocity {})", an.sweep.velocity) },
         an.sweep.from, an.sweep.to, an.sweep.points);
     for (b, br) in an.branches.iter().enumerate() {

@@ -122,3 +122,35 @@ fn readme_goland_commands_show_the_published_flutter_point() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--units"));
 }
+
+#[test]
+fn closed_loop_on_the_command_line() {
+    let out = tmp("flap.json");
+    let o = flutterlab(&["generate", "typical-section", "--flap-as-control", "-o", &out]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["analyze", out.as_str(), "--method", "pk", "--json"];
+        args.extend_from_slice(extra);
+        let o = flutterlab(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let open = run(&[]);
+    let closed = run(&["--closed-loop"]);
+    let zero = run(&["--closed-loop", "--gain", "0"]);
+    assert_eq!(open["loop"], "open");
+    assert_eq!(closed["loop"], "closed");
+    let v = |r: &serde_json::Value| r["flutter"].as_array().unwrap().iter().find(|f| f["kind"] == "onset").unwrap()["velocity"].as_f64().unwrap();
+    assert!(v(&closed) > 1.05 * v(&open), "the documented law raises the flutter speed");
+    assert!(rel(v(&zero), v(&open)) < 1e-8);
+    // the non-Padé order: 2n + 3 actuator states + 1 law state
+    let o = flutterlab(&["analyze", &out, "--closed-loop", "--json"]);
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["order"], 8);
+    let o = flutterlab(&["analyze", &out, "--gain", "2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--closed-loop"));
+    let o = flutterlab(&["analyze", &format!("{BAH}/../../../www/data/typical-section.json"), "--closed-loop"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("control section"));
+}
