@@ -131,6 +131,49 @@ test('a sample switch loads that sample and its flutter point', async () => {
   await page.screenshot({ path: path.join(artifacts, 'goland.png'), fullPage: true });
 });
 
+test('Full and Auto buttons set the windows the command line uses for --windows full and auto', async () => {
+  let before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.selectOption('[data-testid=sample-select]', 'bah-plane.json');
+  await flutterChange(before);
+  before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.click('[data-testid=windows-full]');
+  await flutterChange(before);
+  const full = onset(cli(['analyze', 'www/data/bah-plane.json', '--windows', 'full', '--json']));
+  assert.ok(rel(await value('flutter-velocity'), full.velocity) < 1e-6, `full ${await value('flutter-velocity')} vs ${full.velocity}`);
+  before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.click('[data-testid=windows-auto]');
+  await flutterChange(before);
+  const auto = onset(cli(['analyze', 'www/data/bah-plane.json', '--json']));
+  assert.ok(rel(await value('flutter-velocity'), auto.velocity) < 1e-6);
+});
+
+test('a dynamic-pressure sweep gives the command line\'s flutter dynamic pressure', async () => {
+  let before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.selectOption('[data-testid=sample-select]', 'typical-section.json');
+  await flutterChange(before);
+  before = await page.getAttribute('[data-testid=flutter-dynamic-pressure]', 'data-value');
+  await page.selectOption('[data-testid=sweep-kind]', 'dynamic-pressure');
+  await page.fill('[data-testid=sweep-velocity]', '220');
+  await page.click('#sweep-form button[type=submit]');
+  await page.waitForFunction((b) => document.querySelector('[data-testid=flutter-dynamic-pressure]').dataset.value !== b, before, { timeout: 20000 });
+  const from = await page.inputValue('[data-testid=sweep-from]');
+  const to = await page.inputValue('[data-testid=sweep-to]');
+  const points = await page.inputValue('[data-testid=sweep-points]');
+  const want = onset(cli(['analyze', 'www/data/typical-section.json', '--sweep', 'dynamic-pressure', '--velocity', '220', '--from', from, '--to', to, '--points', points, '--json']));
+  assert.ok(rel(await value('flutter-dynamic-pressure'), want.dynamic_pressure) < 1e-6, `q ${await value('flutter-dynamic-pressure')} vs ${want.dynamic_pressure}`);
+});
+
+test('a file dropped on the page is loaded', async () => {
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  const text = fs.readFileSync(path.join(root, 'www/data/typical-section-3dof.json'), 'utf8');
+  const dt = await page.evaluateHandle((t) => { const d = new DataTransfer(); d.items.add(new File([t], 'dropped.json', { type: 'application/json' })); return d; }, text);
+  await page.dispatchEvent('body', 'drop', { dataTransfer: dt });
+  await flutterChange(before);
+  const want = onset(cli(['analyze', 'www/data/typical-section-3dof.json', '--json']));
+  assert.ok(rel(await value('flutter-velocity'), want.velocity) < 1e-6);
+  assert.equal(await page.textContent('#dataset-name'), 'typical-section-flap3');
+});
+
 test('a Nastran set loaded through the file input is imported in the page', async () => {
   const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
   const dir = path.join(root, 'tests', 'data', 'bah_plane');
