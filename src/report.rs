@@ -41,7 +41,44 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
         },
         "flutter": flutter,
         "divergence": divergence,
+        "unstable_at_start": unstable_at_start(an, model),
     })
+}
+
+/// A root whose eigenvector is mostly rigid-body motion (a flight-dynamics root, which the
+/// structural flutter analysis does not judge).
+fn rigid_dominated(r: &crate::flutter::Root, model: &Model) -> bool {
+    let mut best = 0;
+    let mut bv = -1.0;
+    for i in 0..r.x.len() {
+        let v = r.x[i].norm_sqr() * model.mass[(i, i)].abs();
+        if v > bv {
+            bv = v;
+            best = i;
+        }
+    }
+    model.modes.get(best).map(|m| m.kind == crate::model::ModeKind::Rigid).unwrap_or(false)
+}
+
+/// Oscillatory branches whose first root, at the start of the sweep, already has g > 0 (loaded
+/// by the air) at a reduced frequency inside the table: their flutter lies below the sweep's
+/// range, which no crossing can show. Roots beyond the table's largest k are extrapolations
+/// of every method and are not judged, nor rigid-body roots, nor the k-method's branches,
+/// which run over k.
+pub fn unstable_at_start(an: &Analysis, model: &Model) -> Vec<usize> {
+    let kmax = model.aero.iter().find(|b| (b.mach - an.mach).abs() <= 1e-9).or(model.aero.first()).map(|b| b.k[b.k.len() - 1]).unwrap_or(0.0);
+    let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
+    let v0 = an.sweep.condition(an.sweep.from).velocity;
+    an.branches
+        .iter()
+        .enumerate()
+        .filter(|(_, br)| {
+            an.branch_params.is_empty()
+                && br.start == 0
+                && br.roots.first().map(|r| r.p.im > 1e-6 * wmax && r.p.im * model.reference_length / v0 <= kmax && damping(r.p) > crate::flutter::UNLOADED_G && !rigid_dominated(r, model)).unwrap_or(false)
+        })
+        .map(|(b, _)| b)
+        .collect()
 }
 
 /// The readable report.
@@ -55,6 +92,10 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
     let _ = writeln!(s, "flutterlab {} | {} | Mach {} | {} loop | order {} | {} sweep {} to {} ({} points)", an.method.name(), model.name, an.mach, if an.closed_loop { "closed" } else { "open" }, an.order,
         match an.sweep.kind { SweepKind::Velocity => format!("velocity (density {})", an.sweep.density), SweepKind::DynamicPressure => format!("dynamic-pressure (velocity {})", an.sweep.velocity) },
         an.sweep.from, an.sweep.to, an.sweep.points);
+    let unstable = unstable_at_start(an, model);
+    if !unstable.is_empty() {
+        let _ = writeln!(s, "WARNING: root(s) {:?} already have g > 0 at the start of the sweep: their flutter lies below {}", unstable, an.sweep.from);
+    }
     for (b, br) in an.branches.iter().enumerate() {
         let first = &br.roots[0];
         if first.p.im <= 0.0 && br.roots.iter().all(|r| r.p.im.abs() < 1e-9) {

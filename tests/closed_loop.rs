@@ -119,6 +119,13 @@ fn a_law_of_the_opposite_sign_lowers_the_flutter_speed() {
     let (good, _) = flutter_v(&g, &closed(&g, Method::PK, Windows::Full, None));
     let (bad, _) = flutter_v(&g, &closed(&g, Method::K, Windows::Full, Some(-0.05)));
     assert!(good > 1.05 * open && bad < open, "Goland: documented law {good}, open {open}, opposite sign (k-method) {bad}");
+    // p-k sees the same: with the opposite sign the torsion root is already unstable at the
+    // start of the sweep (100 ft/s), which the report flags instead of a crossing
+    let an = flutter::analyze(&g, &closed(&g, Method::PK, Windows::Full, Some(-0.05))).unwrap();
+    assert!(an.flutter_point().is_none());
+    assert_eq!(flutterlab::report::unstable_at_start(&an, &g).len(), 1);
+    let ok = flutter::analyze(&g, &closed(&g, Method::PK, Windows::Full, None)).unwrap();
+    assert!(flutterlab::report::unstable_at_start(&ok, &g).is_empty());
 }
 
 #[test]

@@ -43,6 +43,8 @@ fn every_sample_has_a_description_and_a_sweep_that_covers_its_flutter_point() {
         let f = an.flutter_point().unwrap_or_else(|| panic!("{file}: no flutter in its own sweep"));
         let sw = model.sweep.as_ref().unwrap();
         assert!(f.velocity > sw.from && f.velocity < sw.to, "{file}: flutter {} outside the sweep", f.velocity);
+        // no root is unstable before the sweep starts (its flutter would be hidden below it)
+        assert!(flutterlab::report::unstable_at_start(&an, &model).is_empty(), "{file}: a root is unstable at the sweep start");
     }
     let bah = std::fs::read_to_string(format!("{ROOT}/www/data/bah-plane.json")).unwrap();
     assert!(bah.contains("BSD-3-Clause") && bah.contains("Steven Doyle"), "the BAH sample must carry its license notice");

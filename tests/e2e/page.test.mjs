@@ -248,17 +248,33 @@ test('closing the loop on the flap sample moves the point to the command line\'s
   await page.screenshot({ path: path.join(artifacts, 'closed-loop.png'), fullPage: true });
 });
 
+test('a root unstable before the sweep starts is flagged, not hidden', async () => {
+  let before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.selectOption('[data-testid=sample-select]', 'goland.json');
+  await flutterChange(before);
+  assert.equal(await page.isHidden('[data-testid=unstable-at-start]'), true);
+  await page.check('[data-testid=loop-toggle]');
+  await page.fill('[data-testid=gain]', '-0.05');
+  await page.dispatchEvent('[data-testid=gain]', 'change');
+  await page.waitForSelector('[data-testid=unstable-at-start]:not([hidden])', { timeout: 30000 });
+  assert.match(await page.textContent('[data-testid=unstable-at-start]'), /torsion 1/);
+  const r = cli(['analyze', 'www/data/goland.json', '--closed-loop', '--gain', '-0.05', '--json']);
+  assert.equal(r.unstable_at_start.length, 1);
+  await page.uncheck('[data-testid=loop-toggle]');
+  await page.waitForSelector('[data-testid=unstable-at-start][hidden]', { state: 'attached', timeout: 30000 });
+});
+
 test('once loaded the page keeps working offline', async () => {
   await context.setOffline(true);
   try {
     const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
-    await page.fill('[data-testid=window-kmax-1]', '0.4');
-    await page.dispatchEvent('[data-testid=window-kmax-1]', 'change');
+    await page.fill('[data-testid=window-kmax-0]', '1');
+    await page.dispatchEvent('[data-testid=window-kmax-0]', 'change');
     await flutterChange(before);
     assert.ok(Number.isFinite(await value('flutter-velocity')));
     // a sample fetched before is served by the page's service worker
     const b2 = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
-    await page.selectOption('[data-testid=sample-select]', 'goland.json');
+    await page.selectOption('[data-testid=sample-select]', 'typical-section.json');
     await flutterChange(b2);
     assert.equal(await page.isHidden('[data-testid=error]'), true);
   } finally {

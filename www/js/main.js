@@ -185,6 +185,10 @@ function renderSummary() {
   $('rd').textContent = f && r ? `${pct(f[key], r[key])} in ${key === 'velocity' ? 'V' : 'q'}, ${pct(f.frequency, r.frequency)} in ω` : '—';
   const d = an && an.divergence[0];
   $('divergence').textContent = d ? `divergence: ${vText(velSI(d.velocity))}, q ${qText(presSI(d.dynamic_pressure))}` : an ? 'no divergence in the sweep range' : '';
+  const un = $('unstable');
+  const list = an ? an.unstable_at_start || [] : [];
+  un.hidden = list.length === 0;
+  un.textContent = list.length ? `unstable already at the start of the sweep (${list.map((b) => modeLabel(an.branches[b].mode)).join('; ')}): its flutter lies below the range — lower “from”` : '';
   if (app.strips) app.strips.setMark(f ? f.k : null);
 }
 
