@@ -213,6 +213,15 @@ test('no flutter in the range says so and leaves data-value empty', async () => 
   await flutterChange(before);
   const want = onset(cli(['analyze', 'www/data/typical-section.json', '--json']));
   assert.ok(rel(await value('flutter-velocity'), want.velocity) < 1e-6);
+  // a bad sweep entry is refused with a message (no NaN) and changes nothing
+  await page.fill('[data-testid=sweep-to]', '');
+  await page.click('#sweep-form button[type=submit]');
+  await page.waitForSelector('[data-testid=error]:not([hidden])');
+  assert.match(await page.textContent('[data-testid=error]'), /sweep: “to” is not a number/);
+  await page.fill('[data-testid=sweep-to]', '1');
+  await page.click('#sweep-form button[type=submit]');
+  await page.waitForFunction(() => /sweep range/.test(document.querySelector('[data-testid=error]').textContent));
+  assert.ok(rel(await value('flutter-velocity'), want.velocity) < 1e-6, 'the previous sweep stays');
   // a sweep that stops below the flutter speed
   await page.fill('[data-testid=sweep-to]', String(0.5 * want.velocity));
   await page.click('#sweep-form button[type=submit]');

@@ -436,6 +436,9 @@ function applySweep(ev) {
   const kind = $('sw-kind').value;
   const isV = kind === 'velocity';
   const num = (id) => parseFloat($(id).value);
+  const fields = [['sw-from', 'from'], ['sw-to', 'to'], ['sw-points', 'points'], [isV ? 'sw-density' : 'sw-velocity', isV ? 'density' : 'velocity']];
+  const bad = fields.find(([id]) => !Number.isFinite(num(id)));
+  if (bad) { showError(`sweep: “${bad[1]}” is not a number`); return; }
   const back = (x) => (isV ? fromDisplay(x, 'velocity', app.system) / app.conv.velocity : fromDisplay(x, 'pressure', app.system) / app.conv.pressure);
   const old = app.settings.sweep;
   let from = back(num('sw-from')), to = back(num('sw-to'));
