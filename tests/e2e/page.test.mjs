@@ -28,6 +28,14 @@ const onset = (report) => report.flutter.find((f) => f.kind === 'onset');
 const rel = (a, b) => Math.abs(a - b) / Math.abs(b);
 const value = async (id) => parseFloat(await page.getAttribute(`[data-testid=${id}]`, 'data-value'));
 
+/** Pick a sample and wait until its flutter point is on the page; returns the new data-value. */
+async function selectSample(file) {
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.selectOption('[data-testid=sample-select]', file);
+  await flutterChange(before);
+  return page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+}
+
 async function flutterChange(before) {
   await page.waitForFunction((b) => document.querySelector('[data-testid=flutter-velocity]').dataset.value !== b, before, { timeout: 20000 });
 }
@@ -116,9 +124,7 @@ test('moving the flutter mode\'s window updates the point to the command line\'s
 });
 
 test('a sample switch loads that sample and its flutter point', async () => {
-  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
-  await page.selectOption('[data-testid=sample-select]', 'goland.json');
-  await flutterChange(before);
+  await selectSample('goland.json');
   const want = onset(cli(['analyze', 'www/data/goland.json', '--json']));
   // Goland is stored in US units (ft/s); data-value is SI (m/s)
   assert.ok(rel(await value('flutter-velocity'), want.velocity * 0.3048) < 1e-6, `V ${await value('flutter-velocity')} vs ${want.velocity * 0.3048}`);
@@ -132,10 +138,7 @@ test('a sample switch loads that sample and its flutter point', async () => {
 });
 
 test('Full and Auto buttons set the windows the command line uses for --windows full and auto', async () => {
-  let before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
-  await page.selectOption('[data-testid=sample-select]', 'bah-plane.json');
-  await flutterChange(before);
-  before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  let before = await selectSample('bah-plane.json');
   await page.click('[data-testid=windows-full]');
   await flutterChange(before);
   const full = onset(cli(['analyze', 'www/data/bah-plane.json', '--windows', 'full', '--json']));
@@ -148,10 +151,8 @@ test('Full and Auto buttons set the windows the command line uses for --windows 
 });
 
 test('a dynamic-pressure sweep gives the command line\'s flutter dynamic pressure', async () => {
-  let before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
-  await page.selectOption('[data-testid=sample-select]', 'typical-section.json');
-  await flutterChange(before);
-  before = await page.getAttribute('[data-testid=flutter-dynamic-pressure]', 'data-value');
+  await selectSample('typical-section.json');
+  const before = await page.getAttribute('[data-testid=flutter-dynamic-pressure]', 'data-value');
   await page.selectOption('[data-testid=sweep-kind]', 'dynamic-pressure');
   await page.fill('[data-testid=sweep-velocity]', '220');
   await page.click('#sweep-form button[type=submit]');
@@ -208,9 +209,7 @@ test('a malformed file shows an error naming file and field, and the loaded data
 });
 
 test('no flutter in the range says so and leaves data-value empty', async () => {
-  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
-  await page.selectOption('[data-testid=sample-select]', 'typical-section.json');
-  await flutterChange(before);
+  await selectSample('typical-section.json');
   const want = onset(cli(['analyze', 'www/data/typical-section.json', '--json']));
   assert.ok(rel(await value('flutter-velocity'), want.velocity) < 1e-6);
   // a bad sweep entry is refused with a message (no NaN) and changes nothing
@@ -232,12 +231,9 @@ test('no flutter in the range says so and leaves data-value empty', async () => 
 });
 
 test('closing the loop on the flap sample moves the point to the command line\'s closed-loop value', async () => {
-  let before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
-  await page.selectOption('[data-testid=sample-select]', 'typical-section-flap.json');
-  await flutterChange(before);
+  let before = await selectSample('typical-section-flap.json');
   const open = onset(cli(['analyze', 'www/data/typical-section-flap.json', '--json']));
   assert.ok(rel(await value('flutter-velocity'), open.velocity) < 1e-6);
-  before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
   await page.check('[data-testid=loop-toggle]');
   await flutterChange(before);
   const cl = cli(['analyze', 'www/data/typical-section-flap.json', '--closed-loop', '--json']);
@@ -258,9 +254,7 @@ test('closing the loop on the flap sample moves the point to the command line\'s
 });
 
 test('a root unstable before the sweep starts is flagged, not hidden', async () => {
-  let before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
-  await page.selectOption('[data-testid=sample-select]', 'goland.json');
-  await flutterChange(before);
+  await selectSample('goland.json');
   assert.equal(await page.isHidden('[data-testid=unstable-at-start]'), true);
   await page.check('[data-testid=loop-toggle]');
   await page.fill('[data-testid=gain]', '-0.05');
