@@ -166,26 +166,8 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
     };
     let default = s.sweep.clone();
     if let Some(kind) = a.vals.get("--sweep") {
-        let kind = match kind.as_str() {
-            "velocity" => SweepKind::Velocity,
-            "dynamic-pressure" => SweepKind::DynamicPressure,
-            other => return Err(Error::Settings(format!("--sweep {other:?}: expected velocity or dynamic-pressure"))),
-        };
-        if kind != default.kind {
-            s.sweep.kind = kind;
-            match kind {
-                SweepKind::DynamicPressure => {
-                    s.sweep.from = 0.0;
-                    s.sweep.to = 0.5 * default.density * default.to * default.to;
-                }
-                SweepKind::Velocity => {
-                    let rho = model.density.unwrap_or(default.density);
-                    s.sweep.density = rho;
-                    s.sweep.from = (2.0 * default.from.max(0.0) / rho).sqrt().max(1e-3 * default.velocity);
-                    s.sweep.to = (2.0 * default.to / rho).sqrt();
-                }
-            }
-        }
+        let kind = SweepKind::parse(kind).ok_or_else(|| Error::Settings(format!("--sweep {kind:?}: expected velocity or dynamic-pressure")))?;
+        s.sweep = default.with_kind(kind, model.density.unwrap_or(default.density));
     }
     if let Some(d) = a.num("--density")? {
         s.sweep.density = d;
@@ -264,11 +246,9 @@ pub fn run(args: &[String]) -> Result<String> {
                 files.insert(f.clone(), read_file(f)?);
             }
             let mut opts = nastran::ImportOptions { name: a.vals.get("--name").cloned(), description: a.vals.get("--description").cloned(), matrix: a.vals.get("--matrix").cloned(), refc: a.num("--refc")?, rhoref: a.num("--rhoref")?, ..Default::default() };
-            opts.units = match a.vals.get("--units").map(String::as_str) {
+            opts.units = match a.vals.get("--units") {
                 None => None,
-                Some("SI") | Some("si") => Some(Units::SI),
-                Some("US") | Some("us") => Some(Units::US),
-                Some(other) => return Err(Error::Settings(format!("--units {other:?}: expected SI or US"))),
+                Some(u) => Some(Units::parse(u).ok_or_else(|| Error::Settings(format!("--units {u:?}: expected SI or US")))?),
             };
             opts.length_unit = a.vals.get("--length-unit").cloned();
             if let Some(ks) = a.list("--k")? {
@@ -322,11 +302,7 @@ pub fn run(args: &[String]) -> Result<String> {
                         g.elements = n;
                     }
                     let units = a.vals.get("--units").map(String::as_str).unwrap_or("US");
-                    g.units = match units {
-                        "US" | "us" => Units::US,
-                        "SI" | "si" => Units::SI,
-                        other => return Err(Error::Settings(format!("--units {other:?}: expected SI or US"))),
-                    };
+                    g.units = Units::parse(units).ok_or_else(|| Error::Settings(format!("--units {units:?}: expected SI or US")))?;
                     if let Some(d) = a.num("--density")? {
                         // given in the output units; the generator keeps US internally
                         g.density = if g.units == Units::SI { d / 515.378_818_393_195_8 } else { d };

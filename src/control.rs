@@ -259,6 +259,12 @@ impl Control {
         self.actuator.eval(p) * self.gain * self.law.eval(p) * p.powi(self.quantity.order())
     }
 
+    /// The rank-one loop matrix `f qc shape^T` (n x n) for the control column qc of Q.
+    pub fn loop_matrix(&self, qc: &DVector<C64>, f: C64) -> DMatrix<C64> {
+        let n = self.shape.len();
+        DMatrix::from_fn(n, n, |i, j| qc[i] * f * self.shape[j])
+    }
+
     /// States added to a state-space eigenproblem: actuator plus law.
     pub fn states(&self) -> usize {
         self.actuator.states() + self.law.states()

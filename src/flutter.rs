@@ -129,6 +129,29 @@ impl Sweep {
     pub fn values(&self) -> Vec<f64> {
         (0..self.points).map(|i| self.from + (self.to - self.from) * i as f64 / (self.points - 1) as f64).collect()
     }
+    /// The same sweep as another kind, its range carried over: a velocity range becomes the
+    /// dynamic pressures from 0 to q at its top (at its density); a dynamic-pressure range
+    /// becomes the velocities at `density` (from at least 1e-3 of the sweep's velocity).
+    pub fn with_kind(&self, kind: SweepKind, density: f64) -> Sweep {
+        let mut s = self.clone();
+        if kind == self.kind {
+            return s;
+        }
+        s.kind = kind;
+        match kind {
+            SweepKind::DynamicPressure => {
+                s.from = 0.0;
+                s.to = 0.5 * self.density * self.to * self.to;
+            }
+            SweepKind::Velocity => {
+                s.density = density;
+                s.from = (2.0 * self.from.max(0.0) / density).sqrt().max(1e-3 * self.velocity);
+                s.to = (2.0 * self.to / density).sqrt();
+            }
+        }
+        s
+    }
+
     /// Check the range and point count.
     pub fn check(&self) -> Result<()> {
         let ok = self.from.is_finite() && self.to.is_finite() && self.to > self.from && self.points >= 2 && self.points <= 100_000;
@@ -355,12 +378,7 @@ impl System {
         };
         let mut out = cplx(&st.m) * (p * p) + cplx(&st.b) * p + cplx(&st.k) - q * C64::new(qd, 0.0);
         if let Some(ctl) = &st.control {
-            let qc = self.control_column(st, s, ctl.surface) * (ctl.h(p) * qd);
-            for i in 0..n {
-                for j in 0..n {
-                    out[(i, j)] -= qc[i] * ctl.shape[j];
-                }
-            }
+            out -= ctl.loop_matrix(&self.control_column(st, s, ctl.surface), ctl.h(p) * qd);
         }
         out
     }
@@ -514,12 +532,7 @@ fn pk_quadratic(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition
     let mut kk = cplx(&(&st.k - qr * (h * v * v)));
     if let Some(ctl) = &st.control {
         // the loop at the current root: - q_D Q_c(ik) h(p) shape^T
-        let f = ctl.h(p) * c.dynamic_pressure();
-        for i in 0..n {
-            for j in 0..n {
-                kk[(i, j)] -= full[(i, ctl.surface)] * f * ctl.shape[j];
-            }
-        }
+        kk -= ctl.loop_matrix(&full.column(ctl.surface).into_owned(), ctl.h(p) * c.dynamic_pressure());
     }
     Quadratic { m: cplx(&st.m), b: cplx(&(&st.b - qi * (h * v * st.bref / ke))), k: kk }
 }
@@ -835,10 +848,15 @@ pub fn auto_windows(model: &Model, block: &AeroBlock, vref: f64) -> Vec<Window> 
 }
 
 fn dominant_mode(st: &Structure, x: &DVector<C64>) -> usize {
+    dominant_row(&st.m, x)
+}
+
+/// The row (mode) dominating an eigenvector: the largest `|x_i|^2 M_ii`.
+pub fn dominant_row(mass: &DMatrix<f64>, x: &DVector<C64>) -> usize {
     let mut best = 0;
     let mut bv = -1.0;
     for i in 0..x.len() {
-        let v = x[i].norm_sqr() * st.m[(i, i)].abs();
+        let v = x[i].norm_sqr() * mass[(i, i)].abs();
         if v > bv {
             bv = v;
             best = i;
@@ -1036,13 +1054,11 @@ fn static_divergence(model: &Model, st: &Structure, interp: &Interpolant, sweep:
     let mut q0 = interp.eval(0.0).map(|z| z.re);
     if let Some(ctl) = &st.control {
         // the loop at p = 0 (zero for velocity and acceleration sensors)
-        let h0 = ctl.h(C64::new(0.0, 0.0));
-        let qc: Vec<f64> = (0..model.n()).map(|i| q0[(i, ctl.surface)]).collect();
-        for i in 0..model.n() {
-            for j in 0..model.n() {
-                q0[(i, j)] += qc[i] * (h0.re * ctl.shape[j]);
-            }
-        }
+        let n = model.n();
+        let qc = DVector::from_fn(n, |i, _| C64::new(q0[(i, ctl.surface)], 0.0));
+        let lm = ctl.loop_matrix(&qc, ctl.h(C64::new(0.0, 0.0)));
+        let mut sq = q0.view_mut((0, 0), (n, n));
+        sq += lm.map(|z| z.re);
     }
     let kbar = |s: f64| -> DMatrix<f64> {
         let qd = sweep.condition(s).dynamic_pressure();

@@ -22,6 +22,24 @@ pub enum Units {
     US,
 }
 
+impl Units {
+    /// The name used in the format ("SI" or "US").
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Units::SI => "SI",
+            Units::US => "US",
+        }
+    }
+    /// Parse a command-line name: "SI" or "US" (either case; the format itself is strict).
+    pub fn parse(s: &str) -> Option<Units> {
+        match s {
+            "SI" | "si" => Some(Units::SI),
+            "US" | "us" => Some(Units::US),
+            _ => None,
+        }
+    }
+}
+
 /// What a mode (a column of Q) is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ModeKind {
@@ -81,6 +99,24 @@ pub enum SweepKind {
     Velocity,
     /// Dynamic pressure at a fixed velocity; density varies (the seed's sweep).
     DynamicPressure,
+}
+
+impl SweepKind {
+    /// The name used in the format and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SweepKind::Velocity => "velocity",
+            SweepKind::DynamicPressure => "dynamic-pressure",
+        }
+    }
+    /// Parse "velocity" or "dynamic-pressure".
+    pub fn parse(s: &str) -> Option<SweepKind> {
+        match s {
+            "velocity" => Some(SweepKind::Velocity),
+            "dynamic-pressure" => Some(SweepKind::DynamicPressure),
+            _ => None,
+        }
+    }
 }
 
 /// A sweep stored with a data set (the default analysis of a sample).
@@ -343,7 +379,7 @@ impl Model {
         o.insert("schema".into(), json!(SCHEMA));
         o.insert("name".into(), json!(self.name));
         o.insert("description".into(), json!(self.description));
-        o.insert("units".into(), json!(match self.units { Units::SI => "SI", Units::US => "US" }));
+        o.insert("units".into(), json!(self.units.as_str()));
         if let Some(u) = &self.length_unit {
             o.insert("length_unit".into(), json!(u));
         }
@@ -356,7 +392,7 @@ impl Model {
         }
         if let Some(s) = &self.sweep {
             let mut so = Map::new();
-            so.insert("kind".into(), json!(match s.kind { SweepKind::Velocity => "velocity", SweepKind::DynamicPressure => "dynamic-pressure" }));
+            so.insert("kind".into(), json!(s.kind.as_str()));
             so.insert("from".into(), json!(s.from));
             so.insert("to".into(), json!(s.to));
             so.insert("points".into(), json!(s.points));
@@ -404,10 +440,9 @@ impl Model {
 
 fn parse_sweep(s: &Value) -> Result<SweepSpec> {
     let so = s.as_object().ok_or_else(|| Error::invalid("sweep", "expected an object"))?;
-    let kind = match so.get("kind").and_then(Value::as_str) {
-        Some("velocity") => SweepKind::Velocity,
-        Some("dynamic-pressure") => SweepKind::DynamicPressure,
-        _ => return Err(Error::invalid("sweep.kind", "expected \"velocity\" or \"dynamic-pressure\"")),
+    let kind = match so.get("kind").and_then(Value::as_str).and_then(SweepKind::parse) {
+        Some(k) => k,
+        None => return Err(Error::invalid("sweep.kind", "expected \"velocity\" or \"dynamic-pressure\"")),
     };
     let from = finite(so.get("from"), "sweep.from")?;
     let to = finite(so.get("to"), "sweep.to")?;

@@ -34,7 +34,7 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
         "loop": if an.closed_loop { "closed" } else { "open" },
         "windows": an.windows.iter().map(|w| vec![w.0, w.1]).collect::<Vec<_>>(),
         "sweep": {
-            "kind": match an.sweep.kind { SweepKind::Velocity => "velocity", SweepKind::DynamicPressure => "dynamic-pressure" },
+            "kind": an.sweep.kind.as_str(),
             "from": an.sweep.from, "to": an.sweep.to, "points": an.sweep.points,
             "density": if an.sweep.kind == SweepKind::Velocity { json!(an.sweep.density) } else { Value::Null },
             "velocity": if an.sweep.kind == SweepKind::DynamicPressure { json!(an.sweep.velocity) } else { Value::Null },
@@ -48,15 +48,7 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
 /// A root whose eigenvector is mostly rigid-body motion (a flight-dynamics root, which the
 /// structural flutter analysis does not judge).
 fn rigid_dominated(r: &crate::flutter::Root, model: &Model) -> bool {
-    let mut best = 0;
-    let mut bv = -1.0;
-    for i in 0..r.x.len() {
-        let v = r.x[i].norm_sqr() * model.mass[(i, i)].abs();
-        if v > bv {
-            bv = v;
-            best = i;
-        }
-    }
+    let best = crate::flutter::dominant_row(&model.mass, &r.x);
     model.modes.get(best).map(|m| m.kind == crate::model::ModeKind::Rigid).unwrap_or(false)
 }
 
@@ -133,7 +125,7 @@ pub fn model_info(model: &Model) -> Value {
     json!({
         "name": model.name,
         "description": model.description,
-        "units": match model.units { crate::model::Units::SI => "SI", crate::model::Units::US => "US" },
+        "units": model.units.as_str(),
         "length_unit": model.length(),
         "metres_per_length": model.metres_per_length(),
         "reference_length": model.reference_length,
@@ -150,7 +142,8 @@ pub fn model_info(model: &Model) -> Value {
 
 /// The tracked roots as flat lists per branch: for branch b, `param[j]`, `re[j]`, `im[j]`
 /// and `g[j]` (the swept parameter, Re p, Im p and the damping g = 2 Re p / Im p, or 0 for
-/// non-oscillatory roots), with the branch's dominant mode at its first point.
+/// non-oscillatory roots), with the branch's dominant mode at its first point (the same rule
+/// as the flutter point's mode).
 pub struct BranchData {
     /// First sweep index.
     pub start: usize,
@@ -167,7 +160,7 @@ pub struct BranchData {
 }
 
 /// Flatten the branches of an analysis.
-pub fn branch_data(an: &Analysis) -> Vec<BranchData> {
+pub fn branch_data(an: &Analysis, model: &Model) -> Vec<BranchData> {
     an.branches
         .iter()
         .enumerate()
@@ -176,17 +169,7 @@ pub fn branch_data(an: &Analysis) -> Vec<BranchData> {
             let re = br.roots.iter().map(|r| r.p.re).collect();
             let im = br.roots.iter().map(|r| r.p.im).collect();
             let g = br.roots.iter().map(|r| if r.p.im.abs() > 1e-9 { damping(r.p) } else { 0.0 }).collect();
-            let mode = br.roots.first().map(|r| {
-                let mut best = 0;
-                let mut bv = -1.0;
-                for i in 0..r.x.len() {
-                    if r.x[i].norm() > bv {
-                        bv = r.x[i].norm();
-                        best = i;
-                    }
-                }
-                best
-            }).unwrap_or(0);
+            let mode = br.roots.first().map(|r| crate::flutter::dominant_row(&model.mass, &r.x)).unwrap_or(0);
             BranchData { start: br.start, param, re, im, g, mode }
         })
         .collect()

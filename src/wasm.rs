@@ -58,7 +58,7 @@ fn analysis_js(an: &crate::flutter::Analysis, model: &Model) -> Result<JsValue, 
     let out = to_js(&crate::report::to_json(an, model))?;
     let obj: Object = out.clone().into();
     let arr = Array::new();
-    for b in crate::report::branch_data(an) {
+    for b in crate::report::branch_data(an, model) {
         let o = Object::new();
         set(&o, "start", &JsValue::from(b.start as u32));
         set(&o, "mode", &JsValue::from(b.mode as u32));
@@ -117,7 +117,7 @@ impl Session {
         };
         let v = serde_json::json!({
             "sweep": {
-                "kind": match sw.kind { SweepKind::Velocity => "velocity", SweepKind::DynamicPressure => "dynamic-pressure" },
+                "kind": sw.kind.as_str(),
                 "from": sw.from, "to": sw.to, "points": sw.points, "density": sw.density, "velocity": sw.velocity,
             },
             "mach": mach,
@@ -133,11 +133,7 @@ impl Session {
     #[wasm_bindgen(js_name = setSweep)]
     #[allow(clippy::too_many_arguments)]
     pub fn set_sweep(&mut self, kind: &str, from: f64, to: f64, points: u32, density: f64, velocity: f64, mach: f64, keep_windows: bool) -> Result<(), JsError> {
-        let kind = match kind {
-            "velocity" => SweepKind::Velocity,
-            "dynamic-pressure" => SweepKind::DynamicPressure,
-            other => return Err(JsError::new(&format!("sweep kind {other:?}: expected velocity or dynamic-pressure"))),
-        };
+        let kind = SweepKind::parse(kind).ok_or_else(|| JsError::new(&format!("sweep kind {kind:?}: expected velocity or dynamic-pressure")))?;
         for (name, v) in [("density", density), ("velocity", velocity)] {
             if !(v > 0.0 && v.is_finite()) {
                 return Err(JsError::new(&format!("sweep {name} {v}: must be a positive number")));
@@ -147,6 +143,15 @@ impl Session {
         s.sweep = Sweep { kind, from, to, points: points as usize, density, velocity };
         s.mach = Some(mach);
         self.inner.set_settings(s, keep_windows).map_err(err)
+    }
+
+    /// The current sweep as another kind ("velocity" or "dynamic-pressure"), its range carried
+    /// over as the command line's `--sweep` does: [from, to, density, velocity].
+    #[wasm_bindgen(js_name = sweepForKind)]
+    pub fn sweep_for_kind(&self, kind: &str) -> Result<Vec<f64>, JsError> {
+        let kind = SweepKind::parse(kind).ok_or_else(|| JsError::new(&format!("sweep kind {kind:?}: expected velocity or dynamic-pressure")))?;
+        let s = self.inner.settings.sweep.with_kind(kind, self.inner.model.density.unwrap_or(self.inner.settings.sweep.density));
+        Ok(vec![s.from, s.to, s.density, s.velocity])
     }
 
     /// Move one row's window (refits that row only).

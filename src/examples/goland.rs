@@ -396,7 +396,7 @@ impl Goland {
         if self.gust {
             description.push_str(" Gust column: uniform vertical gust (up), coordinate w_g / V, Sears' function referred to midchord.");
         }
-        description.push_str(&format!(" Units {}: lengths in {lu}, velocities in {vu}, density in {ru}.", self.units_name()));
+        description.push_str(&format!(" Units {}: lengths in {lu}, velocities in {vu}, density in {ru}.", self.units.as_str()));
         Ok(Model {
             name: "goland".into(),
             description,
@@ -413,12 +413,5 @@ impl Goland {
             sweep: Some(SweepSpec { kind: SweepKind::Velocity, from: vf / 4.5, to: vf * 1.5, points: 60, density: Some(rho), velocity: None, mach: None }),
             control,
         })
-    }
-
-    fn units_name(&self) -> &'static str {
-        match self.units {
-            Units::US => "US",
-            Units::SI => "SI",
-        }
     }
 }

@@ -297,12 +297,7 @@ impl TypicalSection {
             let f = 0.5 * self.density * self.b * self.b / (k * k);
             let mut a = &mc + qk.columns(0, n) * C64::new(f, 0.0);
             if let (Some(c), Some(w)) = (ctl, w) {
-                let h = c.h(C64::new(0.0, w)) * f;
-                for i in 0..n {
-                    for j in 0..n {
-                        a[(i, j)] += qk[(i, c.surface)] * h * c.shape[j];
-                    }
-                }
+                a += c.loop_matrix(&qk.column(c.surface).into_owned(), c.h(C64::new(0.0, w)) * f);
             }
             let ak = a.lu().solve(&kc).ok_or_else(|| Error::Numeric("singular".into()))?;
             let mus = crate::eigen::schur::eigenvalues(ak)?;

@@ -47,14 +47,15 @@ impl<'a> KSolver<'a> {
             Some(Root { p: C64::new(0.5 * g * w, w), x })
         };
         let first = solve(&base)?;
-        let has_b = st.b.iter().any(|&x| x != 0.0) || st.control.is_some();
+        // omega enters through B (i B / omega) and the loop h(i omega): iterate it per root
+        let iterate_omega = st.b.iter().any(|&x| x != 0.0) || st.control.is_some();
         // the loop at p = i omega: rho b^2 / (2 k^2) Q_c(k) h(i omega) shape^T
         let loop_term = |w: f64| -> DMatrix<C64> {
             match &st.control {
                 None => DMatrix::zeros(n, n),
                 Some(ctl) => {
                     let f = ctl.h(C64::new(0.0, w)) * (0.5 * self.density * st.bref * st.bref / (k * k));
-                    DMatrix::from_fn(n, n, |i, j| full[(i, ctl.surface)] * f * ctl.shape[j])
+                    ctl.loop_matrix(&full.column(ctl.surface).into_owned(), f)
                 }
             }
         };
@@ -64,7 +65,7 @@ impl<'a> KSolver<'a> {
                 Some(r) => r,
                 None => continue,
             };
-            if has_b {
+            if iterate_omega {
                 for _ in 0..30 {
                     let a = &base - cplx(&st.b) * C64::new(0.0, 1.0 / r.p.im) + loop_term(r.p.im);
                     let cand = solve(&a)?;

@@ -440,14 +440,9 @@ function applySweep(ev) {
   const bad = fields.find(([id]) => !Number.isFinite(num(id)));
   if (bad) { showError(`sweep: “${bad[1]}” is not a number`); return; }
   const back = (x) => (isV ? fromDisplay(x, 'velocity', app.system) / app.conv.velocity : fromDisplay(x, 'pressure', app.system) / app.conv.pressure);
-  const old = app.settings.sweep;
   let from = back(num('sw-from')), to = back(num('sw-to'));
-  if (kind !== old.kind) {
-    // switching kind: carry the range over at the current density / velocity
-    const rho = old.density, v = old.velocity;
-    if (isV) { from = Math.sqrt(2 * Math.max(old.from, 0) / rho) || 0.02 * Math.sqrt(2 * old.to / rho); to = Math.sqrt(2 * old.to / rho); } else { from = 0.5 * rho * old.from * old.from; to = 0.5 * rho * old.to * old.to; }
-    void v;
-  }
+  // switching kind: the range is carried over by the core, as `--sweep` does
+  if (kind !== app.settings.sweep.kind) [from, to] = app.session.sweepForKind(kind);
   const density = fromDisplay(num('sw-density'), 'density', app.system) / app.conv.density;
   const velocity = fromDisplay(num('sw-velocity'), 'velocity', app.system) / app.conv.velocity;
   const points = parseInt($('sw-points').value, 10);
