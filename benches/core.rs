@@ -72,6 +72,23 @@ fn benches(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("bah_pk_50_points_with_refinement", |b| b.iter(|| flutter::analyze(&model, &spk).unwrap()));
     g.finish();
+    // the live drag without the page: the session moves the flutter mode's k_max between two
+    // tabular k and analyzes (refit of the row, the sweep continued from the previous frame,
+    // tracking, crossings, divergence)
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/www/data/bah-plane.json")).unwrap();
+    let mut ses = flutterlab::session::Session::new(flutterlab::Model::from_json_str(&text, Some("bah-plane.json")).unwrap()).unwrap();
+    let row = ses.analyze().unwrap().flutter_point().map(|f| f.mode).unwrap_or(2);
+    let lo = ses.windows[row].0;
+    let mut i = 0usize;
+    let mut g = c.benchmark_group("session");
+    g.bench_function("bah_drag_one_window_50_points", |b| {
+        b.iter(|| {
+            i += 1;
+            ses.set_window(row, (lo, if i % 2 == 0 { 0.5 } else { 1.0 })).unwrap();
+            ses.analyze().unwrap()
+        })
+    });
+    g.finish();
 }
 
 criterion_group!(core, benches);

@@ -18,6 +18,7 @@ use crate::model::{AeroBlock, Model, ModeKind, SweepKind};
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
 
+mod engine;
 mod pk;
 mod rational;
 mod settings;
@@ -26,6 +27,7 @@ mod track;
 mod windows;
 
 use pk::*;
+pub use engine::*;
 pub use rational::*;
 pub use settings::*;
 pub use system::*;
@@ -228,22 +230,16 @@ pub fn analyze(model: &Model, settings: &Settings) -> Result<Analysis> {
 
 /// Run the sweep of a built system, track, and find flutter and divergence.
 pub fn run_sweep(model: &Model, block: &AeroBlock, st: &Structure, sys: &System, settings: &Settings, windows: Vec<Window>, passes: usize) -> Result<Analysis> {
+    run_sweep_with(&mut Engine::new(), model, block, st, sys, settings, windows, passes)
+}
+
+/// [`run_sweep`] with a given engine, which continues from its last sweep when the sweep
+/// parameters are the same (the live page's drag).
+#[allow(clippy::too_many_arguments)]
+pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st: &Structure, sys: &System, settings: &Settings, windows: Vec<Window>, passes: usize) -> Result<Analysis> {
     let sweep = &settings.sweep;
     let params = sweep.values();
-    let mut points: Vec<Vec<Root>> = Vec::with_capacity(params.len());
-    for (j, &s) in params.iter().enumerate() {
-        let hint = match (points.last(), sys) {
-            // p-k: an aerodynamically dominated (rigid-body) root keeps its reduced frequency
-            // from one velocity to the next (p b / V nearly constant), an elastic root its p
-            (Some(last), System::PK { .. }) => {
-                let ratio = sweep.condition(s).velocity / sweep.condition(params[j - 1]).velocity;
-                Some(last.iter().map(|r| Root { p: if st.zero_frequency_dominated(&r.x) { r.p * ratio } else { r.p }, x: r.x.clone() }).collect::<Vec<_>>())
-            }
-            (Some(last), _) => Some(last.clone()),
-            (None, _) => None,
-        };
-        points.push(sys.roots(st, &sweep.condition(s), hint.as_deref())?);
-    }
+    let points = engine.sweep(st, sys, sweep, &params)?;
     let branches = track(&points, st.omega_scale);
     let (flutter, mut root_divergence) = crossings(st, sys, sweep, &params, &branches)?;
     let divergence = match sys {

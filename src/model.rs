@@ -508,7 +508,11 @@ pub(crate) fn real_matrix(v: Option<&Value>, path: &str, rows: usize, cols: usiz
             return Err(Error::invalid(path, format!("row {r} has {} values, expected {cols}", ra.len())));
         }
         for (c, x) in ra.iter().enumerate() {
-            m[(r, c)] = finite(Some(x), &format!("{path}[{r}][{c}]"))?;
+            // the field's path is formatted only for an error
+            m[(r, c)] = match x.as_f64() {
+                Some(f) if f.is_finite() => f,
+                _ => finite(Some(x), &format!("{path}[{r}][{c}]"))?,
+            };
         }
     }
     Ok(m)

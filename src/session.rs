@@ -25,7 +25,10 @@ pub struct Session {
     pub seed: Vec<Window>,
     /// The flutter k of the automatic-window analysis (for the default Padé fit range).
     auto_k: Option<f64>,
-    fit: Option<NonPadeFit>,
+    /// The live non-Padé system (its fit refitted in place, row by row, as windows move).
+    sys: Option<System>,
+    /// The sweep engine of the live result, continuing each frame from the last.
+    engine: flutter::Engine,
     st: Structure,
 }
 
@@ -56,7 +59,7 @@ impl Session {
     pub fn new(model: Model) -> Result<Session> {
         let settings = Settings::defaults(&model);
         let st = Structure::new(&model);
-        let mut s = Session { windows: vec![], auto: vec![], seed: vec![], auto_k: None, fit: None, st, settings, model };
+        let mut s = Session { windows: vec![], auto: vec![], seed: vec![], auto_k: None, sys: None, engine: flutter::Engine::new(), st, settings, model };
         s.refresh_rules()?;
         s.windows = s.auto.clone();
         Ok(s)
@@ -103,7 +106,8 @@ impl Session {
                 if !keep_windows {
                     self.windows = self.auto.clone();
                 }
-                self.fit = None;
+                self.sys = None;
+                self.engine.reset();
                 Ok(())
             }
             Err(e) => {
@@ -119,7 +123,7 @@ impl Session {
             return Err(Error::Settings(format!("{} windows given for {} mode rows", windows.len(), self.model.n())));
         }
         let b = self.block_index()?;
-        let mut trial = match &self.fit {
+        let mut trial = match self.fit() {
             Some(f) => f.clone(),
             None => self.fresh_fit(&self.windows)?,
         };
@@ -127,7 +131,7 @@ impl Session {
             trial.refit_row(&self.model, &self.model.aero[b], i, w)?;
         }
         self.windows = windows;
-        self.fit = Some(trial);
+        self.sys = Some(System::NonPade { fit: trial });
         Ok(())
     }
 
@@ -137,10 +141,8 @@ impl Session {
             return Err(Error::Settings(format!("window row {row} does not exist (0 to {})", self.model.n() - 1)));
         }
         let b = self.block_index()?;
-        if self.fit.is_none() {
-            self.fit = Some(self.fresh_fit(&self.windows)?);
-        }
-        let fit = self.fit.as_mut().expect("fit present");
+        self.fit_mut()?;
+        let Some(System::NonPade { fit }) = &mut self.sys else { return Err(Error::Numeric("the live system is not a non-Padé fit".into())) };
         let old = fit.options.windows[row];
         if let Err(e) = fit.refit_row(&self.model, &self.model.aero[b], row, w) {
             // refit_row validates before it writes, but keep the row consistent regardless
@@ -163,7 +165,7 @@ impl Session {
         let old = std::mem::replace(&mut self.settings.zero_c0, flags);
         match self.fresh_fit(&self.windows) {
             Ok(f) => {
-                self.fit = Some(f);
+                self.sys = Some(System::NonPade { fit: f });
                 // the automatic windows and their flutter k (which starts the rational fits)
                 // depend on the flags, as `analyze --zero-c0` does; the windows stay as they are
                 let _ = self.refresh_rules();
@@ -173,6 +175,30 @@ impl Session {
                 self.settings.zero_c0 = old;
                 Err(e)
             }
+        }
+    }
+
+    /// What the sweep engine did in the last live analysis (full solves, continued points).
+    pub fn engine_stats(&self) -> flutter::EngineStats {
+        self.engine.stats
+    }
+
+    /// The live fit, if built.
+    fn fit(&self) -> Option<&NonPadeFit> {
+        match &self.sys {
+            Some(System::NonPade { fit }) => Some(fit),
+            _ => None,
+        }
+    }
+
+    /// The live fit, built over the current windows when missing.
+    fn fit_mut(&mut self) -> Result<&mut NonPadeFit> {
+        if self.fit().is_none() {
+            self.sys = Some(System::NonPade { fit: self.fresh_fit(&self.windows)? });
+        }
+        match &mut self.sys {
+            Some(System::NonPade { fit }) => Ok(fit),
+            _ => Err(Error::Numeric("the live system is not a non-Padé fit".into())),
         }
     }
 
@@ -192,19 +218,17 @@ impl Session {
 
     /// The live result: non-Padé over the current windows, from the cached fit.
     pub fn analyze(&mut self) -> Result<Analysis> {
-        if self.fit.is_none() {
-            self.fit = Some(self.fresh_fit(&self.windows)?);
-        }
+        self.fit_mut()?;
         let b = self.block_index()?;
         let block = &self.model.aero[b];
         let settings = self.settings_for(Method::NonPade, Windows::Given(self.windows.clone()));
         settings.sweep.check()?;
-        let sys = System::NonPade { fit: self.fit.clone().expect("fit present") };
+        let sys = self.sys.as_ref().expect("system present");
         if settings.closed_loop {
             let st = Structure::for_settings(&self.model, &settings)?;
-            return flutter::run_sweep(&self.model, block, &st, &sys, &settings, self.windows.clone(), 1);
+            return flutter::run_sweep_with(&mut self.engine, &self.model, block, &st, sys, &settings, self.windows.clone(), 1);
         }
-        flutter::run_sweep(&self.model, block, &self.st, &sys, &settings, self.windows.clone(), 1)
+        flutter::run_sweep_with(&mut self.engine, &self.model, block, &self.st, sys, &settings, self.windows.clone(), 1)
     }
 
     /// One row of the comparison table by name: `pk`, `nonpade` (current windows),
@@ -323,12 +347,10 @@ impl Session {
         if i >= n || j >= nc {
             return Err(Error::Settings(format!("entry Q[{i}][{j}] does not exist ({n} rows, {nc} columns)")));
         }
-        if self.fit.is_none() {
-            self.fit = Some(self.fresh_fit(&self.windows)?);
-        }
+        self.fit_mut()?;
         let b = self.block_index()?;
         let block = &self.model.aero[b];
-        let fit = self.fit.as_ref().expect("fit present");
+        let fit = self.fit().expect("fit present");
         // the Padé n_L = 2 curve on the range its own table row uses (the user's, or the rule
         // for n_L = 2)
         let range = self.settings.pade_range.unwrap_or_else(|| flutter::pade_range_rule(&self.model, block, &self.settings.sweep, flutter::range_lags(Method::Pade(2)), self.auto_k));

@@ -32,12 +32,16 @@ fn a_window_with_too_few_points_is_refused_and_changes_nothing() {
     let before = s.windows.clone();
     let v0 = s.analyze().unwrap().flutter_point().unwrap().velocity;
     let e = s.set_window(3, (0.05, 0.1)).unwrap_err().to_string();
-    assert!(e.contains("mode 3") || e.contains("row 3") || e.contains("3"), "{e}");
+    println!("{e}");
+    assert!(e.contains("mode 4") || e.contains("row 3"), "{e}");
     assert!(e.contains("at least 3"), "{e}");
     assert!(s.set_window(3, (0.5, 0.2)).is_err());
     assert!(s.set_window(99, (0.05, 0.5)).is_err());
     assert_eq!(s.windows, before);
-    assert_eq!(s.analyze().unwrap().flutter_point().unwrap().velocity, v0);
+    // the same windows: the same point, to the refinement's tolerance (the second analysis is
+    // continued from the first by the sweep engine, so the last digits may differ)
+    let v1 = s.analyze().unwrap().flutter_point().unwrap().velocity;
+    assert!(rel(v1, v0) <= flutter::REFINE_TOL, "{v1} vs {v0}");
 }
 
 #[test]

@@ -5,6 +5,7 @@
 //! and eigenvectors of the roots they ask for. The inside (linearization, scaling, Schur,
 //! inverse iteration) can change without touching them.
 
+pub mod lu;
 pub mod schur;
 
 use crate::error::{Error, Result};

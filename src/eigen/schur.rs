@@ -174,74 +174,70 @@ fn balance(a: &mut DMatrix<C64>) -> Vec<f64> {
     d
 }
 
-/// Reduce to upper Hessenberg form by Householder reflectors P = I - 2 u u^H / (u^H u).
-fn hessenberg(a: &mut DMatrix<C64>, mut z: Option<&mut DMatrix<C64>>) {
-    let n = a.nrows();
+/// Reduce to upper Hessenberg form by Householder reflectors P = I - 2 u u^H / (u^H u). The
+/// loops run down columns (the storage order).
+fn hessenberg(am: &mut DMatrix<C64>, mut zm: Option<&mut DMatrix<C64>>) {
+    let n = am.nrows();
     if n < 3 {
         return;
     }
-    let mut u = vec![C64::new(0.0, 0.0); n];
+    let zero = C64::new(0.0, 0.0);
+    let a = am.as_mut_slice();
+    let mut u = vec![zero; n];
+    let mut s = vec![zero; n];
+    // right update of the rows of m (column-major n x n): m <- m - f (m u) u^H over columns lo..n
+    let right = |m: &mut [C64], u: &[C64], s: &mut [C64], lo: usize, f: f64| {
+        s.iter_mut().for_each(|v| *v = zero);
+        for c in lo..n {
+            let uc = u[c];
+            for (acc, x) in s.iter_mut().zip(&m[c * n..c * n + n]) {
+                *acc += *x * uc;
+            }
+        }
+        for c in lo..n {
+            let t = u[c].conj() * f;
+            for (x, acc) in m[c * n..c * n + n].iter_mut().zip(s.iter()) {
+                *x -= *acc * t;
+            }
+        }
+    };
     for j in 0..n - 2 {
         let m = j + 1;
-        let mut xnorm2 = 0.0;
-        for r in m..n {
-            xnorm2 += a[(r, j)].norm_sqr();
-        }
-        let tail: f64 = xnorm2 - a[(m, j)].norm_sqr();
+        let col = &a[j * n..j * n + n];
+        let xnorm2: f64 = col[m..].iter().map(|z| z.norm_sqr()).sum();
+        let tail: f64 = xnorm2 - col[m].norm_sqr();
         if tail <= 0.0 {
             continue;
         }
         let xnorm = xnorm2.sqrt();
-        let alpha = a[(m, j)];
+        let alpha = col[m];
         let phase = if alpha.norm() > 0.0 { alpha / alpha.norm() } else { C64::new(1.0, 0.0) };
-        for r in m..n {
-            u[r] = a[(r, j)];
-        }
+        u[m..].copy_from_slice(&col[m..]);
         u[m] += phase * xnorm;
-        let mut uu = 0.0;
-        for r in m..n {
-            uu += u[r].norm_sqr();
-        }
+        let uu: f64 = u[m..].iter().map(|z| z.norm_sqr()).sum();
         let f = 2.0 / uu;
         // left: rows m..n, columns j..n
         for c in j..n {
-            let mut s = C64::new(0.0, 0.0);
-            for r in m..n {
-                s += u[r].conj() * a[(r, c)];
+            let cm = &mut a[c * n + m..c * n + n];
+            let mut t = zero;
+            for (x, ur) in cm.iter().zip(&u[m..]) {
+                t += ur.conj() * *x;
             }
-            s *= f;
-            for r in m..n {
-                let t = u[r] * s;
-                a[(r, c)] -= t;
+            t *= f;
+            for (x, ur) in cm.iter_mut().zip(&u[m..]) {
+                *x -= *ur * t;
             }
         }
         // right: all rows, columns m..n
-        for r in 0..n {
-            let mut s = C64::new(0.0, 0.0);
-            for c in m..n {
-                s += a[(r, c)] * u[c];
-            }
-            s *= f;
-            for c in m..n {
-                let t = s * u[c].conj();
-                a[(r, c)] -= t;
-            }
-        }
-        if let Some(z) = z.as_deref_mut() {
-            for r in 0..n {
-                let mut s = C64::new(0.0, 0.0);
-                for c in m..n {
-                    s += z[(r, c)] * u[c];
-                }
-                s *= f;
-                for c in m..n {
-                    let t = s * u[c].conj();
-                    z[(r, c)] -= t;
-                }
-            }
+        right(a, &u, &mut s, m, f);
+        if let Some(z) = zm.as_deref_mut() {
+            right(z.as_mut_slice(), &u, &mut s, m, f);
         }
         for r in m + 1..n {
-            a[(r, j)] = C64::new(0.0, 0.0);
+            a[j * n + r] = zero;
+        }
+        for v in u[m..].iter_mut() {
+            *v = zero;
         }
     }
 }
@@ -249,6 +245,21 @@ fn hessenberg(a: &mut DMatrix<C64>, mut z: Option<&mut DMatrix<C64>>) {
 /// Givens rotation [c s; -conj(s) c] with c real that zeroes b in (a, b).
 #[inline]
 fn givens(a: C64, b: C64) -> (f64, C64) {
+    let na2 = a.norm_sqr();
+    let nb2 = b.norm_sqr();
+    if nb2 == 0.0 && b == C64::new(0.0, 0.0) {
+        return (1.0, C64::new(0.0, 0.0));
+    }
+    let r2 = na2 + nb2;
+    if r2.is_finite() && r2 > 1e-280 && (na2 == 0.0 || na2 > 1e-280) && (nb2 > 1e-280) {
+        // no overflow or underflow in the squares: no hypot needed
+        if na2 == 0.0 {
+            return (0.0, b.conj() / nb2.sqrt());
+        }
+        let na = na2.sqrt();
+        let r = r2.sqrt();
+        return (na / r, (a / na) * b.conj() / r);
+    }
     let na = a.norm();
     let nb = b.norm();
     if nb == 0.0 {
@@ -264,13 +275,15 @@ fn givens(a: C64, b: C64) -> (f64, C64) {
 }
 
 /// Shifted QR iteration on an upper Hessenberg matrix until it is triangular.
-fn qr_iterate(h: &mut DMatrix<C64>, mut z: Option<&mut DMatrix<C64>>) -> Result<()> {
-    let n = h.nrows();
+fn qr_iterate(hm: &mut DMatrix<C64>, mut zm: Option<&mut DMatrix<C64>>) -> Result<()> {
+    let n = hm.nrows();
     if n == 0 {
         return Ok(());
     }
-    let full = z.is_some();
+    let full = zm.is_some();
     let eps = f64::EPSILON;
+    let h = hm.as_mut_slice();
+    let at = |i: usize, j: usize| j * n + i;
     let mut hi = n - 1;
     let mut iter = 0usize;
     let mut total = 0usize;
@@ -279,10 +292,10 @@ fn qr_iterate(h: &mut DMatrix<C64>, mut z: Option<&mut DMatrix<C64>>) -> Result<
         // find the start l of the unreduced block ending at hi
         let mut l = hi;
         while l > 0 {
-            let s = abs1(h[(l, l)]) + abs1(h[(l - 1, l - 1)]);
+            let s = abs1(h[at(l, l)]) + abs1(h[at(l - 1, l - 1)]);
             let s = if s == 0.0 { 1.0 } else { s };
-            if abs1(h[(l, l - 1)]) <= eps * s {
-                h[(l, l - 1)] = C64::new(0.0, 0.0);
+            if abs1(h[at(l, l - 1)]) <= eps * s {
+                h[at(l, l - 1)] = C64::new(0.0, 0.0);
                 break;
             }
             l -= 1;
@@ -300,129 +313,85 @@ fn qr_iterate(h: &mut DMatrix<C64>, mut z: Option<&mut DMatrix<C64>>) -> Result<
         // shift
         let shift = if iter % 11 == 10 {
             // exceptional shift
-            h[(hi, hi)] + C64::new(0.75 * abs1(h[(hi, hi - 1)]), 0.0)
+            h[at(hi, hi)] + C64::new(0.75 * abs1(h[at(hi, hi - 1)]), 0.0)
         } else {
-            let a = h[(hi - 1, hi - 1)];
-            let b = h[(hi - 1, hi)];
-            let c = h[(hi, hi - 1)];
-            let d = h[(hi, hi)];
+            let a = h[at(hi - 1, hi - 1)];
+            let b = h[at(hi - 1, hi)];
+            let c = h[at(hi, hi - 1)];
+            let d = h[at(hi, hi)];
             let half = (a - d) * 0.5;
             let disc = (half * half + b * c).sqrt();
             let l1 = d - b * c / (half + disc);
             let l2 = d - b * c / (half - disc);
             let pick = |x: C64| if x.re.is_finite() && x.im.is_finite() { x } else { d };
             let (l1, l2) = (pick(l1), pick(l2));
-            if (l1 - d).norm() <= (l2 - d).norm() { l1 } else { l2 }
+            if (l1 - d).norm_sqr() <= (l2 - d).norm_sqr() { l1 } else { l2 }
         };
         for i in l..=hi {
-            h[(i, i)] -= shift;
+            h[at(i, i)] -= shift;
         }
         let col_end = if full { n } else { hi + 1 };
         let row_start = if full { 0 } else { l };
         for k in l..hi {
-            let (c, s) = givens(h[(k, k)], h[(k + 1, k)]);
+            let (c, s) = givens(h[at(k, k)], h[at(k + 1, k)]);
             rots[k] = (c, s);
+            let sc = -s.conj();
             for j in k..col_end {
-                let x = h[(k, j)];
-                let y = h[(k + 1, j)];
-                h[(k, j)] = x * c + s * y;
-                h[(k + 1, j)] = -s.conj() * x + y * c;
+                let pair = &mut h[j * n + k..j * n + k + 2];
+                let x = pair[0];
+                let y = pair[1];
+                pair[0] = x * c + s * y;
+                pair[1] = sc * x + y * c;
             }
-            h[(k + 1, k)] = C64::new(0.0, 0.0);
+            h[at(k + 1, k)] = C64::new(0.0, 0.0);
         }
         for k in l..hi {
             let (c, s) = rots[k];
             let rend = (k + 2).min(hi + 1);
-            for i in row_start..rend {
-                let x = h[(i, k)];
-                let y = h[(i, k + 1)];
-                h[(i, k)] = x * c + y * s.conj();
-                h[(i, k + 1)] = -x * s + y * c;
+            let (sc, ms) = (s.conj(), -s);
+            let (left, right) = h.split_at_mut((k + 1) * n);
+            let ck = &mut left[k * n + row_start..k * n + rend];
+            let ck1 = &mut right[row_start..rend];
+            for (x, y) in ck.iter_mut().zip(ck1.iter_mut()) {
+                let (xv, yv) = (*x, *y);
+                *x = xv * c + yv * sc;
+                *y = xv * ms + yv * c;
             }
-            if let Some(z) = z.as_deref_mut() {
-                for i in 0..n {
-                    let x = z[(i, k)];
-                    let y = z[(i, k + 1)];
-                    z[(i, k)] = x * c + y * s.conj();
-                    z[(i, k + 1)] = -x * s + y * c;
+            if let Some(z) = zm.as_deref_mut() {
+                let z = z.as_mut_slice();
+                let (left, right) = z.split_at_mut((k + 1) * n);
+                for (x, y) in left[k * n..k * n + n].iter_mut().zip(right[..n].iter_mut()) {
+                    let (xv, yv) = (*x, *y);
+                    *x = xv * c + yv * sc;
+                    *y = xv * ms + yv * c;
                 }
             }
         }
         for i in l..=hi {
-            h[(i, i)] += shift;
+            h[at(i, i)] += shift;
         }
     }
     Ok(())
 }
 
 /// Null vector of a (nearly) singular square matrix by inverse iteration with a partially
-/// pivoted LU; returns a unit vector x with P x small.
+/// pivoted LU ([`super::lu`]); returns a unit vector x with P x small.
 pub fn null_vector(p: &DMatrix<C64>) -> DVector<C64> {
     let n = p.nrows();
-    let mut lu = p.clone();
+    let mut lu = p.as_slice().to_vec();
     let norm = p.iter().fold(0.0f64, |s, z| s.max(abs1(*z)));
     let tiny = (f64::EPSILON * norm).max(f64::MIN_POSITIVE * 1e10);
     let mut piv = vec![0usize; n];
-    for k in 0..n {
-        let mut best = k;
-        let mut bv = abs1(lu[(k, k)]);
-        for r in k + 1..n {
-            let v = abs1(lu[(r, k)]);
-            if v > bv {
-                bv = v;
-                best = r;
-            }
-        }
-        piv[k] = best;
-        if best != k {
-            lu.swap_rows(k, best);
-        }
-        if abs1(lu[(k, k)]) < tiny {
-            lu[(k, k)] = C64::new(tiny, 0.0);
-        }
-        let d = lu[(k, k)];
-        for r in k + 1..n {
-            let f = lu[(r, k)] / d;
-            lu[(r, k)] = f;
-            if f != C64::new(0.0, 0.0) {
-                for c in k + 1..n {
-                    let t = f * lu[(k, c)];
-                    lu[(r, c)] -= t;
-                }
-            }
-        }
-    }
-    let solve = |b: &mut DVector<C64>| {
-        for k in 0..n {
-            if piv[k] != k {
-                b.swap_rows(k, piv[k]);
-            }
-        }
-        for r in 0..n {
-            let mut s = b[r];
-            for c in 0..r {
-                s -= lu[(r, c)] * b[c];
-            }
-            b[r] = s;
-        }
-        for r in (0..n).rev() {
-            let mut s = b[r];
-            for c in r + 1..n {
-                s -= lu[(r, c)] * b[c];
-            }
-            b[r] = s / lu[(r, r)];
-        }
-    };
+    super::lu::factor(&mut lu, n, &mut piv, tiny);
     // start vector: ones with a small twist so that it is not orthogonal to the null space
-    let mut x = DVector::from_fn(n, |i, _| C64::new(1.0, 0.1 * i as f64 / n.max(1) as f64));
+    let mut x: Vec<C64> = (0..n).map(|i| C64::new(1.0, 0.1 * i as f64 / n.max(1) as f64)).collect();
     for _ in 0..3 {
-        solve(&mut x);
-        let nrm = x.norm();
+        super::lu::solve(&lu, n, &piv, &mut x);
+        let nrm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
         if !(nrm.is_finite()) || nrm == 0.0 {
-            x = DVector::from_element(n, C64::new(1.0, 0.0));
-            break;
+            return DVector::from_element(n, C64::new(1.0, 0.0));
         }
-        x /= C64::new(nrm, 0.0);
+        x.iter_mut().for_each(|z| *z /= nrm);
     }
-    x
+    DVector::from_vec(x)
 }

@@ -1,0 +1,230 @@
+//! The sweep engine: the roots of a system at every sweep point, each root carried from the
+//! previous sweep point, or from the previous frame at the same point while a window is
+//! dragged, by Newton's method on the n x n bordered system ([`crate::numeric::Newton`]),
+//! with the full eigenproblem where a continuation is not to be trusted.
+//!
+//! # When the full eigenproblem runs
+//! The non-Padé quadratic in open loop is continued; the other systems (closed loop, Padé,
+//! minimum-state: their roots include actuator and lag states the n x n problem does not
+//! carry; p-k: its own k iteration per root) solve every point as before. A continued point
+//! is replaced by the full solve when any of these checks fails:
+//! 1. **Convergence**: every carried root converges within [`CONTINUE_STEPS`] Newton steps.
+//! 2. **Reach**: each root lands nearer its prediction than [`CONTINUE_REACH`] of the distance
+//!    from the prediction to any root it could be taken for: the other carried roots'
+//!    predictions, and the band's lower edge below which roots are not carried. Predictions are
+//!    linear extrapolations over the last two points (roots paired by proximity), or the
+//!    previous frame's root at the same point in a drag.
+//! 3. **Eigenvector**: each root's eigenvector correlates with the one it continues (MAC at
+//!    least [`CONTINUE_MAC`]).
+//! 4. **Distinct roots**: no two carried roots converge onto one (within 1e-7 of their size).
+//! 5. **The count**: the engine carries every root above `-LOWER_BAND omega_scale` (the
+//!    physical roots, Im p > -1e-6 omega_scale, and those just below the real axis that could
+//!    rise into them); a continuation in which a root's Im p moves more than half that band
+//!    from the root it continues is too coarse for the count to be trusted.
+//! 6. **Safety interval**: every [`SAFETY_INTERVAL`]-th sweep point (and the first) is solved
+//!    in full whatever the checks say.
+//!
+//! The continued roots equal the full solve's to Newton's tolerance (tests/engine.rs compares
+//! the two at every sweep point and over random window perturbations, to 1e-9).
+
+use super::*;
+use crate::numeric::Newton;
+
+/// Relative tolerance of the continued roots' Newton iteration (see [`Newton::root`]).
+pub const CONTINUE_TOL: f64 = 1e-12;
+/// Newton steps a continued root may take.
+pub const CONTINUE_STEPS: usize = 8;
+/// How far a continued root may land from its prediction, as a fraction of the distance from
+/// the prediction to the nearest root it could be taken for.
+pub const CONTINUE_REACH: f64 = 0.25;
+/// The least MAC between a continued root's eigenvector and the one it continues.
+pub const CONTINUE_MAC: f64 = 0.9;
+/// Roots with Im p above `-LOWER_BAND omega_scale` are carried.
+pub const LOWER_BAND: f64 = 0.1;
+/// Every this many sweep points the full eigenproblem runs regardless of the checks.
+pub const SAFETY_INTERVAL: usize = 16;
+
+/// What the last sweep did.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct EngineStats {
+    /// Sweep points solved by the full eigenproblem.
+    pub full: usize,
+    /// Points continued from the previous sweep point.
+    pub continued: usize,
+    /// Points continued from the previous frame at the same sweep point.
+    pub from_frame: usize,
+}
+
+/// The sweep engine: its Newton workspace and the roots of its last sweep (for the next frame).
+#[derive(Debug, Clone, Default)]
+pub struct Engine {
+    newton: Option<Newton>,
+    last: Vec<Vec<Root>>,
+    last_params: Vec<f64>,
+    /// Continuation off: every point is solved in full (the reference of the tests).
+    pub full_only: bool,
+    /// What the last sweep did.
+    pub stats: EngineStats,
+}
+
+impl Engine {
+    /// An engine with an empty workspace (sized at the first sweep).
+    pub fn new() -> Engine {
+        Engine::default()
+    }
+
+    /// Forget the last sweep, so that the next one does not continue from it (the structure,
+    /// the loop or the data changed).
+    pub fn reset(&mut self) {
+        self.last.clear();
+        self.last_params.clear();
+    }
+
+    /// The physical roots (Im p > -1e-6 omega_scale) with their eigenvectors at every sweep
+    /// parameter in `params`.
+    pub fn sweep(&mut self, st: &Structure, sys: &System, sweep: &Sweep, params: &[f64]) -> Result<Vec<Vec<Root>>> {
+        let tol = 1e-6 * st.omega_scale;
+        let fit = match (sys, &st.control, self.full_only) {
+            (System::NonPade { fit }, None, false) => fit,
+            _ => {
+                self.reset();
+                self.stats = EngineStats { full: params.len(), ..Default::default() };
+                return sweep_points(st, sys, sweep, params);
+            }
+        };
+        let n = st.m.nrows();
+        let band = LOWER_BAND * st.omega_scale;
+        let frame = if self.last_params == params && self.last.len() == params.len() { std::mem::take(&mut self.last) } else { vec![] };
+        let mut newton = self.newton.take().filter(|w| w.size() == n).unwrap_or_else(|| Newton::new(n));
+        let mut stats = EngineStats::default();
+        let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
+        // the list at j - 1 was continued from the previous frame (index-aligned with it)
+        let mut framed = false;
+        for (j, &s) in params.iter().enumerate() {
+            let c = sweep.condition(s);
+            let quad = System::nonpade_quadratic(st, fit, &c);
+            let mut got = None;
+            let was_framed = std::mem::replace(&mut framed, false);
+            if j % SAFETY_INTERVAL != 0 {
+                if let Some(fr) = frame.get(j) {
+                    // the previous frame's root here, moved by what this frame changed at the
+                    // previous point (the lists are kept in one order along the sweep)
+                    let shift = was_framed && carried[j - 1].len() == fr.len() && frame[j - 1].len() == fr.len();
+                    let preds: Vec<C64> = fr.iter().enumerate().map(|(i, r)| if shift { r.p + carried[j - 1][i].p - frame[j - 1][i].p } else { r.p }).collect();
+                    got = continue_roots(&mut newton, &quad, &preds, fr, st.omega_scale);
+                    if got.is_some() {
+                        stats.from_frame += 1;
+                        framed = true;
+                    }
+                }
+                if got.is_none() {
+                    let prev = &carried[j - 1];
+                    let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None });
+                    got = continue_roots(&mut newton, &quad, &preds, prev, st.omega_scale);
+                    if got.is_some() {
+                        stats.continued += 1;
+                    }
+                }
+            }
+            let roots = match got {
+                Some(r) => r,
+                None => {
+                    stats.full += 1;
+                    let ps = quad.eigenvalues()?;
+                    let mut roots: Vec<Root> = ps.into_iter().filter(|p| p.im > -band).map(|p| Root { p, x: quad.eigenvector(p) }).collect();
+                    // in the order of the previous point's list, when the roots pair up
+                    if let Some(order) = carried.last().and_then(|prev| pairing(prev, &roots)) {
+                        let mut taken: Vec<Option<Root>> = roots.into_iter().map(Some).collect();
+                        roots = order.into_iter().filter_map(|i| taken[i].take()).collect();
+                    }
+                    roots
+                }
+            };
+            carried.push(roots);
+        }
+        let out = carried.iter().map(|pt| pt.iter().filter(|r| r.p.im > -tol).cloned().collect()).collect();
+        self.last = carried;
+        self.last_params = params.to_vec();
+        self.newton = Some(newton);
+        self.stats = stats;
+        Ok(out)
+    }
+}
+
+/// Continue every reference root from its prediction; None when any check fails (see the
+/// module's list).
+fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], refs: &[Root], scale: f64) -> Option<Vec<Root>> {
+    let band = LOWER_BAND * scale;
+    let mut out: Vec<Root> = Vec::with_capacity(refs.len());
+    for (i, (pred, r)) in preds.iter().zip(refs).enumerate() {
+        let (p, x, _) = newton.root(quad, *pred, &r.x, CONTINUE_TOL, CONTINUE_STEPS)?;
+        // nearer the prediction than a quarter of the way to any root it could be taken for:
+        // the other predictions, and the roots below the band that are not carried
+        let others = preds.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| (q - pred).norm()).fold(pred.im + band, f64::min);
+        if (p - pred).norm() > CONTINUE_REACH * others || mac(&x, &r.x) < CONTINUE_MAC {
+            return None;
+        }
+        if (p.im - r.p.im).abs() > 0.5 * band || out.iter().any(|o| (o.p - p).norm() <= 1e-7 * (p.norm() + 1e-3 * scale)) {
+            return None;
+        }
+        out.push(Root { p, x });
+    }
+    Some(out)
+}
+
+/// For each root of `prev`, the index of its counterpart in `next`: the nearest root, when each
+/// has a distinct one nearer than half the distance to the next nearest (None otherwise).
+fn pairing(prev: &[Root], next: &[Root]) -> Option<Vec<usize>> {
+    if prev.len() != next.len() {
+        return None;
+    }
+    let mut used = vec![false; next.len()];
+    let mut out = Vec::with_capacity(prev.len());
+    for r in prev {
+        let (mut d0, mut i0, mut d1) = (f64::INFINITY, usize::MAX, f64::INFINITY);
+        for (i, q) in next.iter().enumerate() {
+            let d = (q.p - r.p).norm();
+            if d < d0 {
+                (d1, d0, i0) = (d0, d, i);
+            } else if d < d1 {
+                d1 = d;
+            }
+        }
+        if i0 == usize::MAX || used[i0] || d0 > 0.5 * d1 {
+            return None;
+        }
+        used[i0] = true;
+        out.push(i0);
+    }
+    Some(out)
+}
+
+/// Predictions at the next point from the last two: linear extrapolation of each root of
+/// `last` from its counterpart in `before` (the nearest root, when every root of `last` has a
+/// distinct one nearer than half the distance to the next nearest), else `last` itself.
+fn predictions(last: &[Root], before: Option<&[Root]>) -> Vec<C64> {
+    match before.and_then(|b| pairing(last, b).map(|o| (b, o))) {
+        Some((b, order)) => last.iter().zip(order).map(|(r, i)| r.p * 2.0 - b[i].p).collect(),
+        None => last.iter().map(|r| r.p).collect(),
+    }
+}
+
+/// Every point by the system's own solve (p-k continues each root from the previous velocity,
+/// with the reduced frequency held for roots of rows without an in-vacuo frequency).
+pub(crate) fn sweep_points(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64]) -> Result<Vec<Vec<Root>>> {
+    let mut points: Vec<Vec<Root>> = Vec::with_capacity(params.len());
+    for (j, &s) in params.iter().enumerate() {
+        let hint = match (points.last(), sys) {
+            // p-k: an aerodynamically dominated (rigid-body) root keeps its reduced frequency
+            // from one velocity to the next (p b / V nearly constant), an elastic root its p
+            (Some(last), System::PK { .. }) => {
+                let ratio = sweep.condition(s).velocity / sweep.condition(params[j - 1]).velocity;
+                Some(last.iter().map(|r| Root { p: if st.zero_frequency_dominated(&r.x) { r.p * ratio } else { r.p }, x: r.x.clone() }).collect::<Vec<_>>())
+            }
+            (Some(last), _) => Some(last.clone()),
+            (None, _) => None,
+        };
+        points.push(sys.roots(st, &sweep.condition(s), hint.as_deref())?);
+    }
+    Ok(points)
+}

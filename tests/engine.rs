@@ -1,0 +1,117 @@
+//! The sweep engine's continuation against the full eigensolve at every sweep point: the BAH
+//! plane (two Mach blocks, three densities), a 12-mode Goland wing and a typical section, along
+//! the sweep and over random perturbations of the windows (the live page's drag, continued from
+//! the previous frame).
+mod common;
+use common::*;
+use flutterlab::examples::goland::Goland;
+use flutterlab::fit::{self, NonPadeOptions, Window};
+use flutterlab::flutter::{self, Engine, Root, Structure, System};
+use flutterlab::Model;
+
+/// Every root of `full` has one in `cont` within 1e-9 of its size, one to one.
+fn same_roots(full: &[Vec<Root>], cont: &[Vec<Root>], scale: f64, what: &str) {
+    assert_eq!(full.len(), cont.len());
+    for (j, (a, b)) in full.iter().zip(cont).enumerate() {
+        assert_eq!(a.len(), b.len(), "{what}: point {j}: {} roots in full, {} continued", a.len(), b.len());
+        let mut used = vec![false; b.len()];
+        for r in a {
+            let (i, d) = b.iter().enumerate().filter(|(i, _)| !used[*i]).map(|(i, q)| (i, (q.p - r.p).norm())).min_by(|x, y| x.1.partial_cmp(&y.1).unwrap()).unwrap();
+            used[i] = true;
+            assert!(d <= 1e-9 * (r.p.norm() + 1e-6 * scale), "{what}: point {j}: root {} continued as {} (|dp| = {d:e})", r.p, b[i].p);
+            assert!(flutter::mac(&r.x, &b[i].x) > 1.0 - 1e-9, "{what}: point {j}: eigenvector of {}", r.p);
+        }
+    }
+}
+
+fn fit_for(model: &Model, block: usize, w: &[Window]) -> System {
+    let opts = NonPadeOptions { windows: w.to_vec(), real_coefficients: false, zero_c0: vec![] };
+    System::NonPade { fit: fit::nonpade(model, &model.aero[block], &opts).unwrap() }
+}
+
+fn check_model(model: &Model, mach: f64, density: Option<f64>, what: &str, perturb: usize) {
+    let mut s = settings(model, flutter::Method::NonPade, flutter::Windows::Auto);
+    s.mach = Some(mach);
+    if let Some(r) = density {
+        s.sweep.density = r;
+    }
+    s.sweep.points = 50;
+    let bi = model.block_index(s.mach).unwrap();
+    let block = &model.aero[bi];
+    let st = Structure::new(model);
+    let params = s.sweep.values();
+    let mut w = flutter::analyze(model, &s).unwrap().windows;
+    let mut full = Engine::new();
+    full.full_only = true;
+    let mut eng = Engine::new();
+    let sys = fit_for(model, bi, &w);
+    let a = full.sweep(&st, &sys, &s.sweep, &params).unwrap();
+    let b = eng.sweep(&st, &sys, &s.sweep, &params).unwrap();
+    same_roots(&a, &b, st.omega_scale, what);
+    println!("{what}: along the sweep {:?}", eng.stats);
+    assert!(eng.stats.continued > params.len() / 2, "{what}: continuation hardly used: {:?}", eng.stats);
+    // the drag: one row's window moves to random tabular k, the engine continues from its
+    // previous frame
+    let ks = &block.k;
+    let mut seed = 0x853c49e6748fea9bu64;
+    let mut rnd = |m: usize| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % m as u64) as usize
+    };
+    let mut frames = 0;
+    for _ in 0..perturb {
+        let row = rnd(model.n());
+        let lo = rnd(ks.len() - 2);
+        let hi = (lo + 2 + rnd(ks.len() - lo - 2)).min(ks.len() - 1);
+        w[row] = (ks[lo], ks[hi]);
+        let sys = fit_for(model, bi, &w);
+        let a = full.sweep(&st, &sys, &s.sweep, &params).unwrap();
+        let b = eng.sweep(&st, &sys, &s.sweep, &params).unwrap();
+        same_roots(&a, &b, st.omega_scale, &format!("{what}, row {row} window {:?}", w[row]));
+        frames += eng.stats.from_frame;
+        println!("{what}: drag {:?}", eng.stats);
+    }
+    if perturb > 0 {
+        assert!(frames > 0, "{what}: no point was continued from the previous frame");
+    }
+}
+
+#[test]
+fn bah_continuation_equals_the_full_solve() {
+    let m = bah_model();
+    check_model(&m, 0.2, None, "BAH M0.2", 25);
+    check_model(&m, 0.0, Some(0.5), "BAH M0 rho 0.5", 10);
+    check_model(&m, 0.2, Some(0.3), "BAH M0.2 rho 0.3", 10);
+}
+
+#[test]
+fn goland_and_typical_section_continuation_equals_the_full_solve() {
+    let g = Goland { modes: 12, elements: 24, ..Default::default() }.model().unwrap();
+    check_model(&g, g.aero[0].mach, None, "Goland 12 modes", 10);
+    let t = flutterlab::examples::typical::typical_section();
+    check_model(&t, t.aero[0].mach, None, "typical section", 10);
+}
+
+/// A small window move continues nearly every point from the previous frame.
+#[test]
+fn a_small_drag_continues_from_the_previous_frame() {
+    let m = bah_model();
+    let mut s = settings(&m, flutter::Method::NonPade, flutter::Windows::Auto);
+    s.mach = Some(0.2);
+    s.sweep.points = 50;
+    let bi = m.block_index(s.mach).unwrap();
+    let st = Structure::new(&m);
+    let params = s.sweep.values();
+    let mut w = flutter::analyze(&m, &s).unwrap().windows;
+    let mut eng = Engine::new();
+    eng.sweep(&st, &fit_for(&m, bi, &w), &s.sweep, &params).unwrap();
+    w[2].1 *= 1.02;
+    let sys = fit_for(&m, bi, &w);
+    let b = eng.sweep(&st, &sys, &s.sweep, &params).unwrap();
+    let mut full = Engine::new();
+    full.full_only = true;
+    same_roots(&full.sweep(&st, &sys, &s.sweep, &params).unwrap(), &b, st.omega_scale, "BAH small drag");
+    assert!(eng.stats.from_frame >= params.len() * 3 / 4, "{:?}", eng.stats);
+}
