@@ -21,8 +21,12 @@ pub struct Session {
     /// The windows of the automatic (root-following) rule at the current sweep (the Auto
     /// button).
     pub auto: Vec<Window>,
-    /// The windows of the seed's rule at the current sweep (the "Seed's rule" button).
-    pub seed: Vec<Window>,
+    /// The windows of the seed's rule at the current sweep (the "Seed's rule" button), computed
+    /// when first asked for ([`Session::seed_windows`]).
+    seed: Option<Vec<Window>>,
+    /// The automatic-window analysis itself, while the windows are still the automatic ones and
+    /// nothing changed: the first live result (opening a data set sweeps once, not twice).
+    auto_analysis: Option<Analysis>,
     /// The flutter k of the automatic-window analysis (for the default Padé fit range).
     auto_k: Option<f64>,
     /// The live non-Padé system (its fit refitted in place, row by row, as windows move).
@@ -59,7 +63,7 @@ impl Session {
     pub fn new(model: Model) -> Result<Session> {
         let settings = Settings::defaults(&model);
         let st = Structure::new(&model);
-        let mut s = Session { windows: vec![], auto: vec![], seed: vec![], auto_k: None, sys: None, engine: flutter::Engine::new(), st, settings, model };
+        let mut s = Session { windows: vec![], auto: vec![], seed: None, auto_analysis: None, auto_k: None, sys: None, engine: flutter::Engine::new(), st, settings, model };
         s.refresh_rules()?;
         s.windows = s.auto.clone();
         Ok(s)
@@ -72,27 +76,35 @@ impl Session {
 
     /// The windows of a rule (`Windows::Auto` or `Windows::Seed`) at the current sweep, from
     /// the same analysis as `analyze --windows auto|seed`, with that analysis's flutter k.
-    fn compute_auto(&self, rule: Windows) -> Result<(Vec<Window>, Option<f64>)> {
+    fn compute_auto(&self, rule: Windows) -> Result<(Vec<Window>, Option<f64>, Option<Analysis>)> {
         let mut s = self.settings.clone();
         s.method = Method::NonPade;
         s.windows = rule;
         match flutter::analyze(&self.model, &s) {
-            Ok(an) => Ok((an.windows.clone(), an.flutter_point().map(|f| f.k))),
+            Ok(an) => Ok((an.windows.clone(), an.flutter_point().map(|f| f.k), Some(an))),
             Err(_) => {
                 // a failing pass (for example no flutter at all) still leaves the first rule
                 let b = &self.model.aero[self.block_index()?];
-                Ok((flutter::seed_windows(&self.model, b, self.settings.sweep.reference_velocity()), None))
+                Ok((flutter::seed_windows(&self.model, b, self.settings.sweep.reference_velocity()), None, None))
             }
         }
     }
 
-    /// Recompute the automatic windows with their flutter k, and the seed's windows, at the
-    /// current settings (on error nothing changes).
+    /// Recompute the automatic windows with their flutter k at the current settings, and forget
+    /// the seed's windows until asked for (on error nothing changes).
     fn refresh_rules(&mut self) -> Result<()> {
-        let (auto, k) = self.compute_auto(Windows::Auto)?;
-        let seed = self.compute_auto(Windows::Seed)?.0;
-        (self.auto, self.auto_k, self.seed) = (auto, k, seed);
+        let (auto, k, an) = self.compute_auto(Windows::Auto)?;
+        (self.auto, self.auto_k, self.seed, self.auto_analysis) = (auto, k, None, an);
         Ok(())
+    }
+
+    /// The windows of the seed's rule at the current settings (the analysis of
+    /// `analyze --windows seed`), computed once per settings.
+    pub fn seed_windows(&mut self) -> Result<Vec<Window>> {
+        if self.seed.is_none() {
+            self.seed = Some(self.compute_auto(Windows::Seed)?.0);
+        }
+        Ok(self.seed.clone().unwrap_or_default())
     }
 
     /// Replace the settings (sweep, Mach, spline, zero-C0); recomputes the automatic windows.
@@ -218,6 +230,12 @@ impl Session {
 
     /// The live result: non-Padé over the current windows, from the cached fit.
     pub fn analyze(&mut self) -> Result<Analysis> {
+        // the automatic-window analysis is this result while the windows are its own
+        if let Some(an) = self.auto_analysis.take() {
+            if self.windows == an.windows && an.closed_loop == self.settings.closed_loop {
+                return Ok(an);
+            }
+        }
         self.fit_mut()?;
         let b = self.block_index()?;
         let block = &self.model.aero[b];
@@ -292,6 +310,7 @@ impl Session {
             return Err(Error::Settings(format!("gain {gain} is not a finite number")));
         }
         self.settings.gain = Some(gain);
+        self.auto_analysis = None;
         Ok(())
     }
 
@@ -302,6 +321,7 @@ impl Session {
             c.check_state_form()?;
         }
         self.model.control = Some(control);
+        self.auto_analysis = None;
         Ok(())
     }
 

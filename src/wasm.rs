@@ -107,6 +107,14 @@ impl Session {
         self.inner.model.to_json_string()
     }
 
+    /// The windows of the seed's rule at the current settings (rows of [k_min, k_max]), computed
+    /// on the first call after each change of the settings.
+    #[wasm_bindgen(js_name = seedWindows)]
+    pub fn seed_windows(&mut self) -> Result<JsValue, JsError> {
+        let w = self.inner.seed_windows().map_err(err)?;
+        to_js(&serde_json::json!(w.iter().map(|w| vec![w.0, w.1]).collect::<Vec<_>>()))
+    }
+
     /// Current settings: sweep, Mach, windows, automatic windows, zero-C0 flags.
     pub fn settings(&self) -> Result<JsValue, JsError> {
         let s = &self.inner.settings;
@@ -123,7 +131,6 @@ impl Session {
             "mach": mach,
             "windows": self.inner.windows.iter().map(|w| vec![w.0, w.1]).collect::<Vec<_>>(),
             "auto": self.inner.auto.iter().map(|w| vec![w.0, w.1]).collect::<Vec<_>>(),
-            "seed": self.inner.seed.iter().map(|w| vec![w.0, w.1]).collect::<Vec<_>>(),
             "pade_range": self.inner.pade_range().ok().map(|r| vec![r.0, r.1]),
             "pade_range_auto": self.inner.settings.pade_range.is_none(),
             "pade_exact": self.inner.settings.pade_exact,

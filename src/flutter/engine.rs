@@ -22,7 +22,8 @@
 //!    rise into them); a continuation in which a root's Im p moves more than half that band
 //!    from the root it continues is too coarse for the count to be trusted.
 //! 6. **Safety interval**: every [`SAFETY_INTERVAL`]-th sweep point (and the first) is solved
-//!    in full whatever the checks say.
+//!    in full whatever the checks say. The segments between them are independent, and run on
+//!    several threads on a native build for models of [`PARALLEL_MIN_ROWS`] rows or more.
 //!
 //! The continued roots equal the full solve's to Newton's tolerance (tests/engine.rs compares
 //! the two at every sweep point and over random window perturbations, to 1e-9).
@@ -44,6 +45,9 @@ pub const LOWER_BAND: f64 = 0.1;
 /// Every this many sweep points the full eigenproblem runs regardless of the checks.
 pub const SAFETY_INTERVAL: usize = 16;
 
+/// Models with fewer rows than this sweep on one thread (a segment costs less than starting one).
+pub const PARALLEL_MIN_ROWS: usize = 16;
+
 /// What the last sweep did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct EngineStats {
@@ -63,6 +67,9 @@ pub struct Engine {
     last_params: Vec<f64>,
     /// Continuation off: every point is solved in full (the reference of the tests).
     pub full_only: bool,
+    /// Threads for the sweep's segments on a native build (0: one per core); models under
+    /// [`PARALLEL_MIN_ROWS`] rows and the wasm build use one.
+    pub threads: usize,
     /// What the last sweep did.
     pub stats: EngineStats,
 }
@@ -93,62 +100,114 @@ impl Engine {
             }
         };
         let n = st.m.nrows();
-        let band = LOWER_BAND * st.omega_scale;
         let frame = if self.last_params == params && self.last.len() == params.len() { std::mem::take(&mut self.last) } else { vec![] };
-        let mut newton = self.newton.take().filter(|w| w.size() == n).unwrap_or_else(|| Newton::new(n));
-        let mut stats = EngineStats::default();
-        let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
-        // the list at j - 1 was continued from the previous frame (index-aligned with it)
-        let mut framed = false;
-        for (j, &s) in params.iter().enumerate() {
-            let c = sweep.condition(s);
-            let quad = System::nonpade_quadratic(st, fit, &c);
-            let mut got = None;
-            let was_framed = std::mem::replace(&mut framed, false);
-            if j % SAFETY_INTERVAL != 0 {
-                if let Some(fr) = frame.get(j) {
-                    // the previous frame's root here, moved by what this frame changed at the
-                    // previous point (the lists are kept in one order along the sweep)
-                    let shift = was_framed && carried[j - 1].len() == fr.len() && frame[j - 1].len() == fr.len();
-                    let preds: Vec<C64> = fr.iter().enumerate().map(|(i, r)| if shift { r.p + carried[j - 1][i].p - frame[j - 1][i].p } else { r.p }).collect();
-                    got = continue_roots(&mut newton, &quad, &preds, fr, st.omega_scale);
-                    if got.is_some() {
-                        stats.from_frame += 1;
-                        framed = true;
-                    }
-                }
-                if got.is_none() {
-                    let prev = &carried[j - 1];
-                    let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None });
-                    got = continue_roots(&mut newton, &quad, &preds, prev, st.omega_scale);
-                    if got.is_some() {
-                        stats.continued += 1;
-                    }
-                }
+        // segments of SAFETY_INTERVAL points, each starting with a full solve, are independent
+        // of each other: on a native build with several cores and a model large enough to pay
+        // for a thread they run in parallel (the result does not depend on the split)
+        let segs: Vec<(usize, usize)> = (0..params.len()).step_by(SAFETY_INTERVAL).map(|a| (a, (a + SAFETY_INTERVAL).min(params.len()))).collect();
+        let threads = if cfg!(target_arch = "wasm32") || n < PARALLEL_MIN_ROWS { 1 } else { self.threads_available() }.min(segs.len()).max(1);
+        let run = |newton: &mut Newton, (a, b): (usize, usize)| segment(newton, st, fit, sweep, &params[a..b], frame.get(a..b).unwrap_or(&[]));
+        let mut results: Vec<Option<Result<(Vec<Vec<Root>>, EngineStats)>>> = (0..segs.len()).map(|_| None).collect();
+        if threads == 1 {
+            let mut newton = self.newton.take().filter(|w| w.size() == n).unwrap_or_else(|| Newton::new(n));
+            for (r, &sg) in results.iter_mut().zip(&segs) {
+                *r = Some(run(&mut newton, sg));
             }
-            let roots = match got {
-                Some(r) => r,
-                None => {
-                    stats.full += 1;
-                    let ps = quad.eigenvalues()?;
-                    let mut roots: Vec<Root> = ps.into_iter().filter(|p| p.im > -band).map(|p| Root { p, x: quad.eigenvector(p) }).collect();
-                    // in the order of the previous point's list, when the roots pair up
-                    if let Some(order) = carried.last().and_then(|prev| pairing(prev, &roots)) {
-                        let mut taken: Vec<Option<Root>> = roots.into_iter().map(Some).collect();
-                        roots = order.into_iter().filter_map(|i| taken[i].take()).collect();
-                    }
-                    roots
-                }
-            };
-            carried.push(roots);
+            self.newton = Some(newton);
+        } else {
+            let parts: Vec<Vec<(usize, Result<(Vec<Vec<Root>>, EngineStats)>)>> = std::thread::scope(|sc| {
+                let handles: Vec<_> = (0..threads)
+                    .map(|t| {
+                        let segs = &segs;
+                        let run = &run;
+                        sc.spawn(move || {
+                            let mut newton = Newton::new(n);
+                            (t..segs.len()).step_by(threads).map(|i| (i, run(&mut newton, segs[i]))).collect::<Vec<_>>()
+                        })
+                    })
+                    .collect();
+                handles.into_iter().map(|h| h.join().unwrap_or_else(|_| vec![])).collect()
+            });
+            for (i, r) in parts.into_iter().flatten() {
+                results[i] = Some(r);
+            }
+        }
+        let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
+        let mut stats = EngineStats::default();
+        for r in results {
+            let (pts, st) = r.ok_or_else(|| Error::Numeric("a sweep segment did not finish".into()))??;
+            carried.extend(pts);
+            stats.full += st.full;
+            stats.continued += st.continued;
+            stats.from_frame += st.from_frame;
         }
         let out = carried.iter().map(|pt| pt.iter().filter(|r| r.p.im > -tol).cloned().collect()).collect();
         self.last = carried;
         self.last_params = params.to_vec();
-        self.newton = Some(newton);
         self.stats = stats;
         Ok(out)
     }
+
+    fn threads_available(&self) -> usize {
+        if self.threads > 0 { self.threads } else { std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1) }
+    }
+}
+
+/// One segment of the sweep: a full solve at its first point (in the order of the previous
+/// frame's roots there, when they pair up), then continuation (see the module's checks).
+fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: &[Vec<Root>]) -> Result<(Vec<Vec<Root>>, EngineStats)> {
+    let band = LOWER_BAND * st.omega_scale;
+    let mut stats = EngineStats::default();
+    let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
+    // the list at j - 1 was continued from the previous frame (index-aligned with it)
+    let mut framed = false;
+    for (j, &s) in params.iter().enumerate() {
+        let c = sweep.condition(s);
+        let quad = System::nonpade_quadratic(st, fit, &c);
+        let mut got = None;
+        let was_framed = std::mem::replace(&mut framed, false);
+        if j > 0 {
+            if let Some(fr) = frame.get(j) {
+                // the previous frame's root here, moved by what this frame changed at the
+                // previous point (the lists are kept in one order along the sweep)
+                let shift = was_framed && carried[j - 1].len() == fr.len() && frame[j - 1].len() == fr.len();
+                let preds: Vec<C64> = fr.iter().enumerate().map(|(i, r)| if shift { r.p + carried[j - 1][i].p - frame[j - 1][i].p } else { r.p }).collect();
+                got = continue_roots(newton, &quad, &preds, fr, st.omega_scale);
+                if got.is_some() {
+                    stats.from_frame += 1;
+                    framed = true;
+                }
+            }
+            if got.is_none() {
+                let prev = &carried[j - 1];
+                let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None });
+                got = continue_roots(newton, &quad, &preds, prev, st.omega_scale);
+                if got.is_some() {
+                    stats.continued += 1;
+                }
+            }
+        }
+        let roots = match got {
+            Some(r) => r,
+            None => {
+                stats.full += 1;
+                let ps = quad.eigenvalues()?;
+                let mut roots: Vec<Root> = ps.into_iter().filter(|p| p.im > -band).map(|p| Root { p, x: quad.eigenvector(p) }).collect();
+                // in the order of the previous point's list (or at the segment's start, of the
+                // previous frame's), when the roots pair up
+                let before = if j > 0 { carried.last() } else { frame.first() };
+                if let Some(order) = before.and_then(|prev| pairing(prev, &roots)) {
+                    let mut taken: Vec<Option<Root>> = roots.into_iter().map(Some).collect();
+                    roots = order.into_iter().filter_map(|i| taken[i].take()).collect();
+                    // the start now lists the roots in the previous frame's order
+                    framed = j == 0;
+                }
+                roots
+            }
+        };
+        carried.push(roots);
+    }
+    Ok((carried, stats))
 }
 
 /// Continue every reference root from its prediction; None when any check fails (see the

@@ -34,6 +34,16 @@ pub(crate) fn match_score(prev: &Root, pred: C64, new: &Root, scale: f64) -> f64
     mac(&prev.x, &new.x) - 0.25 * d.min(8.0)
 }
 
+/// [`match_score`], or None when the distance alone puts the score at or below -1 (MAC <= 1),
+/// where [`track`] never pairs; the eigenvectors are then not correlated.
+fn match_score_near(prev: &Root, pred: C64, new: &Root, scale: f64) -> Option<f64> {
+    let d = (new.p - pred).norm() / (0.1 * prev.p.norm() + 0.02 * scale);
+    if d >= 8.0 {
+        return None;
+    }
+    Some(mac(&prev.x, &new.x) - 0.25 * d)
+}
+
 /// Track roots through the sweep by greedy assignment on eigenvector correlation and
 /// eigenvalue proximity (to a linear prediction).
 pub fn track(points: &[Vec<Root>], scale: f64) -> Vec<Branch> {
@@ -55,7 +65,9 @@ pub fn track(points: &[Vec<Root>], scale: f64) -> Vec<Branch> {
             let last = br.roots.last().unwrap_or(&roots[0]);
             let pred = if br.roots.len() >= 2 { last.p * 2.0 - br.roots[br.roots.len() - 2].p } else { last.p };
             for (j, r) in roots.iter().enumerate() {
-                pairs.push((match_score(last, pred, r, scale), ai, j));
+                if let Some(score) = match_score_near(last, pred, r, scale) {
+                    pairs.push((score, ai, j));
+                }
             }
         }
         pairs.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap_or(std::cmp::Ordering::Equal));
@@ -63,7 +75,7 @@ pub fn track(points: &[Vec<Root>], scale: f64) -> Vec<Branch> {
         let mut used_r = vec![false; roots.len()];
         let mut next_active = Vec::new();
         for (score, ai, j) in pairs {
-            if used_a[ai] || used_r[j] || score < -1.0 {
+            if used_a[ai] || used_r[j] || score <= -1.0 {
                 continue;
             }
             used_a[ai] = true;

@@ -81,7 +81,9 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
     let sw = &settings.sweep;
     let mut w = seed_windows(model, block, sw.reference_velocity());
     let mut sys = build_system(model, block, settings, &w)?;
-    let mut an = run_sweep(model, block, st, &sys, settings, w.clone(), 1)?;
+    // each pass continues the roots of the last (the windows move as in a drag)
+    let mut engine = Engine::new();
+    let mut an = run_sweep_with(&mut engine, model, block, st, &sys, settings, w.clone(), 1)?;
     // a bisection on the sweep for a root found unstable where its fit holds: (eigenvector,
     // stable end, unstable end)
     let mut search: Option<(DVector<C64>, f64, f64)> = None;
@@ -99,7 +101,7 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
             break;
         }
         let nsys = build_system(model, block, settings, &next)?;
-        let nan = run_sweep(model, block, st, &nsys, settings, next.clone(), pass)?;
+        let nan = run_sweep_with(&mut engine, model, block, st, &nsys, settings, next.clone(), pass)?;
         w = next;
         sys = nsys;
         an = nan;

@@ -405,11 +405,16 @@ function fillEntries() {
   sel.value = `${app.entry[0]},${app.entry[1]}`;
 }
 
-async function loadSample(file) {
+async function fetchSample(file) {
+  const res = await fetch(`data/${file}`);
+  if (!res.ok) throw new Error(`data/${file}: HTTP ${res.status}`);
+  return res.text();
+}
+
+// `text`: the file's text when it is already on its way (the opening sample)
+async function loadSample(file, text = null) {
   try {
-    const res = await fetch(`data/${file}`);
-    if (!res.ok) throw new Error(`data/${file}: HTTP ${res.status}`);
-    const text = await res.text();
+    text = await (text || fetchSample(file));
     adopt(Session.fromJson(text, file));
     $('sample').value = file;
     showError('');
@@ -664,7 +669,7 @@ function wire() {
     scheduleTable(app.closed ? ['nonpade-real', 'nonpade-real@cl', 'nonpade'] : ['nonpade-real']);
   };
   $('w-auto').addEventListener('click', () => setAll(app.settings.auto));
-  $('w-seed').addEventListener('click', () => setAll(app.settings.seed));
+  $('w-seed').addEventListener('click', () => { try { setAll(app.session.seedWindows()); } catch (e) { showError(describe(e)); } });
   $('w-full').addEventListener('click', () => { const k = currentBlock().k; setAll(app.settings.windows.map(() => [k[0], k[k.length - 1]])); });
   $('pade-exact').addEventListener('change', () => {
     app.session.setPadeExact($('pade-exact').checked);
@@ -694,18 +699,27 @@ function wire() {
 }
 
 async function main() {
+  performance.mark('flutterlab-start');
+  // the wasm module compiles while the sample list and the opening sample arrive, and while
+  // the page builds its plots
+  const manifestP = fetch('data/samples.json').then((r) => r.json());
+  const wanted = new URLSearchParams(location.search).get('sample');
+  const firstP = manifestP.then((m) => (m.samples.some((s) => s.file === wanted) ? wanted : m.default));
+  const textP = firstP.then(fetchSample);
+  textP.catch(() => {}); // a failed fetch is reported by loadSample
+  const wasmP = init({ module_or_path: new URL('../pkg/flutterlab_bg.wasm', import.meta.url) });
   makePlots();
   wire();
-  await init({ module_or_path: new URL('../pkg/flutterlab_bg.wasm', import.meta.url) });
+  const [, manifest] = await Promise.all([wasmP, manifestP]);
+  performance.mark('flutterlab-wasm');
   $('version').textContent = version();
-  const res = await fetch('data/samples.json');
-  const manifest = await res.json();
   const sel = $('sample');
   const blank = document.createElement('option');
   blank.value = ''; blank.textContent = '(your file)'; blank.disabled = true;
   sel.append(blank, ...manifest.samples.map((s) => { const o = document.createElement('option'); o.value = s.file; o.textContent = s.title; return o; }));
-  const wanted = new URLSearchParams(location.search).get('sample');
-  await loadSample(manifest.samples.some((s) => s.file === wanted) ? wanted : manifest.default);
+  await loadSample(await firstP, textP);
+  // the time from navigation to the first flutter point on screen (the load benchmark reads it)
+  document.body.dataset.readyMs = String(performance.now());
   document.body.dataset.ready = 'true';
   if ('serviceWorker' in navigator && location.protocol !== 'file:') navigator.serviceWorker.register('sw.js').catch(() => {});
 }
