@@ -1,5 +1,8 @@
-//! Criterion benchmarks: one non-Padé fit, one quadratic eigensolve at n = 10, 20, 40, and one
-//! 50-point velocity sweep of the BAH data (non-Padé, auto windows at V_ref = 394 m/s).
+//! Criterion benchmarks: the non-Padé fit; the complex Schur eigenvalues of random matrices of
+//! order 20, 40, 80, 160 (the sizes of the SciPy comparison, `scripts/bench_scipy.py`) and of
+//! quadratics; the 50-point BAH non-Padé sweep (the seed's windows at V_ref = 394 m/s); the
+//! live drag through the session; p-k on BAH; a 40-mode Goland wing with full windows; p-k on
+//! 20 near-repeated modes.
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use flutterlab::eigen::Quadratic;
 use flutterlab::fit::{self, NonPadeOptions};
@@ -37,6 +40,44 @@ fn quad(n: usize) -> Quadratic {
     Quadratic { m, b, k }
 }
 
+fn random_complex(n: usize) -> DMatrix<C64> {
+    let mut s = 0x9E3779B97F4A7C15u64 ^ n as u64;
+    let mut r = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    DMatrix::from_fn(n, n, |_, _| C64::new(r(), r()))
+}
+
+/// Ten copies of the typical section with frequencies 1e-3 apart and aerodynamic coupling 1e-3
+/// between copies: 20 near-repeated modes, the hard case of p-k's root following.
+fn near_repeated() -> flutterlab::Model {
+    let t = flutterlab::examples::typical::typical_section();
+    let c = 10;
+    let n = 2 * c;
+    let mut m = t.clone();
+    m.name = "near-repeated-20".into();
+    m.modes = (0..c).flat_map(|i| t.modes.iter().map(move |md| { let mut md = md.clone(); md.name = format!("{} {i}", md.name); md })).collect();
+    m.mass = DMatrix::zeros(n, n);
+    m.stiffness = DMatrix::zeros(n, n);
+    m.damping = DMatrix::zeros(n, n);
+    for i in 0..c {
+        let sc = (1.0 + 1e-3 * i as f64).powi(2);
+        for a in 0..2 {
+            for b in 0..2 {
+                m.mass[(2 * i + a, 2 * i + b)] = t.mass[(a, b)];
+                m.stiffness[(2 * i + a, 2 * i + b)] = t.stiffness[(a, b)] * sc;
+            }
+        }
+    }
+    for (blk, tb) in m.aero.iter_mut().zip(&t.aero) {
+        blk.q = tb.q.iter().map(|q| DMatrix::from_fn(n, n, |r, s| q[(r % 2, s % 2)] * if r / 2 == s / 2 { 1.0 } else { 1e-3 })).collect();
+    }
+    m
+}
+
 fn benches(c: &mut Criterion) {
     let model = bah();
     let block = &model.aero[1];
@@ -45,6 +86,15 @@ fn benches(c: &mut Criterion) {
     c.bench_function("fit/nonpade_bah_10_rows", |b| b.iter(|| fit::nonpade(black_box(&model), block, &opts).unwrap()));
     let mut f = fit::nonpade(&model, block, &opts).unwrap();
     c.bench_function("fit/nonpade_refit_one_row", |b| b.iter(|| f.refit_row(&model, block, 3, (0.05, 0.5)).unwrap()));
+    let mut g = c.benchmark_group("eigen/schur_eigenvalues");
+    for n in [20usize, 40, 80, 160] {
+        let a = random_complex(n);
+        if n >= 80 {
+            g.sample_size(20);
+        }
+        g.bench_with_input(BenchmarkId::from_parameter(n), &a, |b, a| b.iter(|| flutterlab::eigen::schur::eigenvalues(a.clone()).unwrap()));
+    }
+    g.finish();
     let mut g = c.benchmark_group("eigen/quadratic_eigenvalues");
     for n in [10usize, 20, 40] {
         let q = quad(n);
@@ -71,6 +121,16 @@ fn benches(c: &mut Criterion) {
     spk.method = Method::PK;
     g.sample_size(10);
     g.bench_function("bah_pk_50_points_with_refinement", |b| b.iter(|| flutter::analyze(&model, &spk).unwrap()));
+    // a 40-mode Goland wing (80 beam elements), full windows, 50 points (segments on every core)
+    let gl = flutterlab::examples::goland::Goland { modes: 40, elements: 80, ..Default::default() }.model().unwrap();
+    let mut sg = Settings::defaults(&gl);
+    sg.windows = Windows::Full;
+    sg.sweep.points = 50;
+    g.bench_function("goland_40_modes_full_windows_50_points", |b| b.iter(|| flutter::analyze(&gl, &sg).unwrap()));
+    let nr = near_repeated();
+    let mut snr = Settings::defaults(&nr);
+    snr.method = Method::PK;
+    g.bench_function("pk_near_repeated_20_modes", |b| b.iter(|| flutter::analyze(&nr, &snr).unwrap()));
     g.finish();
     // the live drag without the page: the session moves the flutter mode's k_max between two
     // tabular k and analyzes (refit of the row, the sweep continued from the previous frame,

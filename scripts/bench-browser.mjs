@@ -1,8 +1,13 @@
-// `npm run bench` (browser part): the live update on the BAH plane (10 modes, 50 sweep points)
-// in headless Chromium. Each step moves one window end of the flutter mode to the next tabular
-// k and lets the page run its one update for that frame (refit of that row, the sweep, tracking,
-// the flutter point, the plots); the page's own update time is read from data-testid=update-ms.
-// A benchmark, not a test: it prints medians and never fails on speed.
+// `npm run bench` (browser part), in headless Chromium. A benchmark, not a test: it prints
+// medians and never fails on speed.
+// 1. Page load: from navigation to the first flutter point on screen (body[data-ready-ms]), BAH
+//    plane, in fresh browser contexts (nothing cached).
+// 2. The live drag with the mouse: the flutter mode's strip (data-testid=window-strip-<i>) is
+//    grabbed right of its window, which moves k_max there, then dragged left and right across
+//    the tabular k; each frame that moved the window runs the page's one update (refit of that
+//    row, the sweep continued from the previous frame, tracking, crossings, summary, plots, the
+//    live table row), whose time the page shows in data-testid=update-ms.
+// 3. The same through the number inputs (k_max between two tabular k), as before.
 import path from 'node:path';
 import os from 'node:os';
 import fs from 'node:fs';
@@ -14,33 +19,75 @@ import { ensureChromium, CHROMIUM_ARGS } from './chromium.mjs';
 
 ensureNpm();
 const exe = ensureChromium();
-const dist = build();
+const dist = process.env.NO_BUILD ? path.resolve('dist') : build();
 const s = await serve(dist, 0);
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-bench-'));
-const ctx = await chromium.launchPersistentContext(profile, { executablePath: exe, args: CHROMIUM_ARGS, headless: true, viewport: { width: 1400, height: 1000 } });
-const page = ctx.pages()[0] || (await ctx.newPage());
+const browser = await chromium.launch({ executablePath: exe, args: CHROMIUM_ARGS, headless: true });
+const median = (a) => { const t = [...a].sort((x, y) => x - y); return t[Math.floor(t.length / 2)]; };
+const pct = (a, p) => { const t = [...a].sort((x, y) => x - y); return t[Math.min(t.length - 1, Math.floor(p * t.length))]; };
+
+// 1. page load
+const loads = [];
+for (let i = 0; i < Number(process.env.LOADS || 9); i++) {
+  const ctx = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+  const page = await ctx.newPage();
+  await page.goto(s.url);
+  await page.waitForSelector('body[data-ready=true]', { timeout: 60000 });
+  loads.push(Number(await page.evaluate(() => document.body.dataset.readyMs)));
+  await ctx.close();
+}
+
+const ctx = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+const page = await ctx.newPage();
 await page.goto(s.url);
 await page.waitForSelector('body[data-ready=true]', { timeout: 60000 });
 await page.waitForFunction(() => !document.querySelector('#table-status').textContent && document.querySelector('tr[data-method=k][data-order]'), null, { timeout: 300000 });
-const steps = Number(process.env.STEPS || 80);
-const res = await page.evaluate(async (steps) => {
+const mode = await page.evaluate(() => Number((document.querySelector('#fm').textContent.match(/^(\d+)/) || [0, 2])[1]));
+const points = await page.evaluate(() => document.querySelector('[data-testid=sweep-points]').value);
+const n = await page.evaluate(() => document.querySelectorAll('#strips .strip').length);
+
+// 2. mouse drag on the strip
+const strip = page.locator(`[data-testid=window-strip-${mode}]`);
+await strip.scrollIntoViewIfNeeded();
+const box = await strip.boundingBox();
+const readMs = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => { const u = document.querySelector('[data-testid=update-ms]'); r(`${u.dataset.value}|${u.dataset.full}`); }))));
+const y = box.y + box.height / 2;
+const drag = [];
+const fulls = [];
+let last = await readMs();
+await page.mouse.move(box.x + box.width - 8, y);
+await page.mouse.down();
+const steps = Number(process.env.STEPS || 40);
+for (let rep = 0; rep < 2; rep++) {
+  for (let j = 0; j <= steps; j++) {
+    const u = rep % 2 === 0 ? 1 - j / steps : j / steps;
+    await page.mouse.move(box.x + box.width * (0.45 + 0.55 * u) - 8, y);
+    const ms = await readMs();
+    if (ms !== last) { drag.push(parseFloat(ms)); fulls.push(Number(ms.split('|')[1])); }
+    last = ms;
+  }
+}
+await page.mouse.up();
+
+// 3. number inputs
+const inputs = await page.evaluate(async ({ mode, steps }) => {
   const frame = () => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
-  const mode = document.querySelector('[data-testid=flutter-frequency]') && Number((document.querySelector('#fm').textContent.match(/^(\d+)/) || [0, 2])[1]);
   const hi = document.querySelector(`[data-testid=window-kmax-${mode}]`);
-  const ends = [0.5, 1.0];
   const times = [];
   for (let i = 0; i < steps; i++) {
-    hi.value = String(ends[i % 2]);
+    hi.value = String([0.5, 1.0][i % 2]);
     hi.dispatchEvent(new Event('change'));
     await frame();
     times.push(parseFloat(document.querySelector('[data-testid=update-ms]').dataset.value));
   }
-  const points = document.querySelector('[data-testid=sweep-points]').value;
-  return { mode, times, points, n: document.querySelectorAll('#strips .strip').length };
-}, steps);
-const t = res.times.slice(5).sort((a, b) => a - b);
-const q = (p) => t[Math.min(t.length - 1, Math.floor(p * t.length))];
-console.log(`\nflutterlab browser benchmark (${(await ctx.browser()?.version()) || 'chromium'}): BAH plane, ${res.n} modes, ${res.points} sweep points, window of row ${res.mode}`);
-console.log(`live update (refit one row + sweep + flutter point + plots), ${t.length} updates: median ${q(0.5).toFixed(2)} ms, p10 ${q(0.1).toFixed(2)} ms, p90 ${q(0.9).toFixed(2)} ms; goal <= 16 ms`);
+  return times.slice(5);
+}, { mode, steps: 80 });
+
+console.log(`\nflutterlab browser benchmark (Chromium ${browser.version()}): BAH plane, ${n} modes, ${points} sweep points`);
+console.log(`page load to the first flutter point, ${loads.length} fresh contexts: median ${median(loads).toFixed(0)} ms (min ${Math.min(...loads).toFixed(0)}, max ${Math.max(...loads).toFixed(0)}); goal <= 400 ms`);
+console.log(`live update, mouse drag on window-strip-${mode}, ${drag.length} updates: median ${median(drag).toFixed(2)} ms, p10 ${pct(drag, 0.1).toFixed(2)} ms, p90 ${pct(drag, 0.9).toFixed(2)} ms, median ${median(fulls)} of ${points} sweep points solved in full; goal <= 4 ms`);
+console.log(`live update, k_max of row ${mode} through its input, ${inputs.length} updates: median ${median(inputs).toFixed(2)} ms, p10 ${pct(inputs, 0.1).toFixed(2)} ms, p90 ${pct(inputs, 0.9).toFixed(2)} ms`);
 await ctx.close();
+await browser.close();
+fs.rmSync(profile, { recursive: true, force: true });
 s.server.close();

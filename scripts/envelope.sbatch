@@ -18,6 +18,6 @@ out=$(printf 'envelope.%03d.jsonl' "$SLURM_ARRAY_TASK_ID")
 status=0
 while read -r data mach density; do
   [ -z "$data" ] && continue
-  flutterlab analyze "$data" --mach "$mach" --density "$density" --jsonl >> "$out" || status=2
+  flutterlab analyze "$data" --mach "$mach" --density "$density" --threads "${SLURM_CPUS_PER_TASK:-1}" --jsonl >> "$out" || status=2
 done < "$shard"
 exit $status

@@ -19,7 +19,7 @@ usage:
       [--sweep velocity --density RHO | --sweep dynamic-pressure --velocity V]
       [--from X --to Y] [--points N] [--spline linear|cubic] [--lags B1,B2,...]
       [--pade-range KMIN,KMAX] [--pade-exact on|off]
-      [--closed-loop [--gain G]] [--json | --jsonl] [--roots]
+      [--closed-loop [--gain G]] [--json | --jsonl] [--roots] [--threads N]
   flutterlab import nastran --bdf DECK.bdf --op4 QHH.op4 [--f06 RUN.f06] -o OUT.json
       [--name NAME] [--description TEXT] [--refc C --rhoref RHO --mach M --k K1,K2,...]
       [--units SI|US] [--length-unit m|ft|in]
@@ -230,7 +230,11 @@ pub fn run(args: &[String]) -> Result<String> {
         "--help" | "-h" | "help" => Ok(USAGE.to_string()),
         "--version" | "-V" => Ok(format!("flutterlab {}\n", env!("CARGO_PKG_VERSION"))),
         "analyze" => {
-            let a = parse_args(&args[1..], &["--mach", "--method", "--windows", "--sweep", "--density", "--velocity", "--from", "--to", "--points", "--spline", "--lags", "--pade-range", "--pade-exact", "--zero-c0", "--gain"], &["--json", "--jsonl", "--roots", "--closed-loop"])?;
+            let a = parse_args(&args[1..], &["--mach", "--method", "--windows", "--sweep", "--density", "--velocity", "--from", "--to", "--points", "--spline", "--lags", "--pade-range", "--pade-exact", "--zero-c0", "--gain", "--threads"], &["--json", "--jsonl", "--roots", "--closed-loop"])?;
+            if let Some(t) = a.vals.get("--threads") {
+                let n: usize = t.parse().ok().filter(|&n| n >= 1).ok_or_else(|| Error::Settings(format!("--threads {t:?}: expected a whole number of at least 1")))?;
+                crate::flutter::set_default_threads(n);
+            }
             let roots = a.flags.iter().any(|f| f == "--roots");
             let json = a.flags.iter().any(|f| f == "--json");
             let jsonl = a.flags.iter().any(|f| f == "--jsonl");

@@ -27,6 +27,9 @@ pub struct Session {
     /// The automatic-window analysis itself, while the windows are still the automatic ones and
     /// nothing changed: the first live result (opening a data set sweeps once, not twice).
     auto_analysis: Option<Analysis>,
+    /// The Padé n_L = 2 fit of the fit plot, with the block, range, exact points and lags it
+    /// was made for.
+    pade_plot: Option<((usize, Window, Vec<f64>, Option<Vec<f64>>, crate::interp::Spline), PadeFit)>,
     /// The flutter k of the automatic-window analysis (for the default Padé fit range).
     auto_k: Option<f64>,
     /// The live non-Padé system (its fit refitted in place, row by row, as windows move).
@@ -63,7 +66,7 @@ impl Session {
     pub fn new(model: Model) -> Result<Session> {
         let settings = Settings::defaults(&model);
         let st = Structure::new(&model);
-        let mut s = Session { windows: vec![], auto: vec![], seed: None, auto_analysis: None, auto_k: None, sys: None, engine: flutter::Engine::new(), st, settings, model };
+        let mut s = Session { windows: vec![], auto: vec![], seed: None, auto_analysis: None, pade_plot: None, auto_k: None, sys: None, engine: flutter::Engine::new(), st, settings, model };
         s.refresh_rules()?;
         s.windows = s.auto.clone();
         Ok(s)
@@ -370,12 +373,21 @@ impl Session {
         self.fit_mut()?;
         let b = self.block_index()?;
         let block = &self.model.aero[b];
-        let fit = self.fit().expect("fit present");
         // the Padé n_L = 2 curve on the range its own table row uses (the user's, or the rule
         // for n_L = 2)
         let range = self.settings.pade_range.unwrap_or_else(|| flutter::pade_range_rule(&self.model, block, &self.settings.sweep, flutter::range_lags(Method::Pade(2)), self.auto_k));
         let exact = flutter::exact_points(block, self.settings.spline, &flutter::exact_start(&self.settings, self.auto_k, range));
-        let pade: PadeFit = fit::pade_points(&self.model, block, 2, self.settings.lags.as_deref(), Some(range), &exact)?;
+        // the Padé fit does not depend on the windows: one fit per block, range and exact points
+        let key = (b, range, exact.iter().map(|e| e.0).collect::<Vec<f64>>(), self.settings.lags.clone(), self.settings.spline);
+        let pade: PadeFit = match &self.pade_plot {
+            Some((k, f)) if *k == key => f.clone(),
+            _ => {
+                let f = fit::pade_points(&self.model, block, 2, self.settings.lags.as_deref(), Some(range), &exact)?;
+                self.pade_plot = Some((key, f.clone()));
+                f
+            }
+        };
+        let fit = self.fit().expect("fit present");
         let pts = points.clamp(2, 2000);
         let lin = |a: f64, b: f64| -> Vec<f64> { (0..pts).map(|t| a + (b - a) * t as f64 / (pts - 1) as f64).collect() };
         let w = self.windows[i];

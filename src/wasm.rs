@@ -207,6 +207,14 @@ impl Session {
         analysis_js(&an, &self.inner.model)
     }
 
+    /// What the sweep engine did in the last live analysis: `{full, continued, from_frame}`
+    /// (sweep points solved in full, continued along the sweep, continued from the last frame).
+    #[wasm_bindgen(js_name = engineStats)]
+    pub fn engine_stats(&self) -> Result<JsValue, JsError> {
+        let s = self.inner.engine_stats();
+        to_js(&serde_json::json!({ "full": s.full, "continued": s.continued, "from_frame": s.from_frame }))
+    }
+
     /// A comparison row: `pk`, `nonpade`, `nonpade-full`, `nonpade-real`, `pade:N` or `k`,
     /// open (`closed` false) or closed loop.
     #[wasm_bindgen(js_name = analyzeMethod)]

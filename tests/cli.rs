@@ -250,3 +250,22 @@ fn several_files_with_jsonl_one_line_each_and_errors_in_place() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--jsonl"));
 }
+
+/// `--threads` changes how a large model's sweep is run, never its numbers; a bad count is one
+/// clear line and exit status 2.
+#[test]
+fn threads_option_leaves_the_report_unchanged() {
+    let out = tmp("goland20.json");
+    let o = flutterlab(&["generate", "goland", "--modes", "20", "--elements", "40", "-o", &out]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let run = |t: &str| {
+        let o = flutterlab(&["analyze", &out, "--windows", "full", "--threads", t, "--json", "--roots"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        o.stdout
+    };
+    assert_eq!(run("1"), run("2"));
+    let o = flutterlab(&["analyze", &out, "--threads", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--threads") && err.lines().count() == 1, "{err}");
+}

@@ -115,3 +115,26 @@ fn a_small_drag_continues_from_the_previous_frame() {
     same_roots(&full.sweep(&st, &sys, &s.sweep, &params).unwrap(), &b, st.omega_scale, "BAH small drag");
     assert!(eng.stats.from_frame >= params.len() * 3 / 4, "{:?}", eng.stats);
 }
+
+/// The sweep's segments give the same roots on one thread as on several (each starts with its
+/// own full solve), bit for bit, on a model large enough to use threads.
+#[test]
+fn threads_do_not_change_the_roots() {
+    let g = Goland { modes: flutter::PARALLEL_MIN_ROWS, elements: 32, ..Default::default() }.model().unwrap();
+    let mut s = settings(&g, flutter::Method::NonPade, flutter::Windows::Full);
+    s.sweep.points = 50;
+    let bi = g.block_index(s.mach).unwrap();
+    let w = flutter::full_windows(&g, &g.aero[bi]);
+    let sys = fit_for(&g, bi, &w);
+    let st = Structure::new(&g);
+    let params = s.sweep.values();
+    let run = |t: usize| {
+        let mut e = Engine::new();
+        e.threads = t;
+        e.sweep(&st, &sys, &s.sweep, &params).unwrap()
+    };
+    let (one, two) = (run(1), run(2));
+    for (a, b) in one.iter().zip(&two) {
+        assert_eq!(a.iter().map(|r| r.p).collect::<Vec<_>>(), b.iter().map(|r| r.p).collect::<Vec<_>>());
+    }
+}

@@ -45,6 +45,15 @@ pub const LOWER_BAND: f64 = 0.1;
 /// Every this many sweep points the full eigenproblem runs regardless of the checks.
 pub const SAFETY_INTERVAL: usize = 16;
 
+static DEFAULT_THREADS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// The threads of every engine made after this call (0: one per core); the command line's
+/// `--threads` (one per process is right when a scheduler such as GNU parallel already runs
+/// one process per core).
+pub fn set_default_threads(n: usize) {
+    DEFAULT_THREADS.store(n, std::sync::atomic::Ordering::Relaxed);
+}
+
 /// Models with fewer rows than this sweep on one thread (a segment costs less than starting one).
 pub const PARALLEL_MIN_ROWS: usize = 16;
 
@@ -77,7 +86,7 @@ pub struct Engine {
 impl Engine {
     /// An engine with an empty workspace (sized at the first sweep).
     pub fn new() -> Engine {
-        Engine::default()
+        Engine { threads: DEFAULT_THREADS.load(std::sync::atomic::Ordering::Relaxed), ..Engine::default() }
     }
 
     /// Forget the last sweep, so that the next one does not continue from it (the structure,

@@ -231,6 +231,7 @@ function update() {
   const um = $('update-ms');
   um.textContent = `${ms.toFixed(1)} ms`;
   um.dataset.value = String(ms);
+  try { const es = app.session.engineStats(); um.title = `sweep points: ${es.full} solved in full, ${es.continued} continued along the sweep, ${es.from_frame} from the last frame`; um.dataset.full = String(es.full); } catch { /* no live result */ }
   showError(err);
   if (moved) scheduleTable(app.closed ? ['nonpade-real', 'nonpade-real@cl', 'nonpade'] : ['nonpade-real']);
   updateLiveRow(ms);

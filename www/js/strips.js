@@ -28,7 +28,7 @@ export class Strips {
       const px = this.prefix;
       el.innerHTML = `
         <span class="strip-name" title="${escapeHtml(m.name)}">${m.index === false ? '' : `${i}: `}${escapeHtml(m.name)}</span>
-        <canvas class="strip-canvas" tabindex="0" aria-label="${escapeHtml(this.label(i))}; arrow keys step the active end, up and down switch ends"></canvas>
+        <canvas class="strip-canvas" tabindex="0" data-testid="${px}-strip-${i}" aria-label="${escapeHtml(this.label(i))}; arrow keys step the active end, up and down switch ends"></canvas>
         <input type="number" step="any" class="kin" data-testid="${px}-kmin-${i}" aria-label="k min of ${escapeHtml(this.label(i))}">
         <input type="number" step="any" class="kin" data-testid="${px}-kmax-${i}" aria-label="k max of ${escapeHtml(this.label(i))}">
         <span class="strip-count"></span>
