@@ -45,6 +45,10 @@ pub const LOWER_BAND: f64 = 0.1;
 /// Every this many sweep points the full eigenproblem runs regardless of the checks.
 pub const SAFETY_INTERVAL: usize = 16;
 
+/// The roots of one segment of the sweep (every carried root at each of its points) and what
+/// the engine did there.
+type Segment = (Vec<Vec<Root>>, EngineStats);
+
 static DEFAULT_THREADS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
 /// The threads of every engine made after this call (0: one per core); the command line's
@@ -116,7 +120,7 @@ impl Engine {
         let segs: Vec<(usize, usize)> = (0..params.len()).step_by(SAFETY_INTERVAL).map(|a| (a, (a + SAFETY_INTERVAL).min(params.len()))).collect();
         let threads = if cfg!(target_arch = "wasm32") || n < PARALLEL_MIN_ROWS { 1 } else { self.threads_available() }.min(segs.len()).max(1);
         let run = |newton: &mut Newton, (a, b): (usize, usize)| segment(newton, st, fit, sweep, &params[a..b], frame.get(a..b).unwrap_or(&[]));
-        let mut results: Vec<Option<Result<(Vec<Vec<Root>>, EngineStats)>>> = (0..segs.len()).map(|_| None).collect();
+        let mut results: Vec<Option<Result<Segment>>> = (0..segs.len()).map(|_| None).collect();
         if threads == 1 {
             let mut newton = self.newton.take().filter(|w| w.size() == n).unwrap_or_else(|| Newton::new(n));
             for (r, &sg) in results.iter_mut().zip(&segs) {
@@ -124,7 +128,7 @@ impl Engine {
             }
             self.newton = Some(newton);
         } else {
-            let parts: Vec<Vec<(usize, Result<(Vec<Vec<Root>>, EngineStats)>)>> = std::thread::scope(|sc| {
+            let parts: Vec<Vec<(usize, Result<Segment>)>> = std::thread::scope(|sc| {
                 let handles: Vec<_> = (0..threads)
                     .map(|t| {
                         let segs = &segs;
@@ -164,7 +168,7 @@ impl Engine {
 
 /// One segment of the sweep: a full solve at its first point (in the order of the previous
 /// frame's roots there, when they pair up), then continuation (see the module's checks).
-fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: &[Vec<Root>]) -> Result<(Vec<Vec<Root>>, EngineStats)> {
+fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: &[Vec<Root>]) -> Result<Segment> {
     let band = LOWER_BAND * st.omega_scale;
     let mut stats = EngineStats::default();
     let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());

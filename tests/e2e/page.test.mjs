@@ -113,7 +113,7 @@ test('moving the flutter mode\'s window updates the point to the command line\'s
   assert.ok(rel(await value('flutter-velocity'), want.velocity) < 1e-6, `V ${await value('flutter-velocity')} vs ${want.velocity}`);
   assert.ok(rel(await value('flutter-frequency'), want.frequency) < 1e-6);
   // a drag on the strip moves the window too, snapping to tabular k
-  const strip = page.locator('.strip-canvas').nth(mode);
+  const strip = page.locator(`[data-testid=window-strip-${mode}]`);
   const box = await strip.boundingBox();
   const v0 = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
   const hiX = await page.evaluate(([i]) => {
@@ -128,6 +128,15 @@ test('moving the flutter mode\'s window updates the point to the command line\'s
   const hi = parseFloat(await page.inputValue(`[data-testid=window-kmax-${mode}]`));
   const table = JSON.parse(fs.readFileSync(path.join(root, 'www/data/bah-plane.json'), 'utf8')).aero[1].k;
   assert.ok(table.includes(hi), `dragged k_max ${hi} is a tabular k`);
+  // the point after the drag (continued from frame to frame) is the command line's for the
+  // same windows
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const dragged = [];
+  for (let i = 0; i < n; i++) dragged.push([parseFloat(await page.inputValue(`[data-testid=window-kmin-${i}]`)), parseFloat(await page.inputValue(`[data-testid=window-kmax-${i}]`))]);
+  fs.writeFileSync(wfile, JSON.stringify(dragged));
+  const after = onset(cli(['analyze', 'www/data/bah-plane.json', '--windows', wfile, '--json']));
+  if (after) assert.ok(rel(await value('flutter-velocity'), after.velocity) < 1e-6, `after the drag V ${await value('flutter-velocity')} vs ${after.velocity}`);
+  else assert.equal(await page.getAttribute('[data-testid=flutter-velocity]', 'data-value'), '', 'no flutter on the command line, none on the page');
   // the arrow key steps the active end to the next tabular k
   await strip.focus();
   await page.keyboard.press('ArrowLeft');
