@@ -84,8 +84,21 @@ pub fn newton_root(q: &Quadratic, p0: C64, v: &DVector<C64>) -> Option<(C64, DVe
 
 /// [`newton_root`] with a given convergence test (see [`Newton::root`]; None: 1e-14). A looser
 /// `tol` lets Newton finish on a nearly double root, where it converges only linearly.
+/// The workspace is the calling thread's own, kept between calls (p-k calls this for every root
+/// at every k iteration).
 pub fn newton_root_to(q: &Quadratic, p0: C64, v: &DVector<C64>, tol: Option<f64>) -> Option<(C64, DVector<C64>)> {
-    Newton::new(q.m.nrows()).root(q, p0, v, tol.unwrap_or(NEWTON_TOL), 30).map(|(p, x, _)| (p, x))
+    thread_local! {
+        static WORK: std::cell::RefCell<Option<Newton>> = const { std::cell::RefCell::new(None) };
+    }
+    WORK.with(|w| {
+        let mut w = w.borrow_mut();
+        let n = q.m.nrows();
+        let work = match w.as_mut() {
+            Some(x) if x.size() == n => x,
+            _ => w.insert(Newton::new(n)),
+        };
+        work.root(q, p0, v, tol.unwrap_or(NEWTON_TOL), 30).map(|(p, x, _)| (p, x))
+    })
 }
 
 /// Default relative tolerance of [`Newton::root`].

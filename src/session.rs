@@ -379,14 +379,11 @@ impl Session {
         let exact = flutter::exact_points(block, self.settings.spline, &flutter::exact_start(&self.settings, self.auto_k, range));
         // the Padé fit does not depend on the windows: one fit per block, range and exact points
         let key = (b, range, exact.iter().map(|e| e.0).collect::<Vec<f64>>(), self.settings.lags.clone(), self.settings.spline);
-        let pade: PadeFit = match &self.pade_plot {
-            Some((k, f)) if *k == key => f.clone(),
-            _ => {
-                let f = fit::pade_points(&self.model, block, 2, self.settings.lags.as_deref(), Some(range), &exact)?;
-                self.pade_plot = Some((key, f.clone()));
-                f
-            }
-        };
+        if !matches!(&self.pade_plot, Some((k, _)) if *k == key) {
+            let f = fit::pade_points(&self.model, block, 2, self.settings.lags.as_deref(), Some(range), &exact)?;
+            self.pade_plot = Some((key, f));
+        }
+        let Some((_, pade)) = &self.pade_plot else { return Err(Error::Numeric("the fit plot's Padé fit is missing".into())) };
         let fit = self.fit().expect("fit present");
         let pts = points.clamp(2, 2000);
         let lin = |a: f64, b: f64| -> Vec<f64> { (0..pts).map(|t| a + (b - a) * t as f64 / (pts - 1) as f64).collect() };
