@@ -8,6 +8,13 @@
 //! Roots are tracked along the sweep by correlating eigenvectors (modal assurance criterion)
 //! together with eigenvalue proximity; flutter points are refined with Brent's method on the
 //! sweep parameter to a relative 1e-9.
+//!
+//! Layout: every method's system answers one trait, [`FlutterSystem`] (`system.rs`), with one
+//! implementation per module: `nonpade.rs`, `statespace.rs` (Padé and minimum-state), `pk.rs`;
+//! the k-method (`kmethod.rs`) sweeps k and has its own analysis. `engine.rs` is the sweep
+//! engine that carries the roots, `track.rs` the tracking, `windows.rs` and `rational.rs` the
+//! automatic windows and fit ranges, `settings.rs` the sweeps; Brent and Newton are in
+//! [`crate::numeric`], every eigenproblem goes through [`crate::eigen`].
 
 use crate::control::Control;
 use crate::eigen::{self, schur, Quadratic};
@@ -19,14 +26,16 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
 
 mod engine;
+mod nonpade;
 mod pk;
 mod rational;
 mod settings;
+mod statespace;
 mod system;
 mod track;
 mod windows;
 
-use pk::*;
+pub use pk::PkSystem;
 pub use engine::*;
 pub use rational::*;
 pub use settings::*;
@@ -165,7 +174,7 @@ pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windo
         Method::Pade(_) | Method::MinState(_) => rational_system(model, block, settings, settings.pade_range.unwrap_or_else(|| default_pade_range(model, block, settings)), &[])?,
         Method::PK => {
             let kfloor = block.k.iter().cloned().find(|&k| k > 0.0).unwrap_or(1e-3);
-            System::PK { interp: Interpolant::new(&block.k, &block.q, settings.spline), kfloor }
+            System::PK(PkSystem { interp: Interpolant::new(&block.k, &block.q, settings.spline), kfloor })
         }
         Method::K => return Err(Error::Settings("the k-method has no state system".into())),
     })
@@ -243,9 +252,9 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
     let branches = track(&points, st.omega_scale);
     let (flutter, mut root_divergence) = crossings(st, sys, sweep, &params, &branches)?;
     let divergence = match sys {
-        System::PK { interp, .. } => {
+        System::PK(pk) => {
             root_divergence.clear();
-            static_divergence(model, st, interp, sweep, &params)?
+            static_divergence(model, st, &pk.interp, sweep, &params)?
         }
         _ => static_divergence(model, st, &Interpolant::new(&block.k, &block.q, settings.spline), sweep, &params)?,
     };

@@ -289,7 +289,7 @@ pub(crate) fn sweep_points(st: &Structure, sys: &System, sweep: &Sweep, params: 
         let hint = match (points.last(), sys) {
             // p-k: an aerodynamically dominated (rigid-body) root keeps its reduced frequency
             // from one velocity to the next (p b / V nearly constant), an elastic root its p
-            (Some(last), System::PK { .. }) => {
+            (Some(last), System::PK(_)) => {
                 let ratio = sweep.condition(s).velocity / sweep.condition(params[j - 1]).velocity;
                 Some(last.iter().map(|r| Root { p: if st.zero_frequency_dominated(&r.x) { r.p * ratio } else { r.p }, x: r.x.clone() }).collect::<Vec<_>>())
             }

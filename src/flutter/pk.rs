@@ -8,6 +8,40 @@ use super::*;
 /// picks the nearest root.
 pub const PK_NEWTON_REACH: f64 = 0.02;
 
+/// p-k on the interpolated table.
+pub struct PkSystem {
+    /// Interpolant of the table.
+    pub interp: Interpolant,
+    /// Smallest positive tabular k (floor of k in Q^I / k).
+    pub kfloor: f64,
+}
+
+impl FlutterSystem for PkSystem {
+    fn order(&self, n: usize) -> usize {
+        2 * n
+    }
+
+    fn order_closed(&self, n: usize, _ctl: &Control) -> usize {
+        2 * n
+    }
+
+    fn q_of_s(&self, n: usize, ncols: usize, _s: C64) -> DMatrix<C64> {
+        DMatrix::zeros(n, ncols)
+    }
+
+    fn plant(&self, _st: &Structure, _c: &Condition, _col: usize) -> Result<Plant> {
+        Err(Error::Settings("p-k has no closed-loop state matrix".into()))
+    }
+
+    fn open_roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
+        pk_roots(st, &self.interp, self.kfloor, c, hint)
+    }
+
+    fn state_form(&self) -> bool {
+        false
+    }
+}
+
 /// The real p-k quadratic at a condition and reduced frequency.
 pub(crate) fn pk_quadratic(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, k: f64, p: C64) -> Quadratic {
     let n = st.m.nrows();

@@ -36,12 +36,44 @@ pub enum System {
         fit: MinStateFit,
     },
     /// p-k on the interpolated table.
-    PK {
-        /// Interpolant.
-        interp: Interpolant,
-        /// Smallest positive tabular k (floor of k in Q^I / k).
-        kfloor: f64,
-    },
+    PK(PkSystem),
+}
+
+/// The closed-loop plant of a state-space method at a condition: the structural coefficient
+/// matrices `M - q_D b^2/V^2 A2` etc. (complex), the control column's force coefficients (n x 1
+/// each) and the aerodynamic states.
+pub struct Plant {
+    pub(crate) m: DMatrix<C64>,
+    pub(crate) b: DMatrix<C64>,
+    pub(crate) k: DMatrix<C64>,
+    pub(crate) a0c: DVector<C64>,
+    pub(crate) a1c: DVector<C64>,
+    pub(crate) a2c: DVector<C64>,
+    pub(crate) states: AeroStates,
+}
+
+/// What every method's system answers at a flight condition. The sweep, the crossings, the
+/// closed loop and the reports ask only this; each method implements it in its own module:
+/// non-Padé in `nonpade.rs`, Padé and minimum-state in `statespace.rs`, p-k in `pk.rs` (the
+/// k-method sweeps k instead of the flight condition and has its own `kmethod.rs`).
+pub trait FlutterSystem {
+    /// Size of the eigenproblem solved at one condition (open loop).
+    fn order(&self, n: usize) -> usize;
+    /// Size of the eigenproblem with a closed loop.
+    fn order_closed(&self, n: usize, ctl: &Control) -> usize;
+    /// The fitted Q at s = p b / V (n rows, every column: modes, control, gust); zero for p-k,
+    /// whose Q is a function of k, not of p.
+    fn q_of_s(&self, n: usize, ncols: usize, s: C64) -> DMatrix<C64>;
+    /// The plant for the closed-loop state matrix (an error for p-k, which closes the loop
+    /// through the transfer function at each root instead).
+    fn plant(&self, st: &Structure, c: &Condition, col: usize) -> Result<Plant>;
+    /// The physical roots (Im p > -1e-6 omega_scale) with eigenvectors, open loop (p-k: its
+    /// own loop as well); `hint` is the previous sweep point's roots.
+    fn open_roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>>;
+    /// The closed loop is a state matrix ([`System::closed_state`]); p-k: no.
+    fn state_form(&self) -> bool {
+        true
+    }
 }
 
 /// Structural matrices and reference length shared by all systems.
@@ -114,15 +146,15 @@ impl Structure {
 /// The aerodynamic states of a rational approximation (Padé lags or minimum-state states),
 /// in the common form `z_j' = -(V/b) gamma_j z_j + input_q_j q' + input_control_j delta'`,
 /// with the force `q_D force z` on the structural rows.
-pub(crate) struct AeroStates {
-    gamma: Vec<f64>,
-    input_q: DMatrix<f64>,
-    input_control: Vec<f64>,
-    force: DMatrix<f64>,
+pub struct AeroStates {
+    pub(crate) gamma: Vec<f64>,
+    pub(crate) input_q: DMatrix<f64>,
+    pub(crate) input_control: Vec<f64>,
+    pub(crate) force: DMatrix<f64>,
 }
 
 impl AeroStates {
-    fn none(n: usize) -> AeroStates {
+    pub(crate) fn none(n: usize) -> AeroStates {
         AeroStates { gamma: vec![], input_q: DMatrix::zeros(0, n), input_control: vec![], force: DMatrix::zeros(n, 0) }
     }
 }
@@ -136,49 +168,31 @@ pub(crate) fn square(m: &DMatrix<C64>, n: usize) -> DMatrix<C64> {
 }
 
 impl System {
+    /// The method behind the system.
+    pub fn method(&self) -> &dyn FlutterSystem {
+        match self {
+            System::NonPade { fit } => fit,
+            System::Pade { fit } => fit,
+            System::MinState { fit } => fit,
+            System::PK(pk) => pk,
+        }
+    }
+
     /// Size of the eigenproblem solved at one condition.
     pub fn order(&self, n: usize) -> usize {
-        match self {
-            System::NonPade { .. } | System::PK { .. } => 2 * n,
-            System::Pade { fit } => 2 * n + n * fit.lags(),
-            System::MinState { fit } => 2 * n + fit.states(),
-        }
+        self.method().order(n)
     }
 
     /// Size of the eigenproblem with a closed loop: the actuator and law states, and for Padé
     /// one lag state per lag term for the control column. p-k stays 2n (the loop enters
     /// through its transfer function at the current root).
     pub fn order_closed(&self, n: usize, ctl: &Control) -> usize {
-        match self {
-            System::NonPade { .. } => 2 * n + ctl.states(),
-            System::PK { .. } => 2 * n,
-            System::Pade { fit } => 2 * n + n * fit.lags() + fit.lags() + ctl.states(),
-            System::MinState { fit } => 2 * n + fit.states() + ctl.states(),
-        }
-    }
-
-    /// The control column of the fitted Q at s = p b / V (zeros for p-k).
-    fn control_column(&self, st: &Structure, s: C64, col: usize) -> DVector<C64> {
-        let n = st.m.nrows();
-        match self {
-            System::NonPade { fit } => DVector::from_fn(n, |i, _| fit.c0[(i, col)] + fit.c1[(i, col)] * s + fit.c2[(i, col)] * (s * s)),
-            System::Pade { fit } => fit.eval_s(s).column(col).into_owned(),
-            System::MinState { fit } => fit.eval_s(s).column(col).into_owned(),
-            System::PK { .. } => DVector::zeros(n),
-        }
+        self.method().order_closed(n, ctl)
     }
 
     /// The non-Padé quadratic at a condition.
     pub fn nonpade_quadratic(st: &Structure, fit: &NonPadeFit, c: &Condition) -> Quadratic {
-        let n = st.m.nrows();
-        let h = 0.5 * c.density;
-        let b = st.bref;
-        let v = c.velocity;
-        Quadratic {
-            m: cplx(&st.m) - square(&fit.c2, n) * C64::new(h * b * b, 0.0),
-            b: cplx(&st.b) - square(&fit.c1, n) * C64::new(h * b * v, 0.0),
-            k: cplx(&st.k) - square(&fit.c0, n) * C64::new(h * v * v, 0.0),
-        }
+        nonpade::quadratic(st, fit, c)
     }
 
     /// Transfer (n x n) matrix P(p) = M p^2 + B p + K - q_D Q(p b / V) of the system.
@@ -186,97 +200,28 @@ impl System {
         let n = st.m.nrows();
         let qd = c.dynamic_pressure();
         let s = p * st.bref / c.velocity;
-        let q = match self {
-            System::NonPade { fit } => square(&fit.c0, n) + square(&fit.c1, n) * s + square(&fit.c2, n) * (s * s),
-            System::Pade { fit } => square(&fit.eval_s(s), n),
-            System::MinState { fit } => square(&fit.eval_s(s), n),
-            System::PK { .. } => DMatrix::zeros(n, n),
+        let ncols = match &st.control {
+            Some(ctl) => ctl.surface + 1,
+            None => n,
         };
+        let qf = self.method().q_of_s(n, ncols, s);
+        let q = square(&qf, n);
         let mut out = cplx(&st.m) * (p * p) + cplx(&st.b) * p + cplx(&st.k) - q * C64::new(qd, 0.0);
         if let Some(ctl) = &st.control {
-            out -= ctl.loop_matrix(&self.control_column(st, s, ctl.surface), ctl.h(p) * qd);
+            out -= ctl.loop_matrix(&qf.column(ctl.surface).into_owned(), ctl.h(p) * qd);
         }
         out
-    }
-
-    /// The aerodynamic states of a rational fit (Padé or minimum-state) and its A0, A1, A2
-    /// (n x ncols); None for the other systems. With `control` (the control column), Padé gets
-    /// one more lag state per term for that column.
-    fn aero_states(&self, n: usize, control: Option<usize>) -> Option<([&DMatrix<f64>; 3], AeroStates)> {
-        match self {
-            System::Pade { fit } => {
-                let nl = fit.lags();
-                let extra = if control.is_some() { nl } else { 0 };
-                let ns = n * nl + extra;
-                let mut st = AeroStates { gamma: vec![0.0; ns], input_q: DMatrix::zeros(ns, n), input_control: vec![0.0; ns], force: DMatrix::zeros(n, ns) };
-                for (j, &beta) in fit.betas.iter().enumerate() {
-                    for r in 0..n {
-                        let z = j * n + r;
-                        st.gamma[z] = beta;
-                        st.input_q[(z, r)] = 1.0;
-                        for i in 0..n {
-                            st.force[(i, z)] = fit.a[3 + j][(i, r)];
-                        }
-                    }
-                    if let Some(col) = control {
-                        let z = n * nl + j;
-                        st.gamma[z] = beta;
-                        st.input_control[z] = 1.0;
-                        for i in 0..n {
-                            st.force[(i, z)] = fit.a[3 + j][(i, col)];
-                        }
-                    }
-                }
-                Some(([&fit.a[0], &fit.a[1], &fit.a[2]], st))
-            }
-            System::MinState { fit } => {
-                let ns = fit.states();
-                let st = AeroStates {
-                    gamma: fit.gammas.clone(),
-                    input_q: fit.e.columns(0, n).into_owned(),
-                    input_control: (0..ns).map(|j| control.map_or(0.0, |col| fit.e[(j, col)])).collect(),
-                    force: fit.d.clone(),
-                };
-                Some(([&fit.a[0], &fit.a[1], &fit.a[2]], st))
-            }
-            _ => None,
-        }
     }
 
     /// The closed-loop state matrix (complex) at a condition: non-Padé, Padé or minimum-state
     /// plant with the actuator and the law (see [`Control::close`]).
     pub fn closed_state(&self, st: &Structure, ctl: &Control, c: &Condition) -> Result<DMatrix<C64>> {
         let n = st.m.nrows();
-        let h = 0.5 * c.density;
         let (b, v) = (st.bref, c.velocity);
         let qd = c.dynamic_pressure();
-        let col = ctl.surface;
         let [d0, d1, d2] = ctl.delta_rows();
         let na = ctl.actuator.states();
-        let colv = |m: &DMatrix<f64>| DVector::from_fn(n, |i, _| C64::new(m[(i, col)], 0.0));
-        // structural coefficient matrices, the control-force coefficients (n x 1 each) and the
-        // aerodynamic states
-        let (mb, bb, kb, a0c, a1c, a2c, states) = match self {
-            System::NonPade { fit } => {
-                let q = Self::nonpade_quadratic(st, fit, c);
-                let colc = |m: &DMatrix<C64>| m.column(col).into_owned();
-                (q.m, q.b, q.k, colc(&fit.c0), colc(&fit.c1), colc(&fit.c2), AeroStates::none(n))
-            }
-            System::PK { .. } => return Err(Error::Settings("p-k has no closed-loop state matrix".into())),
-            _ => {
-                let ([a0, a1, a2], states) = self.aero_states(n, Some(col)).ok_or_else(|| Error::Settings("no closed-loop state matrix for this method".into()))?;
-                let sq = |m: &DMatrix<f64>| cplx(&m.view((0, 0), (n, n)).into_owned());
-                (
-                    cplx(&st.m) - sq(a2) * C64::new(h * b * b, 0.0),
-                    cplx(&st.b) - sq(a1) * C64::new(h * b * v, 0.0),
-                    cplx(&st.k) - sq(a0) * C64::new(h * v * v, 0.0),
-                    colv(a0),
-                    colv(a1),
-                    colv(a2),
-                    states,
-                )
-            }
-        };
+        let Plant { m: mb, b: bb, k: kb, a0c, a1c, a2c, states } = self.method().plant(st, c, ctl.surface)?;
         let ns = states.gamma.len();
         // plant states: q, q', the aerodynamic states
         let np = 2 * n + ns;
@@ -312,67 +257,15 @@ impl System {
         ctl.close(&ep, &ap, &g, &hs, &js)
     }
 
-    /// The open-loop state matrix of a rational fit (Padé or minimum-state) at a condition:
-    /// states q, q', then the aerodynamic states (for Padé, n per lag term).
-    pub fn rational_state(&self, st: &Structure, c: &Condition) -> Result<DMatrix<f64>> {
-        let n = st.m.nrows();
-        let ([a0, a1, a2], states) = self.aero_states(n, None).ok_or_else(|| Error::Settings("no state matrix for this method".into()))?;
-        let h = 0.5 * c.density;
-        let (b, v) = (st.bref, c.velocity);
-        let qd = c.dynamic_pressure();
-        let sq = |m: &DMatrix<f64>| m.view((0, 0), (n, n)).into_owned();
-        let mb = &st.m - sq(a2) * (h * b * b);
-        let bb = &st.b - sq(a1) * (h * b * v);
-        let kb = &st.k - sq(a0) * (h * v * v);
-        let lu = mb.lu();
-        let ns = states.gamma.len();
-        let size = 2 * n + ns;
-        let mut a = DMatrix::<f64>::zeros(size, size);
-        let solve = |x: &DMatrix<f64>| lu.solve(x).ok_or_else(|| Error::Numeric("singular mass matrix in the state matrix".into()));
-        let mk = solve(&kb)?;
-        let mbb = solve(&bb)?;
-        let mf = solve(&(&states.force * qd))?;
-        for i in 0..n {
-            a[(i, n + i)] = 1.0;
-        }
-        a.view_mut((n, 0), (n, n)).copy_from(&(-mk));
-        a.view_mut((n, n), (n, n)).copy_from(&(-mbb));
-        a.view_mut((n, 2 * n), (n, ns)).copy_from(&mf);
-        for z in 0..ns {
-            let off = 2 * n + z;
-            for i in 0..n {
-                a[(off, n + i)] = states.input_q[(z, i)];
-            }
-            a[(off, off)] = -v / b * states.gamma[z];
-        }
-        Ok(a)
-    }
-
     /// Physical roots (Im p > -tol) with eigenvectors. `hint` is the previous sweep point's
     /// roots (used by p-k as starting values).
     pub fn roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
         let tol = 1e-6 * st.omega_scale;
-        if let (Some(ctl), false) = (&st.control, matches!(self, System::PK { .. })) {
+        if let (Some(ctl), true) = (&st.control, self.method().state_form()) {
             let a = self.closed_state(st, ctl, c)?;
-            let ps = schur::eigenvalues(a)?;
+            let ps = eigen::complex_state_eigenvalues(&a)?;
             return Ok(ps.into_iter().filter(|p| p.im > -tol).map(|p| Root { p, x: schur::null_vector(&self.transfer(st, c, p)) }).collect());
         }
-        match self {
-            System::NonPade { fit } => {
-                let quad = Self::nonpade_quadratic(st, fit, c);
-                let ps = quad.eigenvalues()?;
-                Ok(ps.into_iter().filter(|p| p.im > -tol).map(|p| Root { p, x: quad.eigenvector(p) }).collect())
-            }
-            System::Pade { .. } | System::MinState { .. } => {
-                let a = self.rational_state(st, c)?;
-                let ps = eigen::real_state_eigenvalues(&a)?;
-                Ok(ps
-                    .into_iter()
-                    .filter(|p| p.im > -tol)
-                    .map(|p| Root { p, x: schur::null_vector(&self.transfer(st, c, p)) })
-                    .collect())
-            }
-            System::PK { interp, kfloor } => pk_roots(st, interp, *kfloor, c, hint),
-        }
+        self.method().open_roots(st, c, hint)
     }
 }
