@@ -21,8 +21,8 @@
 //!    physical roots, Im p > -1e-6 omega_scale, and those just below the real axis that could
 //!    rise into them); a continuation in which a root's Im p moves more than half that band
 //!    from the root it continues is too coarse for the count to be trusted.
-//! 6. **Safety interval**: every [`SAFETY_INTERVAL`]-th sweep point (and the first) is solved
-//!    in full whatever the checks say. The segments between them are independent, and run on
+//! 6. **Safety interval**: the sweep is cut into equal segments of at most [`SAFETY_INTERVAL`]
+//!    points, and the first point of each is solved in full whatever the checks say. The segments between them are independent, and run on
 //!    several threads on a native build for models of [`PARALLEL_MIN_ROWS`] rows or more.
 //!
 //! The continued roots equal the full solve's to Newton's tolerance (tests/engine.rs compares
@@ -42,7 +42,8 @@ pub const CONTINUE_REACH: f64 = 0.25;
 pub const CONTINUE_MAC: f64 = 0.9;
 /// Roots with Im p above `-LOWER_BAND omega_scale` are carried.
 pub const LOWER_BAND: f64 = 0.1;
-/// Every this many sweep points the full eigenproblem runs regardless of the checks.
+/// At most this many sweep points between two where the full eigenproblem runs regardless of
+/// the checks.
 pub const SAFETY_INTERVAL: usize = 16;
 
 /// The roots of one segment of the sweep (every carried root at each of its points) and what
@@ -117,7 +118,10 @@ impl Engine {
         // segments of SAFETY_INTERVAL points, each starting with a full solve, are independent
         // of each other: on a native build with several cores and a model large enough to pay
         // for a thread they run in parallel (the result does not depend on the split)
-        let segs: Vec<(usize, usize)> = (0..params.len()).step_by(SAFETY_INTERVAL).map(|a| (a, (a + SAFETY_INTERVAL).min(params.len()))).collect();
+        // equal segments of at most SAFETY_INTERVAL points (so that threads share them evenly)
+        let nseg = params.len().div_ceil(SAFETY_INTERVAL).max(1);
+        let len = params.len().div_ceil(nseg).max(1);
+        let segs: Vec<(usize, usize)> = (0..params.len()).step_by(len).map(|a| (a, (a + len).min(params.len()))).collect();
         let threads = if cfg!(target_arch = "wasm32") || n < PARALLEL_MIN_ROWS { 1 } else { self.threads_available() }.min(segs.len()).max(1);
         let run = |newton: &mut Newton, (a, b): (usize, usize)| segment(newton, st, fit, sweep, &params[a..b], frame.get(a..b).unwrap_or(&[]));
         let mut results: Vec<Option<Result<Segment>>> = (0..segs.len()).map(|_| None).collect();
