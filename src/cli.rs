@@ -98,8 +98,42 @@ impl Args {
     }
 }
 
+/// At most this many files are included by one deck.
+pub const MAX_INCLUDE_FILES: usize = 1000;
+/// At most this many bytes are included by one deck, all files together.
+pub const MAX_INCLUDE_BYTES: u64 = 256 << 20;
+
+/// The path of an INCLUDE of `deck` (line `line`): a relative path inside the deck's folder
+/// `dir` (or below it), naming a regular file. Absolute paths, `..`, and symbolic links or
+/// devices leading out are refused before anything is read.
+fn confined_include(dir: &std::path::Path, name: &str, deck: &str, line: usize) -> Result<std::path::PathBuf> {
+    use std::path::Component;
+    let refuse = |why: &str| Error::Nastran { file: deck.to_string(), line: Some(line), message: format!("INCLUDE '{name}': {why}; only files in the deck's folder and below it are read") };
+    let rel = std::path::Path::new(name);
+    if name.is_empty() || rel.is_absolute() || rel.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir)) {
+        return Err(refuse("an absolute path or one that leaves the folder"));
+    }
+    let p = dir.join(rel);
+    let base = if dir.as_os_str().is_empty() { std::path::PathBuf::from(".") } else { dir.to_path_buf() };
+    let (Ok(cb), Ok(cp)) = (base.canonicalize(), p.canonicalize()) else {
+        return Err(Error::Nastran { file: deck.to_string(), line: Some(line), message: format!("INCLUDE '{name}': no such file beside the deck") });
+    };
+    if !cp.starts_with(&cb) {
+        return Err(refuse("a link that leads out of the folder"));
+    }
+    match std::fs::metadata(&cp) {
+        Ok(m) if m.is_file() => Ok(cp),
+        _ => Err(refuse("not a regular file")),
+    }
+}
+
 fn read_file(path: &str) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::Io { file: path.to_string(), message: e.to_string() })
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Io { file: path.to_string(), message: e.to_string() })?;
+    // a UTF-8 byte-order mark (some editors on Windows write one) is not part of the text
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(t) => t.to_string(),
+        None => text,
+    })
 }
 
 fn write_file(path: &str, text: &str) -> Result<()> {
@@ -297,19 +331,27 @@ pub fn run(args: &[String]) -> Result<String> {
             let bdf = a.vals.get("--bdf").cloned();
             if let Some(b) = &bdf {
                 let text = read_file(b)?;
-                // includes are resolved relative to the deck's folder
+                // includes are read from the deck's folder and below it, nothing else
                 let dir = std::path::Path::new(b).parent().map(|p| p.to_path_buf()).unwrap_or_default();
-                let mut pending = vec![text.clone()];
+                let mut pending = vec![(b.clone(), text.clone())];
                 files.insert(b.clone(), text);
-                while let Some(t) = pending.pop() {
-                    for l in t.lines() {
+                let mut total: u64 = 0;
+                while let Some((from, t)) = pending.pop() {
+                    for (ln, l) in t.lines().enumerate() {
                         let u = l.trim_start();
-                        if u.len() >= 7 && u[..7].eq_ignore_ascii_case("INCLUDE") {
+                        if u.get(..7).is_some_and(|w| w.eq_ignore_ascii_case("INCLUDE")) {
                             let name = u[7..].trim().trim_matches(|c| c == '\'' || c == '"').trim().to_string();
                             if !files.contains_key(&name) {
-                                let p = dir.join(&name);
+                                let p = confined_include(&dir, &name, &from, ln + 1)?;
+                                if files.len() >= MAX_INCLUDE_FILES {
+                                    return Err(Error::Nastran { file: from, line: Some(ln + 1), message: format!("INCLUDE '{name}': more than {MAX_INCLUDE_FILES} included files") });
+                                }
                                 let inc = read_file(&p.to_string_lossy())?;
-                                pending.push(inc.clone());
+                                total += inc.len() as u64;
+                                if total > MAX_INCLUDE_BYTES {
+                                    return Err(Error::Nastran { file: from, line: Some(ln + 1), message: format!("INCLUDE '{name}': the included files exceed {} MB in all", MAX_INCLUDE_BYTES >> 20) });
+                                }
+                                pending.push((name.clone(), inc.clone()));
                                 files.insert(name, inc);
                             }
                         }

@@ -11,6 +11,17 @@ pub mod minstate;
 /// A reduced-frequency window `[k_min, k_max]`, inclusive.
 pub type Window = (f64, f64);
 
+/// The singular value decomposition with an iteration cap: non-finite entries are refused
+/// before it starts, and an SVD that does not converge is an error, never a hang (nalgebra's
+/// plain `svd` iterates without bound).
+pub fn svd_capped(a: DMatrix<f64>, u: bool, v: bool) -> std::result::Result<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, String> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err("the least-squares system has a non-finite entry (a reduced frequency or a force too large for its powers)".into());
+    }
+    let cap = 1000 + 100 * a.nrows().max(a.ncols());
+    a.try_svd(u, v, f64::EPSILON, cap).ok_or_else(|| format!("the singular value decomposition did not converge in {cap} iterations"))
+}
+
 /// Real least squares `min |A x - B|` by SVD, failing on rank deficiency.
 pub fn lstsq(a: &DMatrix<f64>, b: &DMatrix<f64>) -> std::result::Result<DMatrix<f64>, String> {
     if a.nrows() < a.ncols() {
@@ -27,7 +38,7 @@ pub fn lstsq(a: &DMatrix<f64>, b: &DMatrix<f64>) -> std::result::Result<DMatrix<
     for (c, s) in scale.iter().enumerate() {
         an.column_mut(c).scale_mut(1.0 / s);
     }
-    let svd = an.svd(true, true);
+    let svd = svd_capped(an, true, true)?;
     let smax = svd.singular_values.max();
     let smin = svd.singular_values.min();
     if !(smin > 1e-12 * smax) {

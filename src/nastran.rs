@@ -45,6 +45,9 @@ pub fn parse_real(s: &str) -> Option<f64> {
     None
 }
 
+/// The largest OUTPUT4 matrix read, in rows and in columns.
+pub const MAX_OP4_DIM: usize = 10_000;
+
 /// Read every matrix of an ASCII OUTPUT4 file (dense column records, real or complex).
 pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
     let lines: Vec<&str> = text.lines().collect();
@@ -70,6 +73,12 @@ pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
         if nrow < 0 {
             return Err(nerr(file, hl, format!("matrix {name}: sparse (BIGMAT) OUTPUT4 is not supported; write it with the dense format")));
         }
+        if ncol < 0 {
+            return Err(nerr(file, hl, format!("matrix {name}: negative column count {ncol}")));
+        }
+        if ncol as u64 > MAX_OP4_DIM as u64 || nrow as u64 > MAX_OP4_DIM as u64 {
+            return Err(nerr(file, hl, format!("matrix {name}: {nrow} x {ncol} is over the limit of {MAX_OP4_DIM} rows and columns")));
+        }
         if !(1..=4).contains(&typ) {
             return Err(nerr(file, hl, format!("matrix {name}: unknown type {typ} (1-4 expected)")));
         }
@@ -92,6 +101,9 @@ pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
             }
             i += 1;
             let nw = nw as usize;
+            if nw > 2 * nrow.max(1) {
+                return Err(nerr(file, ln, format!("matrix {name}: column {icol} has {nw} words, more than its {nrow} rows hold")));
+            }
             let mut words = Vec::with_capacity(nw);
             while words.len() < nw {
                 if i >= lines.len() {

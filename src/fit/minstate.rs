@@ -62,11 +62,8 @@ pub fn default_gammas(kmax: f64, n: usize) -> Vec<f64> {
 /// Minimum-norm least squares by SVD (singular values below 1e-12 of the largest dropped), for
 /// the alternating steps, whose systems are rank deficient while some rows of D or E are zero.
 fn lstsq_min_norm(a: &DMatrix<f64>, b: &DMatrix<f64>) -> std::result::Result<DMatrix<f64>, String> {
-    let svd = a.clone().svd(true, true);
+    let svd = super::svd_capped(a.clone(), true, true)?;
     let smax = svd.singular_values.max();
-    if !(smax.is_finite()) {
-        return Err("the least-squares system has non-finite entries".into());
-    }
     svd.solve(b, 1e-12 * smax).map_err(|e| e.to_string())
 }
 
@@ -124,8 +121,9 @@ pub fn minstate_points(model: &Model, block: &AeroBlock, nstates: usize, gammas:
     });
     // projector onto the complement of the basis: P = I - B B^+
     // (singular values below 1e-14 of the largest dropped: the weights 1 / |Q| set the scale)
-    let bsmax = basis.clone().svd(false, false).singular_values.max();
-    let bpinv = basis.clone().pseudo_inverse(1e-14 * bsmax).map_err(|e| fail(e.to_string()))?;
+    let bsvd = super::svd_capped(basis.clone(), true, true).map_err(fail)?;
+    let bsmax = bsvd.singular_values.max();
+    let bpinv = bsvd.pseudo_inverse(1e-14 * bsmax).map_err(|e| fail(e.to_string()))?;
     let proj = DMatrix::<f64>::identity(rows, rows) - &basis * &bpinv;
     // weighted lag functions ik / (ik + gamma) per state, stacked like the basis
     let lag = DMatrix::from_fn(rows, ns, |r, j| {
