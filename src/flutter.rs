@@ -249,7 +249,7 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
     let sweep = &settings.sweep;
     let params = sweep.values();
     let points = engine.sweep(st, sys, sweep, &params)?;
-    let branches = track(&points, st.omega_scale);
+    let branches = track_owned(points, st.omega_scale);
     let (flutter, mut root_divergence) = crossings(st, sys, sweep, &params, &branches)?;
     let divergence = match sys {
         System::PK(pk) => {

@@ -22,7 +22,10 @@
 //!    rise into them); a continuation in which a root's Im p moves more than half that band
 //!    from the root it continues is too coarse for the count to be trusted.
 //! 6. **Safety interval**: the sweep is cut into equal segments of at most [`SAFETY_INTERVAL`]
-//!    points, and the first point of each is solved in full whatever the checks say. The segments between them are independent, and run on
+//!    points, and the first point of each is solved in full whatever the checks say. In a drag
+//!    (a sweep continued from the previous frame) one point per frame is, in turn (the audit:
+//!    frame f solves point f modulo the number of points), so that over as many frames as there
+//!    are points every point has been checked by the full eigenproblem. The segments between them are independent, and run on
 //!    several threads on a native build for models of [`PARALLEL_MIN_ROWS`] rows or more.
 //!
 //! The continued roots equal the full solve's to Newton's tolerance (tests/engine.rs compares
@@ -81,6 +84,8 @@ pub struct Engine {
     last_params: Vec<f64>,
     /// Continuation off: every point is solved in full (the reference of the tests).
     pub full_only: bool,
+    /// Frames continued so far (the audit point of the next one is this modulo the points).
+    frames: usize,
     /// Threads for the sweep's segments on a native build (0: one per core); models under
     /// [`PARALLEL_MIN_ROWS`] rows and the wasm build use one.
     pub threads: usize,
@@ -123,7 +128,12 @@ impl Engine {
         let len = params.len().div_ceil(nseg).max(1);
         let segs: Vec<(usize, usize)> = (0..params.len()).step_by(len).map(|a| (a, (a + len).min(params.len()))).collect();
         let threads = if cfg!(target_arch = "wasm32") || n < PARALLEL_MIN_ROWS { 1 } else { self.threads_available() }.min(segs.len()).max(1);
-        let run = |newton: &mut Newton, (a, b): (usize, usize)| segment(newton, st, fit, sweep, &params[a..b], frame.get(a..b).unwrap_or(&[]));
+        // in a drag, one sweep point per frame, in turn, is solved in full (the audit)
+        let audit = if frame.is_empty() { None } else { Some(self.frames % params.len().max(1)) };
+        if !frame.is_empty() {
+            self.frames += 1;
+        }
+        let run = |newton: &mut Newton, (a, b): (usize, usize)| segment(newton, st, fit, sweep, &params[a..b], frame.get(a..b).unwrap_or(&[]), audit.filter(|g| (a..b).contains(g)).map(|g| g - a));
         let mut results: Vec<Option<Result<Segment>>> = (0..segs.len()).map(|_| None).collect();
         if threads == 1 {
             let mut newton = self.newton.take().filter(|w| w.size() == n).unwrap_or_else(|| Newton::new(n));
@@ -172,7 +182,7 @@ impl Engine {
 
 /// One segment of the sweep: a full solve at its first point (in the order of the previous
 /// frame's roots there, when they pair up), then continuation (see the module's checks).
-fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: &[Vec<Root>]) -> Result<Segment> {
+fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: &[Vec<Root>], audit: Option<usize>) -> Result<Segment> {
     let band = LOWER_BAND * st.omega_scale;
     let mut stats = EngineStats::default();
     let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
@@ -183,11 +193,14 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
         let quad = System::nonpade_quadratic(st, fit, &c);
         let mut got = None;
         let was_framed = std::mem::replace(&mut framed, false);
-        if j > 0 {
+        // without a previous frame the segment starts with a full solve; in a drag one point
+        // per frame is (the audit point), the others are continued
+        let full_here = if frame.is_empty() { j == 0 } else { audit == Some(j) };
+        if !full_here {
             if let Some(fr) = frame.get(j) {
                 // the previous frame's root here, moved by what this frame changed at the
                 // previous point (the lists are kept in one order along the sweep)
-                let shift = was_framed && carried[j - 1].len() == fr.len() && frame[j - 1].len() == fr.len();
+                let shift = j > 0 && was_framed && carried[j - 1].len() == fr.len() && frame[j - 1].len() == fr.len();
                 let preds: Vec<C64> = fr.iter().enumerate().map(|(i, r)| if shift { r.p + carried[j - 1][i].p - frame[j - 1][i].p } else { r.p }).collect();
                 got = continue_roots(newton, &quad, &preds, fr, st.omega_scale);
                 if got.is_some() {
@@ -195,7 +208,7 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
                     framed = true;
                 }
             }
-            if got.is_none() {
+            if got.is_none() && j > 0 {
                 let prev = &carried[j - 1];
                 let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None });
                 got = continue_roots(newton, &quad, &preds, prev, st.omega_scale);

@@ -47,22 +47,32 @@ fn match_score_near(prev: &Root, pred: C64, new: &Root, scale: f64) -> Option<f6
 /// Track roots through the sweep by greedy assignment on eigenvector correlation and
 /// eigenvalue proximity (to a linear prediction).
 pub fn track(points: &[Vec<Root>], scale: f64) -> Vec<Branch> {
+    track_owned(points.to_vec(), scale)
+}
+
+/// [`track`] taking the roots by value (they move into the branches, nothing is copied).
+pub fn track_owned(points: Vec<Vec<Root>>, scale: f64) -> Vec<Branch> {
     let mut branches: Vec<Branch> = Vec::new();
     let mut active: Vec<usize> = Vec::new();
-    for (s, roots) in points.iter().enumerate() {
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+    for (s, roots) in points.into_iter().enumerate() {
         if s == 0 {
-            let mut idx: Vec<usize> = (0..roots.len()).collect();
-            idx.sort_by(|&a, &b| roots[a].p.im.partial_cmp(&roots[b].p.im).unwrap_or(std::cmp::Ordering::Equal));
+            let mut slots: Vec<Option<Root>> = roots.into_iter().map(Some).collect();
+            let mut idx: Vec<usize> = (0..slots.len()).collect();
+            let im = |i: usize| slots[i].as_ref().map_or(0.0, |r| r.p.im);
+            idx.sort_by(|&a, &b| im(a).partial_cmp(&im(b)).unwrap_or(std::cmp::Ordering::Equal));
             for i in idx {
-                branches.push(Branch { start: 0, roots: vec![roots[i].clone()] });
-                active.push(branches.len() - 1);
+                if let Some(r) = slots[i].take() {
+                    branches.push(Branch { start: 0, roots: vec![r] });
+                    active.push(branches.len() - 1);
+                }
             }
             continue;
         }
-        let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+        pairs.clear();
         for (ai, &b) in active.iter().enumerate() {
             let br = &branches[b];
-            let last = br.roots.last().unwrap_or(&roots[0]);
+            let Some(last) = br.roots.last() else { continue };
             let pred = if br.roots.len() >= 2 { last.p * 2.0 - br.roots[br.roots.len() - 2].p } else { last.p };
             for (j, r) in roots.iter().enumerate() {
                 if let Some(score) = match_score_near(last, pred, r, scale) {
@@ -72,22 +82,21 @@ pub fn track(points: &[Vec<Root>], scale: f64) -> Vec<Branch> {
         }
         pairs.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap_or(std::cmp::Ordering::Equal));
         let mut used_a = vec![false; active.len()];
-        let mut used_r = vec![false; roots.len()];
+        let mut slots: Vec<Option<Root>> = roots.into_iter().map(Some).collect();
         let mut next_active = Vec::new();
-        for (score, ai, j) in pairs {
-            if used_a[ai] || used_r[j] || score <= -1.0 {
+        for &(score, ai, j) in pairs.iter() {
+            if used_a[ai] || slots[j].is_none() || score <= -1.0 {
                 continue;
             }
             used_a[ai] = true;
-            used_r[j] = true;
-            branches[active[ai]].roots.push(roots[j].clone());
+            if let Some(r) = slots[j].take() {
+                branches[active[ai]].roots.push(r);
+            }
             next_active.push(active[ai]);
         }
-        for (j, r) in roots.iter().enumerate() {
-            if !used_r[j] {
-                branches.push(Branch { start: s, roots: vec![r.clone()] });
-                next_active.push(branches.len() - 1);
-            }
+        for r in slots.into_iter().flatten() {
+            branches.push(Branch { start: s, roots: vec![r] });
+            next_active.push(branches.len() - 1);
         }
         active = next_active;
     }
