@@ -1,5 +1,6 @@
 //! LU decomposition with partial pivoting `P A = L U` of a complex square matrix, in place in
-//! a column-major buffer that the caller owns and reuses (no allocation per factorization).
+//! column-major buffers of its real and imaginary parts that the caller owns and reuses (no
+//! allocation per factorization).
 //!
 //! The loops run down columns, the order in which the buffer is stored, so that the update of
 //! the trailing matrix streams through memory; this is what makes the n x n solves of the
@@ -7,89 +8,12 @@
 
 use num_complex::Complex64 as C64;
 
-#[inline]
-fn abs1(z: C64) -> f64 {
-    z.re.abs() + z.im.abs()
-}
-
-/// Factor the n x n column-major matrix `a` in place (L below the diagonal with a unit
-/// diagonal, U on and above it) with row interchanges recorded in `piv`. A pivot smaller than
-/// `tiny` in the 1-norm of its entry is replaced by `tiny` (the matrix is singular to working
-/// precision; inverse iteration wants exactly that). Returns false when a pivot was replaced.
-pub fn factor(a: &mut [C64], n: usize, piv: &mut [usize], tiny: f64) -> bool {
-    debug_assert!(a.len() >= n * n && piv.len() >= n);
-    let mut regular = true;
-    for k in 0..n {
-        let col = k * n;
-        let mut best = k;
-        let mut bv = abs1(a[col + k]);
-        for r in k + 1..n {
-            let v = abs1(a[col + r]);
-            if v > bv {
-                bv = v;
-                best = r;
-            }
-        }
-        piv[k] = best;
-        if best != k {
-            for c in 0..n {
-                a.swap(c * n + k, c * n + best);
-            }
-        }
-        if !(abs1(a[col + k]) >= tiny) {
-            a[col + k] = C64::new(tiny, 0.0);
-            regular = false;
-        }
-        let inv = C64::new(1.0, 0.0) / a[col + k];
-        for r in k + 1..n {
-            a[col + r] *= inv;
-        }
-        let (left, right) = a.split_at_mut((k + 1) * n);
-        let lk = &left[col + k + 1..col + n];
-        for c in 0..n - k - 1 {
-            let cc = c * n;
-            let t = right[cc + k];
-            if t != C64::new(0.0, 0.0) {
-                let dst = &mut right[cc + k + 1..cc + n];
-                for (d, l) in dst.iter_mut().zip(lk) {
-                    *d -= *l * t;
-                }
-            }
-        }
-    }
-    regular
-}
-
-/// Solve `A x = b` in place with the factors from [`factor`].
-pub fn solve(a: &[C64], n: usize, piv: &[usize], b: &mut [C64]) {
-    for k in 0..n {
-        if piv[k] != k {
-            b.swap(k, piv[k]);
-        }
-    }
-    for k in 0..n {
-        let t = b[k];
-        if t != C64::new(0.0, 0.0) {
-            let col = &a[k * n + k + 1..k * n + n];
-            for (d, l) in b[k + 1..n].iter_mut().zip(col) {
-                *d -= *l * t;
-            }
-        }
-    }
-    for k in (0..n).rev() {
-        b[k] /= a[k * n + k];
-        let t = b[k];
-        if t != C64::new(0.0, 0.0) {
-            let col = &a[k * n..k * n + k];
-            for (d, u) in b[..k].iter_mut().zip(col) {
-                *d -= *u * t;
-            }
-        }
-    }
-}
-
-/// [`factor`] on a matrix held as separate real and imaginary parts (column-major n x n):
-/// the trailing update then runs on plain f64 columns, which the compiler vectorizes.
+/// Factor the n x n column-major matrix held as separate real and imaginary parts in place (L
+/// below the diagonal with a unit diagonal, U on and above it) with row interchanges recorded
+/// in `piv`; the trailing update runs on plain f64 columns, which the compiler vectorizes. A
+/// pivot smaller than `tiny` in the 1-norm of its entry is replaced by `tiny` (the matrix is
+/// singular to working precision; inverse iteration wants exactly that). Returns false when a
+/// pivot was replaced.
 pub fn factor_split(re: &mut [f64], im: &mut [f64], n: usize, piv: &mut [usize], tiny: f64) -> bool {
     debug_assert!(re.len() >= n * n && im.len() >= n * n && piv.len() >= n);
     let mut regular = true;
@@ -186,15 +110,16 @@ mod tests {
         (*seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     }
 
-    /// P A = L U reconstructs A, and the solve returns a known x, for random sizes 1 to 30.
+    /// P A = L U reconstructs A, and the solve returns a known x, for random sizes 1 to 41.
     #[test]
     fn reconstructs_and_solves() {
         let mut s = 0x9E3779B97F4A7C15u64;
-        for n in 1..=30 {
+        for n in 1..=41 {
             let a0: Vec<C64> = (0..n * n).map(|_| C64::new(rnd(&mut s), rnd(&mut s))).collect();
-            let mut a = a0.clone();
+            let (mut re, mut im): (Vec<f64>, Vec<f64>) = a0.iter().map(|z| (z.re, z.im)).unzip();
             let mut piv = vec![0; n];
-            assert!(factor(&mut a, n, &mut piv, 1e-300));
+            assert!(factor_split(&mut re, &mut im, n, &mut piv, 1e-300));
+            let a: Vec<C64> = re.iter().zip(&im).map(|(r, i)| C64::new(*r, *i)).collect();
             // L U, then undo the interchanges in reverse order
             let mut lu = vec![C64::new(0.0, 0.0); n * n];
             for i in 0..n {
@@ -215,35 +140,11 @@ mod tests {
             let err = lu.iter().zip(&a0).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max);
             assert!(err < 1e-13 * n as f64, "n = {n}: |PLU - A| = {err:e}");
             let x: Vec<C64> = (0..n).map(|i| C64::new(i as f64 + 1.0, -0.5 * i as f64)).collect();
-            let mut b: Vec<C64> = (0..n).map(|i| (0..n).map(|j| a0[j * n + i] * x[j]).sum()).collect();
-            solve(&a, n, &piv, &mut b);
-            let err = b.iter().zip(&x).map(|(u, v)| (u - v).norm()).fold(0.0, f64::max);
-            assert!(err < 1e-9 * n as f64, "n = {n}: solve error {err:e}");
-        }
-    }
-
-    /// The split form gives the same factors and solution as the interleaved one.
-    #[test]
-    fn split_form_agrees() {
-        let mut s = 0x1234_5678_9abc_def1u64;
-        for n in [1usize, 2, 7, 19, 41] {
-            let a0: Vec<C64> = (0..n * n).map(|_| C64::new(rnd(&mut s), rnd(&mut s))).collect();
-            let mut a = a0.clone();
-            let mut piv = vec![0; n];
-            factor(&mut a, n, &mut piv, 1e-300);
-            let (mut re, mut im): (Vec<f64>, Vec<f64>) = a0.iter().map(|z| (z.re, z.im)).unzip();
-            let mut piv2 = vec![0; n];
-            factor_split(&mut re, &mut im, n, &mut piv2, 1e-300);
-            assert_eq!(piv, piv2);
-            let err = a.iter().zip(re.iter().zip(&im)).map(|(z, (r, i))| (z - C64::new(*r, *i)).norm()).fold(0.0, f64::max);
-            assert!(err < 1e-12, "n = {n}: {err:e}");
-            let b: Vec<C64> = (0..n).map(|i| C64::new(1.0 + i as f64, 0.5)).collect();
-            let mut x = b.clone();
-            solve(&a, n, &piv, &mut x);
+            let b: Vec<C64> = (0..n).map(|i| (0..n).map(|j| a0[j * n + i] * x[j]).sum()).collect();
             let (mut br, mut bi): (Vec<f64>, Vec<f64>) = b.iter().map(|z| (z.re, z.im)).unzip();
-            solve_split(&re, &im, n, &piv2, &mut br, &mut bi);
-            let err = x.iter().zip(br.iter().zip(&bi)).map(|(z, (r, i))| (z - C64::new(*r, *i)).norm()).fold(0.0, f64::max);
-            assert!(err < 1e-9, "n = {n}: {err:e}");
+            solve_split(&re, &im, n, &piv, &mut br, &mut bi);
+            let err = br.iter().zip(&bi).zip(&x).map(|((r, i), v)| (C64::new(*r, *i) - v).norm()).fold(0.0, f64::max);
+            assert!(err < 1e-9 * n as f64, "n = {n}: solve error {err:e}");
         }
     }
 
@@ -251,8 +152,8 @@ mod tests {
     #[test]
     fn singular_reports() {
         let n = 3;
-        let mut a = vec![C64::new(1.0, 0.0); n * n];
+        let (mut re, mut im) = (vec![1.0; n * n], vec![0.0; n * n]);
         let mut piv = vec![0; n];
-        assert!(!factor(&mut a, n, &mut piv, 1e-12));
+        assert!(!factor_split(&mut re, &mut im, n, &mut piv, 1e-12));
     }
 }

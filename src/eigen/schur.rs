@@ -378,20 +378,21 @@ fn qr_iterate(hm: &mut DMatrix<C64>, mut zm: Option<&mut DMatrix<C64>>) -> Resul
 /// pivoted LU ([`super::lu`]); returns a unit vector x with P x small.
 pub fn null_vector(p: &DMatrix<C64>) -> DVector<C64> {
     let n = p.nrows();
-    let mut lu = p.as_slice().to_vec();
+    let (mut re, mut im): (Vec<f64>, Vec<f64>) = p.iter().map(|z| (z.re, z.im)).unzip();
     let norm = p.iter().fold(0.0f64, |s, z| s.max(abs1(*z)));
     let tiny = (f64::EPSILON * norm).max(f64::MIN_POSITIVE * 1e10);
     let mut piv = vec![0usize; n];
-    super::lu::factor(&mut lu, n, &mut piv, tiny);
+    super::lu::factor_split(&mut re, &mut im, n, &mut piv, tiny);
     // start vector: ones with a small twist so that it is not orthogonal to the null space
-    let mut x: Vec<C64> = (0..n).map(|i| C64::new(1.0, 0.1 * i as f64 / n.max(1) as f64)).collect();
+    let mut xr = vec![1.0; n];
+    let mut xi: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 / n.max(1) as f64).collect();
     for _ in 0..3 {
-        super::lu::solve(&lu, n, &piv, &mut x);
-        let nrm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        super::lu::solve_split(&re, &im, n, &piv, &mut xr, &mut xi);
+        let nrm = xr.iter().zip(&xi).map(|(a, b)| a * a + b * b).sum::<f64>().sqrt();
         if !(nrm.is_finite()) || nrm == 0.0 {
             return DVector::from_element(n, C64::new(1.0, 0.0));
         }
-        x.iter_mut().for_each(|z| *z /= nrm);
+        xr.iter_mut().chain(xi.iter_mut()).for_each(|v| *v /= nrm);
     }
-    DVector::from_vec(x)
+    DVector::from_iterator(n, xr.into_iter().zip(xi).map(|(r, i)| C64::new(r, i)))
 }

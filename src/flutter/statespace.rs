@@ -10,6 +10,8 @@ pub(crate) trait Rational {
     fn aero_states(&self, n: usize, control: Option<usize>) -> ([&DMatrix<f64>; 3], AeroStates);
     /// Q at s = p b / V.
     fn eval(&self, s: C64) -> DMatrix<C64>;
+    /// The number of aerodynamic states (with `closed`, those of the control column too).
+    fn aero_order(&self, n: usize, closed: bool) -> usize;
 }
 
 impl Rational for PadeFit {
@@ -42,6 +44,10 @@ impl Rational for PadeFit {
     fn eval(&self, s: C64) -> DMatrix<C64> {
         self.eval_s(s)
     }
+
+    fn aero_order(&self, n: usize, closed: bool) -> usize {
+        n * self.lags() + if closed { self.lags() } else { 0 }
+    }
 }
 
 impl Rational for MinStateFit {
@@ -58,6 +64,10 @@ impl Rational for MinStateFit {
 
     fn eval(&self, s: C64) -> DMatrix<C64> {
         self.eval_s(s)
+    }
+
+    fn aero_order(&self, _n: usize, _closed: bool) -> usize {
+        self.states()
     }
 }
 
@@ -134,39 +144,17 @@ fn open_roots<R: Rational + ?Sized>(fit: &R, st: &Structure, c: &Condition) -> R
         .collect())
 }
 
-impl FlutterSystem for PadeFit {
+impl<R: Rational> FlutterSystem for R {
     fn order(&self, n: usize) -> usize {
-        2 * n + n * self.lags()
+        2 * n + self.aero_order(n, false)
     }
 
     fn order_closed(&self, n: usize, ctl: &Control) -> usize {
-        2 * n + n * self.lags() + self.lags() + ctl.states()
+        2 * n + self.aero_order(n, true) + ctl.states()
     }
 
     fn q_of_s(&self, _n: usize, _ncols: usize, s: C64) -> DMatrix<C64> {
-        self.eval_s(s)
-    }
-
-    fn plant(&self, st: &Structure, c: &Condition, col: usize) -> Result<Plant> {
-        Ok(plant(self, st, c, col))
-    }
-
-    fn open_roots(&self, st: &Structure, c: &Condition, _hint: Option<&[Root]>) -> Result<Vec<Root>> {
-        open_roots(self, st, c)
-    }
-}
-
-impl FlutterSystem for MinStateFit {
-    fn order(&self, n: usize) -> usize {
-        2 * n + self.states()
-    }
-
-    fn order_closed(&self, n: usize, ctl: &Control) -> usize {
-        2 * n + self.states() + ctl.states()
-    }
-
-    fn q_of_s(&self, _n: usize, _ncols: usize, s: C64) -> DMatrix<C64> {
-        self.eval_s(s)
+        self.eval(s)
     }
 
     fn plant(&self, st: &Structure, c: &Condition, col: usize) -> Result<Plant> {
