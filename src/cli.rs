@@ -52,6 +52,9 @@ fn parse_args(args: &[String], with_value: &[&str], switches: &[&str]) -> Result
                 None => (s.clone(), None),
             };
             if switches.contains(&key.as_str()) {
+                if let Some(v) = inline {
+                    return Err(Error::Settings(format!("{key} is a switch and takes no value (found {key}={v})")));
+                }
                 a.flags.push(key);
             } else if with_value.contains(&key.as_str()) {
                 let v = match inline {
@@ -254,6 +257,9 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
     if let Some(p) = a.vals.get("--points") {
         s.sweep.points = p.parse().map_err(|_| Error::Settings(format!("--points {p:?}: expected a whole number")))?;
     }
+    if s.lags.is_some() && !matches!(s.method, Method::Pade(_) | Method::MinState(_)) {
+        return Err(Error::Settings(format!("--lags sets the roots of the Padé and minimum-state fits; --method {} has none", s.method.name())));
+    }
     Ok(s)
 }
 
@@ -326,6 +332,14 @@ pub fn run(args: &[String]) -> Result<String> {
             let a = parse_args(&args[2..], &["--bdf", "--op4", "--f06", "-o", "--name", "--description", "--refc", "--rhoref", "--mach", "--k", "--matrix", "--units", "--length-unit"], &[])?;
             let op4 = a.vals.get("--op4").ok_or_else(|| Error::Settings("import nastran needs --op4".into()))?;
             let out = a.vals.get("-o").ok_or_else(|| Error::Settings("import nastran needs -o OUT.json".into()))?;
+            // the output never replaces an input
+            for input in ["--op4", "--bdf", "--f06"].iter().filter_map(|k| a.vals.get(*k)) {
+                if let (Ok(x), Ok(y)) = (std::fs::canonicalize(out), std::fs::canonicalize(input)) {
+                    if x == y {
+                        return Err(Error::Settings(format!("-o {out} is the input file {input}; write the JSON to another file")));
+                    }
+                }
+            }
             let mut files = HashMap::new();
             files.insert(op4.clone(), read_file(op4)?);
             let bdf = a.vals.get("--bdf").cloned();

@@ -99,3 +99,20 @@ fn a_byte_order_mark_is_accepted() {
     assert_eq!(a["flutter_point"], b["flutter_point"]);
     std::fs::remove_file(&p).unwrap();
 }
+
+/// Options used wrongly are one clear line: a value given to a switch, `--lags` with a method
+/// that has no lags, and `-o` naming an input of the import.
+#[test]
+fn misused_options_are_refused() {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/example.json");
+    refused(&["analyze", data, "--json=no"], &["--json", "takes no value"]);
+    refused(&["analyze", data, "--lags", "0.1,0.2"], &["--lags", "nonpade"]);
+    refused(&["analyze", data, "--method", "pk", "--lags", "0.1"], &["--lags", "pk"]);
+    let op4 = std::env::temp_dir().join(format!("flutterlab-same-{}.op4", std::process::id()));
+    std::fs::copy(format!("{BAH}/bah_plane_qhh.op4"), &op4).unwrap();
+    let before = std::fs::read(&op4).unwrap();
+    let p = op4.to_string_lossy().into_owned();
+    refused(&["import", "nastran", "--op4", &p, "--refc", "1", "--rhoref", "1", "--mach", "0", "--k", "0.1", "-o", &p], &["-o", "is the input file"]);
+    assert_eq!(std::fs::read(&op4).unwrap(), before, "the input was not touched");
+    std::fs::remove_file(&op4).unwrap();
+}
