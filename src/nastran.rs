@@ -45,6 +45,9 @@ pub fn parse_real(s: &str) -> Option<f64> {
     None
 }
 
+/// The most values one FLFACT card may list or generate with THRU.
+pub const MAX_FLFACT: usize = 10_000;
+
 /// The largest OUTPUT4 matrix read, in rows and in columns.
 pub const MAX_OP4_DIM: usize = 10_000;
 
@@ -581,13 +584,22 @@ fn flutter_sweep(cards: &[Card], deck: &str, rhoref: Option<f64>) -> Result<Opti
             None => return Ok(vec![]),
         };
         let f = &card.fields[1..];
+        let finite = |s: &str| parse_real(s).filter(|v| v.is_finite());
         if f.get(1).map(|s| s.trim().eq_ignore_ascii_case("THRU")).unwrap_or(false) {
-            let a = parse_real(&f[0]).ok_or_else(|| nerr(&card.file, card.line, "FLFACT: bad F1"))?;
-            let b = f.get(2).and_then(|s| parse_real(s)).ok_or_else(|| nerr(&card.file, card.line, "FLFACT: bad FNF"))?;
-            let nf = f.get(3).and_then(|s| s.trim().parse::<usize>().ok()).ok_or_else(|| nerr(&card.file, card.line, "FLFACT: bad NF"))?;
+            let a = finite(&f[0]).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: F1 {:?} is not a finite number", f[0].trim())))?;
+            let b = f.get(2).and_then(|s| finite(s)).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: FNF is not a finite number")))?;
+            let nf = f.get(3).and_then(|s| s.trim().parse::<usize>().ok()).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: NF is not a whole number")))?;
+            if nf > MAX_FLFACT {
+                return Err(nerr(&card.file, card.line, format!("FLFACT {id}: NF = {nf} is over the limit of {MAX_FLFACT} values")));
+            }
             return Ok((0..nf).map(|i| a + (b - a) * i as f64 / (nf.max(2) - 1) as f64).collect());
         }
-        Ok(f.iter().filter_map(|s| parse_real(s)).collect())
+        // every value a finite number (a bad one is an error, never dropped)
+        f.iter()
+            .enumerate()
+            .filter(|(_, s)| !s.trim().is_empty())
+            .map(|(i, s)| finite(s).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: value {} {:?} is not a finite number", i + 1, s.trim()))))
+            .collect()
     };
     let dens = flfact(fid(2))?;
     let mach = flfact(fid(3))?;

@@ -116,3 +116,24 @@ fn misused_options_are_refused() {
     assert_eq!(std::fs::read(&op4).unwrap(), before, "the input was not touched");
     std::fs::remove_file(&op4).unwrap();
 }
+
+/// An FLFACT value that is not a finite number is an error naming the card's line (it was
+/// dropped before), and a THRU count is bounded before the values are generated.
+#[test]
+fn flfact_values_are_numbers_and_thru_is_bounded() {
+    for (i, (card, what)) in [("FLFACT,4,NaN", "FLFACT 4: value 1 \"NaN\" is not a finite number"), ("FLFACT,4,0.5,THRU,1.5,999999999999", "over the limit of 10000")].into_iter().enumerate() {
+        let dir = std::env::temp_dir().join(format!("flutterlab-flfact-{}-{i}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for f in ["bah_plane_qhh.op4", "aero_bah.inc", "structure_bah.inc", "interface_bah.inc"] {
+            std::fs::copy(format!("{BAH}/{f}"), dir.join(f)).unwrap();
+        }
+        let deck = std::fs::read_to_string(format!("{BAH}/bah_plane_qhh.bdf")).unwrap();
+        let line = deck.lines().position(|l| l.starts_with("FLFACT,4,")).unwrap() + 1;
+        let deck: String = deck.lines().map(|l| if l.starts_with("FLFACT,4,") { card.to_string() } else { l.to_string() }).collect::<Vec<_>>().join("\n");
+        let bdf = dir.join("deck.bdf");
+        std::fs::write(&bdf, deck).unwrap();
+        let op4 = dir.join("bah_plane_qhh.op4");
+        refused(&["import", "nastran", "--bdf", &bdf.to_string_lossy(), "--op4", &op4.to_string_lossy(), "-o", &out()], &[&format!("deck.bdf:{line}:"), what]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
