@@ -21,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut mats = Vec::new();
     for v in s.sweep.values() {
         let q = System::nonpade_quadratic(&st, &fit, &s.sweep.condition(v));
-        let (a, _) = q.companion_matrix()?;
+        let (a, _) = q.companion()?;
         let n = a.nrows();
         let re: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| a[(i, j)].re).collect()).collect();
         let im: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| a[(i, j)].im).collect()).collect();

@@ -9,8 +9,6 @@
 //    live table row), whose time the page shows in data-testid=update-ms.
 // 3. The same through the number inputs (k_max between two tabular k), as before.
 import path from 'node:path';
-import os from 'node:os';
-import fs from 'node:fs';
 import { chromium } from 'playwright-core';
 import { build } from './build.mjs';
 import { serve } from './serve.mjs';
@@ -21,7 +19,6 @@ ensureNpm();
 const exe = ensureChromium();
 const dist = process.env.NO_BUILD ? path.resolve('dist') : build();
 const s = await serve(dist, 0);
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-bench-'));
 const browser = await chromium.launch({ executablePath: exe, args: CHROMIUM_ARGS, headless: true });
 const median = (a) => { const t = [...a].sort((x, y) => x - y); return t[Math.floor(t.length / 2)]; };
 const pct = (a, p) => { const t = [...a].sort((x, y) => x - y); return t[Math.min(t.length - 1, Math.floor(p * t.length))]; };
@@ -89,5 +86,4 @@ console.log(`live update, mouse drag on window-strip-${mode}, ${drag.length} upd
 console.log(`live update, k_max of row ${mode} through its input, ${inputs.length} updates: median ${median(inputs).toFixed(2)} ms, p10 ${pct(inputs, 0.1).toFixed(2)} ms, p90 ${pct(inputs, 0.9).toFixed(2)} ms`);
 await ctx.close();
 await browser.close();
-fs.rmSync(profile, { recursive: true, force: true });
 s.server.close();

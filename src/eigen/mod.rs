@@ -72,14 +72,9 @@ impl Quadratic {
         r.norm() / ((fro(&self.m) * a * a + fro(&self.b) * a + fro(&self.k)) * x.norm())
     }
 
-    /// The scaled companion matrix whose eigenvalues times gamma are the roots, and gamma
-    /// (the matrix [`Quadratic::eigenvalues`] solves; the SciPy benchmark solves the same).
-    pub fn companion_matrix(&self) -> Result<(DMatrix<C64>, f64)> {
-        self.companion()
-    }
-
-    /// Scaled companion matrix and the eigenvalue scale gamma (p = gamma * lambda).
-    fn companion(&self) -> Result<(DMatrix<C64>, f64)> {
+    /// Scaled companion matrix and the eigenvalue scale gamma (p = gamma * lambda): the matrix
+    /// [`Quadratic::eigenvalues`] solves (the SciPy benchmark solves the same).
+    pub fn companion(&self) -> Result<(DMatrix<C64>, f64)> {
         let n = self.m.nrows();
         let nm = fro(&self.m);
         let nb = fro(&self.b);

@@ -129,19 +129,9 @@ fn plant<R: Rational + ?Sized>(fit: &R, st: &Structure, c: &Condition, col: usiz
 /// matrix at the root.
 fn open_roots<R: Rational + ?Sized>(fit: &R, st: &Structure, c: &Condition) -> Result<Vec<Root>> {
     let tol = 1e-6 * st.omega_scale;
-    let n = st.m.nrows();
     let a = rational_state(fit, st, c)?;
     let ps = eigen::real_state_eigenvalues(&a)?;
-    let qd = c.dynamic_pressure();
-    Ok(ps
-        .into_iter()
-        .filter(|p| p.im > -tol)
-        .map(|p| {
-            let s = p * st.bref / c.velocity;
-            let t = cplx(&st.m) * (p * p) + cplx(&st.b) * p + cplx(&st.k) - square(&fit.eval(s), n) * C64::new(qd, 0.0);
-            Root { p, x: schur::null_vector(&t) }
-        })
-        .collect())
+    Ok(ps.into_iter().filter(|p| p.im > -tol).map(|p| Root { p, x: schur::null_vector(&open_transfer(st, c, p, &fit.eval(p * st.bref / c.velocity))) }).collect())
 }
 
 impl<R: Rational> FlutterSystem for R {

@@ -159,6 +159,13 @@ impl AeroStates {
     }
 }
 
+/// The open-loop transfer matrix `M p^2 + B p + K - q_D Q` at a root p, with `qf` the fitted Q
+/// at s = p b / V (its first n columns are used).
+pub(crate) fn open_transfer(st: &Structure, c: &Condition, p: C64, qf: &DMatrix<C64>) -> DMatrix<C64> {
+    let n = st.m.nrows();
+    cplx(&st.m) * (p * p) + cplx(&st.b) * p + cplx(&st.k) - square(qf, n) * C64::new(c.dynamic_pressure(), 0.0)
+}
+
 pub(crate) fn cplx(m: &DMatrix<f64>) -> DMatrix<C64> {
     m.map(|x| C64::new(x, 0.0))
 }
@@ -205,8 +212,7 @@ impl System {
             None => n,
         };
         let qf = self.method().q_of_s(n, ncols, s);
-        let q = square(&qf, n);
-        let mut out = cplx(&st.m) * (p * p) + cplx(&st.b) * p + cplx(&st.k) - q * C64::new(qd, 0.0);
+        let mut out = open_transfer(st, c, p, &qf);
         if let Some(ctl) = &st.control {
             out -= ctl.loop_matrix(&qf.column(ctl.surface).into_owned(), ctl.h(p) * qd);
         }
