@@ -39,8 +39,11 @@ fn refused(args: &[&str], expect: &[&str]) {
     assert!(secs < 10.0, "{args:?}: took {secs} s");
 }
 
+/// An output path of its own for every call (tests run in parallel threads of one process).
 fn out() -> String {
-    std::env::temp_dir().join(format!("flutterlab-bad-{}.json", std::process::id())).to_string_lossy().into_owned()
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let i = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    std::env::temp_dir().join(format!("flutterlab-bad-{}-{i}.json", std::process::id())).to_string_lossy().into_owned()
 }
 
 #[test]
