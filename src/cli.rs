@@ -7,6 +7,7 @@ use crate::examples::Goland;
 use crate::flutter::{self, Method, Settings, Windows};
 use crate::interp::Spline;
 use crate::model::{Model, SweepKind, Units};
+use crate::limits::{MAX_FILE_BYTES, MAX_INCLUDES, MAX_INCLUDE_BYTES};
 use crate::nastran;
 use std::collections::HashMap;
 
@@ -101,22 +102,12 @@ impl Args {
     }
 }
 
-/// At most this many files are included by one deck.
-pub const MAX_INCLUDE_FILES: usize = 1000;
-/// At most this many bytes are included by one deck, all files together.
-pub const MAX_INCLUDE_BYTES: u64 = 256 << 20;
-
-/// The path of an INCLUDE of `deck` (line `line`): a relative path inside the deck's folder
-/// `dir` (or below it), naming a regular file. Absolute paths, `..`, and symbolic links or
-/// devices leading out are refused before anything is read.
+/// The path of an INCLUDE of `deck` (line `line`) whose name passed [`nastran::include_name`]
+/// (relative, no `..`): inside the deck's folder `dir` or below it once links are resolved,
+/// and a regular file. Links and devices leading out are refused before anything is read.
 fn confined_include(dir: &std::path::Path, name: &str, deck: &str, line: usize) -> Result<std::path::PathBuf> {
-    use std::path::Component;
     let refuse = |why: &str| Error::Nastran { file: deck.to_string(), line: Some(line), message: format!("INCLUDE '{name}': {why}; only files in the deck's folder and below it are read") };
-    let rel = std::path::Path::new(name);
-    if name.is_empty() || rel.is_absolute() || rel.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir)) {
-        return Err(refuse("an absolute path or one that leaves the folder"));
-    }
-    let p = dir.join(rel);
+    let p = dir.join(name);
     let base = if dir.as_os_str().is_empty() { std::path::PathBuf::from(".") } else { dir.to_path_buf() };
     let (Ok(cb), Ok(cp)) = (base.canonicalize(), p.canonicalize()) else {
         return Err(Error::Nastran { file: deck.to_string(), line: Some(line), message: format!("INCLUDE '{name}': no such file beside the deck") });
@@ -130,8 +121,30 @@ fn confined_include(dir: &std::path::Path, name: &str, deck: &str, line: usize) 
     }
 }
 
+/// Read a text file of at most [`MAX_FILE_BYTES`]: a regular file's size is checked before
+/// reading; anything else (a pipe, a device) is read up to the limit and refused beyond it.
 fn read_file(path: &str) -> Result<String> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Io { file: path.to_string(), message: e.to_string() })?;
+    use std::io::Read;
+    let io = |e: std::io::Error| Error::Io { file: path.to_string(), message: e.to_string() };
+    let too_big = || Error::Io { file: path.to_string(), message: format!("larger than the limit of {} MB for one file", MAX_FILE_BYTES >> 20) };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if meta.is_dir() {
+        return Err(Error::Io { file: path.to_string(), message: "is a folder, not a file".into() });
+    }
+    if meta.is_file() && meta.len() > MAX_FILE_BYTES {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path).map_err(io)?.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_big());
+    }
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        Error::Io { file: format!("{path}:{line}"), message: format!("not UTF-8 text (byte {at}); save the file as UTF-8") }
+    })?;
     // a UTF-8 byte-order mark (some editors on Windows write one) is not part of the text
     Ok(match text.strip_prefix('\u{feff}') {
         Some(t) => t.to_string(),
@@ -255,7 +268,7 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
         s.sweep.to = x;
     }
     if let Some(p) = a.vals.get("--points") {
-        s.sweep.points = p.parse().map_err(|_| Error::Settings(format!("--points {p:?}: expected a whole number")))?;
+        s.sweep.points = p.parse().ok().filter(|n| (2..=crate::limits::MAX_SWEEP_POINTS).contains(n)).ok_or_else(|| Error::Settings(format!("--points {p:?}: expected a whole number from 2 to the limit of {}", crate::limits::MAX_SWEEP_POINTS)))?;
     }
     if s.lags.is_some() && !matches!(s.method, Method::Pade(_) | Method::MinState(_)) {
         return Err(Error::Settings(format!("--lags sets the roots of the Padé and minimum-state fits; --method {} has none", s.method.name())));
@@ -286,8 +299,14 @@ pub fn run(args: &[String]) -> Result<String> {
             }
             let report = |path: &str| -> Result<(Model, flutter::Analysis)> {
                 let model = Model::from_json_str(&read_file(path)?, Some(path))?;
-                let settings = settings_from(&a, &model)?;
-                let an = flutter::analyze(&model, &settings)?;
+                let settings = settings_from(&a, &model).map_err(|e| e.in_file(path))?;
+                let an = flutter::analyze(&model, &settings).map_err(|e| match (e, a.vals.get("--windows")) {
+                    // a window given in a windows file that cannot be fitted: that file, its row
+                    (Error::Fit { mode, name, message }, Some(w)) if !matches!(w.as_str(), "auto" | "seed" | "full") && mode < model.n() => {
+                        Error::Invalid { file: Some(w.clone()), field: format!("[{mode}]"), message: format!("the window of mode {mode} \"{name}\" of {path}: {message}") }
+                    }
+                    (e, _) => e.in_file(path),
+                })?;
                 Ok((model, an))
             };
             let json_of = |an: &flutter::Analysis, model: &Model| if roots { crate::report::to_json_with_roots(an, model) } else { crate::report::to_json(an, model) };
@@ -354,16 +373,19 @@ pub fn run(args: &[String]) -> Result<String> {
                     for (ln, l) in t.lines().enumerate() {
                         let u = l.trim_start();
                         if u.get(..7).is_some_and(|w| w.eq_ignore_ascii_case("INCLUDE")) {
-                            let name = u[7..].trim().trim_matches(|c| c == '\'' || c == '"').trim().to_string();
+                            let name = nastran::include_name(&u[7..]).map_err(|(name, why)| Error::Nastran { file: from.clone(), line: Some(ln + 1), message: format!("INCLUDE '{name}': {why}") })?;
                             if !files.contains_key(&name) {
                                 let p = confined_include(&dir, &name, &from, ln + 1)?;
-                                if files.len() >= MAX_INCLUDE_FILES {
-                                    return Err(Error::Nastran { file: from, line: Some(ln + 1), message: format!("INCLUDE '{name}': more than {MAX_INCLUDE_FILES} included files") });
+                                if files.len() >= MAX_INCLUDES {
+                                    return Err(Error::Nastran { file: from, line: Some(ln + 1), message: format!("INCLUDE '{name}': more than the limit of {MAX_INCLUDES} included files") });
                                 }
-                                let inc = read_file(&p.to_string_lossy())?;
+                                let inc = read_file(&p.to_string_lossy()).map_err(|e| match e {
+                                    Error::Io { message, .. } => Error::Nastran { file: from.clone(), line: Some(ln + 1), message: format!("INCLUDE '{name}': {message}") },
+                                    e => e,
+                                })?;
                                 total += inc.len() as u64;
                                 if total > MAX_INCLUDE_BYTES {
-                                    return Err(Error::Nastran { file: from, line: Some(ln + 1), message: format!("INCLUDE '{name}': the included files exceed {} MB in all", MAX_INCLUDE_BYTES >> 20) });
+                                    return Err(Error::Nastran { file: from, line: Some(ln + 1), message: format!("INCLUDE '{name}': the included files exceed the limit of {} MB in all", MAX_INCLUDE_BYTES >> 20) });
                                 }
                                 pending.push((name.clone(), inc.clone()));
                                 files.insert(name, inc);

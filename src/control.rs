@@ -153,7 +153,7 @@ fn numbers(v: Option<&Value>, field: &str) -> Result<Vec<f64>> {
     let arr = v.and_then(Value::as_array).ok_or_else(|| inv(field, "expected an array of numbers"))?;
     arr.iter()
         .enumerate()
-        .map(|(i, x)| x.as_f64().filter(|x| x.is_finite()).ok_or_else(|| inv(&format!("{field}[{i}]"), "not a finite number")))
+        .map(|(i, x)| crate::model::finite(Some(x), &format!("{field}[{i}]")))
         .collect()
 }
 
@@ -180,6 +180,9 @@ fn tf(v: Option<&Value>, field: &str) -> Result<StateSpace> {
     let den = numbers(o.get("den"), &format!("{field}.den"))?;
     while num.len() > 1 && num[0] == 0.0 {
         num.remove(0);
+    }
+    if den.len() > crate::limits::MAX_CONTROL_ORDER + 1 {
+        return Err(inv(&format!("{field}.den"), format!("order {} is over the limit of {}", den.len() - 1, crate::limits::MAX_CONTROL_ORDER)));
     }
     if den.is_empty() || den[0] == 0.0 {
         return Err(inv(&format!("{field}.den"), "needs a nonzero leading coefficient"));
@@ -230,6 +233,9 @@ impl Control {
         } else {
             let a = matrix(lv.get("a"), "control.law.a")?;
             let m = a.nrows();
+            if m > crate::limits::MAX_CONTROL_ORDER {
+                return Err(inv("control.law.a", format!("{m} states are over the limit of {}", crate::limits::MAX_CONTROL_ORDER)));
+            }
             if a.ncols() != m {
                 return Err(inv("control.law.a", format!("must be square, is {}x{}", m, a.ncols())));
             }
@@ -249,7 +255,7 @@ impl Control {
         };
         let gain = match o.get("gain") {
             None | Some(Value::Null) => 1.0,
-            Some(g) => g.as_f64().filter(|x| x.is_finite()).ok_or_else(|| inv("control.gain", "not a finite number"))?,
+            Some(g) => crate::model::finite(Some(g), "control.gain")?,
         };
         Ok(Control { surface, surface_name: name.to_string(), actuator, shape: DVector::from_vec(shape), quantity, law, gain })
     }

@@ -56,6 +56,14 @@ pub enum Error {
         /// The summary.
         message: String,
     },
+    /// An error found while working on the data of a file (a fit, the stored sweep, the
+    /// control section, the settings it implies): the file, then the error itself.
+    InFile {
+        /// The data file.
+        file: String,
+        /// What went wrong in it.
+        error: Box<Error>,
+    },
     /// Reading or writing a file failed.
     Io {
         /// The file.
@@ -71,13 +79,16 @@ impl Error {
         Error::Invalid { file: None, field: field.into(), message: message.into() }
     }
 
-    /// Attach a file name to errors that carry one and do not have it yet.
+    /// Attach a file name to an error that does not name one yet: parse and field errors get
+    /// it in their `file`; fits, numerical failures and settings are wrapped in
+    /// [`Error::InFile`]. Errors that already name a file (Nastran, I/O, batches) are unchanged.
     pub fn in_file(self, name: &str) -> Self {
         match self {
             Error::Parse { file: None, message } => Error::Parse { file: Some(name.to_string()), message },
             Error::Invalid { file: None, field, message } => {
                 Error::Invalid { file: Some(name.to_string()), field, message }
             }
+            e @ (Error::Fit { .. } | Error::Numeric(_) | Error::Settings(_)) => Error::InFile { file: name.to_string(), error: Box::new(e) },
             other => other,
         }
     }
@@ -98,9 +109,10 @@ impl fmt::Display for Error {
                 Some(line) => write!(f, "{file}:{line}: {message}"),
                 None => write!(f, "{file}: {message}"),
             },
-            Error::Fit { mode, name, message } => write!(f, "fit of mode {mode} ({name}): {message}"),
+            Error::Fit { mode, name, message } => write!(f, "fit of mode {mode} \"{name}\": {message}"),
             Error::Numeric(m) => write!(f, "numerical failure: {m}"),
             Error::Settings(m) => write!(f, "settings: {m}"),
+            Error::InFile { file, error } => write!(f, "{file}: {error}"),
             Error::Io { file, message } => write!(f, "{file}: {message}"),
             Error::Partial { message, .. } => write!(f, "{message}"),
         }

@@ -18,6 +18,7 @@ pub mod examples;
 pub mod fit;
 pub mod flutter;
 pub mod interp;
+pub mod limits;
 pub mod model;
 pub mod nastran;
 pub mod numeric;

@@ -10,6 +10,8 @@ use nalgebra::DMatrix;
 use num_complex::Complex64 as C64;
 use serde_json::{json, Map, Value};
 
+use crate::limits::{MAX_BLOCKS, MAX_K, MAX_MODES, MAX_Q_ENTRIES, MAX_SWEEP_POINTS};
+
 /// Schema tag of the format.
 pub const SCHEMA: &str = "flutter-aero/1";
 
@@ -284,6 +286,9 @@ impl Model {
         if modes_v.is_empty() {
             return Err(Error::invalid("modes", "needs at least one mode"));
         }
+        if modes_v.len() > MAX_MODES {
+            return Err(Error::invalid("modes", format!("has {} modes, over the limit of {MAX_MODES}", modes_v.len())));
+        }
         let mut modes = Vec::with_capacity(modes_v.len());
         let mut last_rank = 0u8;
         for (i, m) in modes_v.iter().enumerate() {
@@ -326,6 +331,10 @@ impl Model {
         if aero_v.is_empty() {
             return Err(Error::invalid("aero", "needs at least one block"));
         }
+        if aero_v.len() > MAX_BLOCKS {
+            return Err(Error::invalid("aero", format!("has {} blocks, over the limit of {MAX_BLOCKS}", aero_v.len())));
+        }
+        let mut entries = 0usize;
         let mut aero = Vec::with_capacity(aero_v.len());
         for (b, blk) in aero_v.iter().enumerate() {
             let path = format!("aero[{b}]");
@@ -337,6 +346,13 @@ impl Model {
             let kv = bo.get("k").and_then(Value::as_array).ok_or_else(|| Error::invalid(format!("{path}.k"), "expected an array of reduced frequencies"))?;
             if kv.len() < 3 {
                 return Err(Error::invalid(format!("{path}.k"), format!("has {} values, at least 3 are needed", kv.len())));
+            }
+            if kv.len() > MAX_K {
+                return Err(Error::invalid(format!("{path}.k"), format!("has {} values, over the limit of {MAX_K}", kv.len())));
+            }
+            entries += n * ncols * kv.len();
+            if entries > MAX_Q_ENTRIES {
+                return Err(Error::invalid(format!("{path}.q"), format!("the blocks up to this one hold {entries} complex entries ({n} rows x {ncols} columns x k), over the limit of {MAX_Q_ENTRIES}")));
             }
             let mut k = Vec::with_capacity(kv.len());
             for (j, x) in kv.iter().enumerate() {
@@ -450,8 +466,8 @@ fn parse_sweep(s: &Value) -> Result<SweepSpec> {
         return Err(Error::invalid("sweep.to", format!("the range {from} to {to} must be increasing and start at >= 0")));
     }
     let points = match so.get("points") {
-        Some(Value::Number(x)) if x.as_u64().map_or(false, |p| (2..=100_000).contains(&p)) => x.as_u64().unwrap_or(2) as usize,
-        _ => return Err(Error::invalid("sweep.points", "expected a whole number from 2 to 100000")),
+        Some(Value::Number(x)) if x.as_u64().map_or(false, |p| (2..=MAX_SWEEP_POINTS as u64).contains(&p)) => x.as_u64().unwrap_or(2) as usize,
+        _ => return Err(Error::invalid("sweep.points", format!("expected a whole number from 2 to the limit of {MAX_SWEEP_POINTS}"))),
     };
     let density = match so.get("density") { None | Some(Value::Null) => None, x => Some(positive(x, "sweep.density")?) };
     let velocity = match so.get("velocity") { None | Some(Value::Null) => None, x => Some(positive(x, "sweep.velocity")?) };
@@ -467,7 +483,8 @@ fn opt_str(obj: &Map<String, Value>, key: &str) -> Result<Option<String>> {
     }
 }
 
-fn finite(v: Option<&Value>, path: &str) -> Result<f64> {
+/// A finite JSON number at `path`, or an error naming it and what was found.
+pub(crate) fn finite(v: Option<&Value>, path: &str) -> Result<f64> {
     match v {
         Some(Value::Number(x)) => match x.as_f64() {
             Some(f) if f.is_finite() => Ok(f),

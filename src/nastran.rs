@@ -25,8 +25,13 @@ fn nerr(file: &str, line: usize, message: impl Into<String>) -> Error {
     Error::Nastran { file: file.to_string(), line: Some(line), message: message.into() }
 }
 
-/// Parse a Nastran real number: `1.5`, `.2`, `10.`, `1.-3`, `1.5+2`, `1.0D-3`, `7`.
+/// Parse a Nastran real number: `1.5`, `.2`, `10.`, `1.-3`, `1.5+2`, `1.0D-3`, `7`. Only
+/// finite numbers: `NaN`, `inf` and values that overflow a double are not numbers here.
 pub fn parse_real(s: &str) -> Option<f64> {
+    parse_real_any(s).filter(|v| v.is_finite())
+}
+
+fn parse_real_any(s: &str) -> Option<f64> {
     let t = s.trim().replace(['D', 'd'], "E");
     if t.is_empty() {
         return None;
@@ -45,11 +50,8 @@ pub fn parse_real(s: &str) -> Option<f64> {
     None
 }
 
-/// The most values one FLFACT card may list or generate with THRU.
-pub const MAX_FLFACT: usize = 10_000;
-
-/// The largest OUTPUT4 matrix read, in rows and in columns.
-pub const MAX_OP4_DIM: usize = 10_000;
+pub use crate::limits::{MAX_FLFACT, MAX_OP4_DIM};
+use crate::limits::{MAX_INCLUDES, MAX_INCLUDE_BYTES, MAX_INCLUDE_DEPTH, MAX_OP4_ENTRIES};
 
 /// Read every matrix of an ASCII OUTPUT4 file (dense column records, real or complex).
 pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
@@ -81,6 +83,9 @@ pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
         }
         if ncol as u64 > MAX_OP4_DIM as u64 || nrow as u64 > MAX_OP4_DIM as u64 {
             return Err(nerr(file, hl, format!("matrix {name}: {nrow} x {ncol} is over the limit of {MAX_OP4_DIM} rows and columns")));
+        }
+        if (nrow as u64) * (ncol as u64) > MAX_OP4_ENTRIES as u64 {
+            return Err(nerr(file, hl, format!("matrix {name}: {nrow} x {ncol} = {} entries is over the limit of {MAX_OP4_ENTRIES}", nrow as u64 * ncol as u64)));
         }
         if !(1..=4).contains(&typ) {
             return Err(nerr(file, hl, format!("matrix {name}: unknown type {typ} (1-4 expected)")));
@@ -116,10 +121,7 @@ pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
                 let take = per_line.min(nw - words.len());
                 for f in 0..take {
                     let s = l.get(f * width..((f + 1) * width).min(l.len())).unwrap_or("");
-                    let v = parse_real(s).ok_or_else(|| nerr(file, i + 1, format!("matrix {name}: bad number {s:?} in field {}", f + 1)))?;
-                    if !v.is_finite() {
-                        return Err(nerr(file, i + 1, format!("matrix {name}: non-finite number")));
-                    }
+                    let v = parse_real(s).ok_or_else(|| nerr(file, i + 1, format!("matrix {name}: field {} {:?} is not a finite number", f + 1, s.trim())))?;
                     words.push(v);
                 }
                 i += 1;
@@ -221,8 +223,31 @@ pub fn read_bulk(main: &str, files: &HashMap<String, String>) -> Result<Vec<Card
     let mut cards = Vec::new();
     let text = lookup(files, main).ok_or_else(|| Error::Io { file: main.to_string(), message: "file not provided".into() })?;
     let has_begin = text.lines().any(|l| l.trim_start().to_uppercase().starts_with("BEGIN BULK"));
-    read_bulk_into(main, text, files, !has_begin, &mut cards, 0)?;
+    let mut budget = Expansion { includes: 0, bytes: 0 };
+    read_bulk_into(main, text, files, !has_begin, &mut cards, 0, &mut budget)?;
     Ok(cards)
+}
+
+/// The file named by an INCLUDE statement (quotes removed), or why it may not be read: only
+/// relative names that stay in the deck's folder and below it. The command line and the page
+/// apply this one rule (the command line then also refuses links leading out and non-files).
+pub fn include_name(statement_rest: &str) -> std::result::Result<String, (String, &'static str)> {
+    let name = statement_rest.trim().trim_matches(|c| c == '\'' || c == '"').trim().to_string();
+    let parts: Vec<&str> = name.split(['/', '\\']).collect();
+    let drive = name.len() >= 2 && name.as_bytes()[1] == b':';
+    if name.is_empty() {
+        return Err((name, "no file name"));
+    }
+    if name.starts_with(['/', '\\', '~']) || drive || parts.iter().any(|p| *p == "..") {
+        return Err((name, "an absolute path or one that leaves the folder; only files in the deck's folder and below it are read"));
+    }
+    Ok(name)
+}
+
+/// What the INCLUDE statements of one deck have expanded so far.
+struct Expansion {
+    includes: usize,
+    bytes: u64,
 }
 
 fn lookup<'a>(files: &'a HashMap<String, String>, name: &str) -> Option<&'a String> {
@@ -232,10 +257,7 @@ fn lookup<'a>(files: &'a HashMap<String, String>, name: &str) -> Option<&'a Stri
     })
 }
 
-fn read_bulk_into(file: &str, text: &str, files: &HashMap<String, String>, mut in_bulk: bool, cards: &mut Vec<Card>, depth: usize) -> Result<()> {
-    if depth > 10 {
-        return Err(Error::Nastran { file: file.to_string(), line: None, message: "INCLUDE nested more than 10 deep".into() });
-    }
+fn read_bulk_into(file: &str, text: &str, files: &HashMap<String, String>, mut in_bulk: bool, cards: &mut Vec<Card>, depth: usize, budget: &mut Expansion) -> Result<()> {
     let mut cur: Option<Card> = None;
     let lines: Vec<&str> = text.lines().collect();
     let mut i = 0;
@@ -257,13 +279,25 @@ fn read_bulk_into(file: &str, text: &str, files: &HashMap<String, String>, mut i
             break;
         }
         if up.starts_with("INCLUDE") {
-            let rest = raw.trim_start()[7..].trim();
-            let name = rest.trim_matches(|c| c == '\'' || c == '"').trim();
+            let rest = raw.trim_start().get(7..).unwrap_or("");
+            let name = include_name(rest).map_err(|(name, why)| nerr(file, ln, format!("INCLUDE '{name}': {why}")))?;
+            let name = name.as_str();
             let inc = lookup(files, name).ok_or_else(|| nerr(file, ln, format!("INCLUDE '{name}': file not provided")))?;
+            if depth + 1 > MAX_INCLUDE_DEPTH {
+                return Err(nerr(file, ln, format!("INCLUDE '{name}': nested more than the limit of {MAX_INCLUDE_DEPTH} deep (does it include itself?)")));
+            }
+            budget.includes += 1;
+            budget.bytes += inc.len() as u64;
+            if budget.includes > MAX_INCLUDES {
+                return Err(nerr(file, ln, format!("INCLUDE '{name}': more than the limit of {MAX_INCLUDES} INCLUDE expansions in one deck")));
+            }
+            if budget.bytes > MAX_INCLUDE_BYTES {
+                return Err(nerr(file, ln, format!("INCLUDE '{name}': the included text expands to more than the limit of {} MB", MAX_INCLUDE_BYTES >> 20)));
+            }
             if let Some(c) = cur.take() {
                 cards.push(c);
             }
-            read_bulk_into(name, inc, files, true, cards, depth + 1)?;
+            read_bulk_into(name, inc, files, true, cards, depth + 1, budget)?;
             continue;
         }
         let (f, _large) = split_line(raw);
@@ -339,17 +373,25 @@ pub fn read_f06_eigenvalues(file: &str, text: &str) -> Result<Vec<EigRow>> {
     }
     let start = starts.iter().find(|s| s.1).or(starts.first()).map(|s| s.0).ok_or_else(|| Error::Nastran { file: file.to_string(), line: None, message: "no REAL EIGENVALUES table found".into() })?;
     let mut rows = Vec::new();
-    for l in &lines[start + 1..] {
+    const FIELDS: [&str; 7] = ["mode number", "extraction order", "eigenvalue", "radians", "cycles", "generalized mass", "generalized stiffness"];
+    for (j, l) in lines[start + 1..].iter().enumerate() {
+        let ln = start + 2 + j;
         let t: Vec<&str> = l.split_whitespace().collect();
-        let nums: Option<Vec<f64>> = if t.len() == 7 { t.iter().map(|s| parse_real(s)).collect() } else { None };
-        match nums {
-            Some(v) if v[0].fract() == 0.0 => rows.push(EigRow { mode: v[0] as usize, radians: v[3], mass: v[5], stiffness: v[6] }),
-            _ => {
-                if !rows.is_empty() {
-                    break;
-                }
+        // a table row: seven fields, the first two whole numbers
+        if t.len() != 7 || t[0].parse::<u64>().is_err() || t[1].parse::<u64>().is_err() {
+            if !rows.is_empty() {
+                break;
             }
+            continue;
         }
+        let mut v = [0.0; 7];
+        for (f, s) in t.iter().enumerate() {
+            v[f] = parse_real(s).ok_or_else(|| nerr(file, ln, format!("REAL EIGENVALUES: mode {}: {} {s:?} is not a finite number", t[0], FIELDS[f])))?;
+        }
+        if v[3] < 0.0 || v[5] <= 0.0 {
+            return Err(nerr(file, ln, format!("REAL EIGENVALUES: mode {}: {}", t[0], if v[3] < 0.0 { format!("negative frequency {} rad/s", v[3]) } else { format!("generalized mass {} must be > 0", v[5]) })));
+        }
+        rows.push(EigRow { mode: v[0] as usize, radians: v[3], mass: v[5], stiffness: v[6] });
     }
     if rows.is_empty() {
         return Err(nerr(file, start + 1, "the REAL EIGENVALUES table has no rows"));
@@ -382,7 +424,7 @@ fn num_field(c: &Card, idx: usize, what: &str) -> Result<Option<f64>> {
     match c.fields.get(idx) {
         None => Ok(None),
         Some(s) if s.trim().is_empty() => Ok(None),
-        Some(s) => parse_real(s).map(Some).ok_or_else(|| nerr(&c.file, c.line, format!("{}: field {} ({what}) is not a number: {s:?}", c.name, idx + 2))),
+        Some(s) => parse_real(s).map(Some).ok_or_else(|| nerr(&c.file, c.line, format!("{}: field {} ({what}) {:?} is not a finite number", c.name, idx + 2, s.trim()))),
     }
 }
 
@@ -392,8 +434,12 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
     let op4_text = lookup(files, op4).ok_or_else(|| Error::Io { file: op4.to_string(), message: "file not provided".into() })?;
     let mats = read_op4(op4, op4_text)?;
     let mut pairs: Vec<(f64, f64)> = Vec::new();
+    // the card each (Mach, k) pair came from, for messages
+    let mut pair_card: Vec<(String, usize)> = Vec::new();
     let mut refc = opts.refc;
     let mut rhoref = opts.rhoref;
+    // where REFC came from, for messages
+    let mut refc_at: Option<(String, usize)> = None;
     let mut sweep = None;
     if let Some(bdf) = bdf {
         let cards = read_bulk(bdf, files)?;
@@ -407,9 +453,20 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
                     if machs.is_empty() || ks.is_empty() {
                         return Err(nerr(&c.file, c.line, "MKAERO1 needs Mach numbers and a continuation with k values"));
                     }
+                    for (j, &m) in machs.iter().enumerate() {
+                        if m < 0.0 {
+                            return Err(nerr(&c.file, c.line, format!("MKAERO1: Mach number {} = {m} is negative", j + 1)));
+                        }
+                    }
+                    for (j, &k) in ks.iter().enumerate() {
+                        if k < 0.0 {
+                            return Err(nerr(&c.file, c.line, format!("MKAERO1: reduced frequency {} = {k} is negative", j + 1)));
+                        }
+                    }
                     for &m in &machs {
                         for &k in &ks {
                             pairs.push((m, k));
+                            pair_card.push((c.file.clone(), c.line));
                         }
                     }
                 }
@@ -418,15 +475,26 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
                     if vals.len() % 2 != 0 {
                         return Err(nerr(&c.file, c.line, "MKAERO2 needs (Mach, k) pairs"));
                     }
-                    for p in vals.chunks(2) {
+                    for (j, p) in vals.chunks(2).enumerate() {
+                        if p[0] < 0.0 || p[1] < 0.0 {
+                            return Err(nerr(&c.file, c.line, format!("MKAERO2: pair {} (Mach {}, k {}) has a negative value", j + 1, p[0], p[1])));
+                        }
                         pairs.push((p[0], p[1]));
+                        pair_card.push((c.file.clone(), c.line));
                     }
                 }
                 "AERO" => {
                     if let Some(r) = num_field(c, 2, "REFC")? {
+                        if r <= 0.0 {
+                            return Err(nerr(&c.file, c.line, format!("AERO: field 4 (REFC) = {r} must be > 0")));
+                        }
                         refc = Some(r);
+                        refc_at = Some((c.file.clone(), c.line));
                     }
                     if let Some(r) = num_field(c, 3, "RHOREF")? {
+                        if r <= 0.0 {
+                            return Err(nerr(&c.file, c.line, format!("AERO: field 5 (RHOREF) = {r} must be > 0")));
+                        }
                         rhoref = Some(r);
                     }
                 }
@@ -435,15 +503,25 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
         }
         sweep = flutter_sweep(&cards, lookup(files, bdf).map(|s| s.as_str()).unwrap_or(""), rhoref)?;
     }
+    // what the messages about the deck as a whole name: the deck, else the OUTPUT4 file
+    let deck = bdf.unwrap_or(op4);
+    let whole = |m: String| Error::Nastran { file: deck.to_string(), line: None, message: m };
     if pairs.is_empty() {
         pairs = opts.mach_k.clone().unwrap_or_default();
+        pair_card = vec![(deck.to_string(), 0); pairs.len()];
     }
     if pairs.is_empty() {
-        return Err(Error::Settings("no MKAERO1/MKAERO2 cards: give the (Mach, k) list of the aero matrices".into()));
+        return Err(whole("no MKAERO1/MKAERO2 cards: give the (Mach, k) list of the aero matrices (--mach, --k)".into()));
     }
-    let refc = refc.ok_or_else(|| Error::Settings("no AERO card with REFC: give the reference chord".into()))?;
+    if let Some(r) = rhoref.filter(|r| !(*r > 0.0)) {
+        return Err(whole(format!("the reference density (--rhoref) {r} must be > 0")));
+    }
+    let refc = refc.ok_or_else(|| whole("no AERO card with REFC: give the reference chord (--refc)".into()))?;
     if !(refc > 0.0) {
-        return Err(Error::Settings(format!("REFC = {refc} must be > 0")));
+        return Err(match refc_at {
+            Some((f, l)) => nerr(&f, l, format!("AERO: REFC = {refc} must be > 0")),
+            None => whole(format!("the reference chord (--refc) {refc} must be > 0")),
+        });
     }
     // aero matrices
     let want = opts.matrix.clone();
@@ -496,7 +574,7 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
                     let om = (0..nrow).map(|i| (k[(i, i)] / m[(i, i)]).max(0.0).sqrt()).collect();
                     (m, k, om)
                 }
-                _ => return Err(Error::Settings("no f06 given and no MHH/KHH matrices in the OUTPUT4 file".into())),
+                _ => return Err(Error::Nastran { file: op4.to_string(), line: None, message: "no f06 given and no MHH/KHH matrices of the aero matrices' size in the OUTPUT4 file".into() }),
             }
         }
     };
@@ -523,11 +601,13 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
     machs.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
     let mut blocks = Vec::new();
     for &m in &machs {
-        let mut entries: Vec<(f64, DMatrix<C64>)> = pairs.iter().zip(&q_list).filter(|(p, _)| (p.0 - m).abs() < 1e-9).map(|(p, q)| (p.1, q.clone())).collect();
+        let mut entries: Vec<(f64, DMatrix<C64>, usize)> = pairs.iter().zip(&q_list).enumerate().filter(|(_, (p, _))| (p.0 - m).abs() < 1e-9).map(|(i, (p, q))| (p.1, q.clone(), i)).collect();
         entries.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
         for w in entries.windows(2) {
             if w[0].0 == w[1].0 {
-                return Err(Error::Settings(format!("Mach {m}: k = {} appears twice in the MKAERO cards", w[0].0)));
+                let (f, l) = &pair_card[w[1].2];
+                let message = format!("Mach {m}: k = {} appears twice in the MKAERO cards (pairs {} and {})", w[0].0, w[0].2 + 1, w[1].2 + 1);
+                return Err(if *l > 0 { nerr(f, *l, message) } else { whole(message) });
             }
         }
         blocks.push(AeroBlock { mach: m, k: entries.iter().map(|e| e.0).collect(), q: entries.into_iter().map(|e| e.1).collect() });
@@ -552,8 +632,11 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
         sweep,
         control: None,
     };
-    // validate through the format itself
-    Model::from_value(&model.to_value())
+    // validate through the format itself; what it finds is named as a field of the imported data
+    Model::from_value(&model.to_value()).map_err(|e| match e {
+        Error::Invalid { field, message, .. } => whole(format!("the imported data's {field}: {message}")),
+        e => e,
+    })
 }
 
 /// The sweep of the FLUTTER card selected by the last FMETHOD of the case control (or the

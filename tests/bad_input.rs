@@ -82,7 +82,7 @@ fn a_symbolic_link_out_of_the_folder_is_refused() {
 
 #[test]
 fn op4_headers_are_checked_before_anything_is_allocated() {
-    for (f, what) in [("op4-negative-columns.op4", "negative column count"), ("op4-huge-rows.op4", "over the limit of 10000")] {
+    for (f, what) in [("op4-negative-columns.op4", "negative column count"), ("op4-huge-rows.op4", "over the limit of 1000000 rows")] {
         let p = format!("{BAD}/{f}");
         refused(&["import", "nastran", "--op4", &p, "--refc", "1", "--rhoref", "1", "--mach", "0", "--k", "0.1", "-o", &out()], &[&format!("{f}:1:"), what]);
     }
@@ -139,4 +139,118 @@ fn flfact_values_are_numbers_and_thru_is_bounded() {
         refused(&["import", "nastran", "--bdf", &bdf.to_string_lossy(), "--op4", &op4.to_string_lossy(), "-o", &out()], &[&format!("deck.bdf:{line}:"), what]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
+}
+
+/// A copy of the BAH Nastran set in a folder of its own, with `(file, from, to)` replacements
+/// made once each (the replaced text must be there): returns the folder.
+fn bah_copy(tag: &str, edits: &[(&str, &str, &str)]) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("flutterlab-bah-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for f in ["bah_plane_qhh.bdf", "bah_plane_qhh.op4", "bah_plane_qhh.f06", "aero_bah.inc", "structure_bah.inc", "interface_bah.inc"] {
+        let mut text = std::fs::read_to_string(format!("{BAH}/{f}")).unwrap();
+        for (file, from, to) in edits.iter().filter(|e| e.0 == f) {
+            assert!(text.contains(from), "{file}: {from:?} not found");
+            text = text.replacen(from, to, 1);
+        }
+        std::fs::write(dir.join(f), text).unwrap();
+    }
+    dir
+}
+
+fn line_of(dir: &std::path::Path, file: &str, text: &str) -> usize {
+    std::fs::read_to_string(dir.join(file)).unwrap().lines().position(|l| l.contains(text)).unwrap() + 1
+}
+
+fn import_args(dir: &std::path::Path, f06: bool) -> Vec<String> {
+    let mut v: Vec<String> = vec!["import".into(), "nastran".into(), "--bdf".into(), dir.join("bah_plane_qhh.bdf").to_string_lossy().into(), "--op4".into(), dir.join("bah_plane_qhh.op4").to_string_lossy().into()];
+    if f06 {
+        v.extend(["--f06".into(), dir.join("bah_plane_qhh.f06").to_string_lossy().into()]);
+    }
+    v.extend(["-o".into(), out()]);
+    v
+}
+
+/// Bad values on cards and in the f06 table are refused at their file and line, naming the
+/// card and field, not as a field of the JSON the importer would have written.
+#[test]
+fn nastran_values_are_checked_at_their_card_and_line() {
+    let cases: [(&str, (&str, &str, &str), &str, &str); 5] = [
+        ("rhoref", ("aero_bah.inc", "AERO,2,1.,4.,1.225", "AERO,2,1.,4.,-1.225"), "AERO,2", "RHOREF"),
+        ("refc", ("aero_bah.inc", "AERO,2,1.,4.,1.225", "AERO,2,1.,0.,1.225"), "AERO,2", "REFC"),
+        ("mkaero-nan", ("bah_plane_qhh.bdf", "+MK100,0.001,0.05", "+MK100,NaN,0.05"), "MKAERO1,0.,.2", "\"NaN\" is not a finite number"),
+        ("mkaero-negative", ("bah_plane_qhh.bdf", "+MK100,0.001,0.05", "+MK100,-0.001,0.05"), "MKAERO1,0.,.2", "negative"),
+        ("mkaero-overflow", ("bah_plane_qhh.bdf", "+MK100,0.001,0.05", "+MK100,1.+999,0.05"), "MKAERO1,0.,.2", "not a finite number"),
+    ];
+    for (tag, edit, card, what) in cases {
+        let dir = bah_copy(tag, &[edit]);
+        let line = line_of(&dir, edit.0, card);
+        let args = import_args(&dir, true);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        refused(&args, &[&format!("{}:{line}:", edit.0), what]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+#[test]
+fn a_nan_in_the_f06_eigenvalue_table_is_refused_at_its_line() {
+    let row = "        3         3        2.377467E+02        1.541904E+01";
+    for (tag, to, what) in [("f06-nan", "        3         3        2.377467E+02                 NaN", "radians \"NaN\" is not a finite number"), ("f06-inf", "        3         3        2.377467E+02                 inf", "not a finite number")] {
+        // both eigenvalue tables of the f06 carry the row: change the one that is read (after augmentation)
+        let text = std::fs::read_to_string(format!("{BAH}/bah_plane_qhh.f06")).unwrap();
+        let after = text.find("AFTER AUGMENTATION").unwrap();
+        let at = after + text[after..].find(row).unwrap();
+        let dir = bah_copy(tag, &[]);
+        std::fs::write(dir.join("bah_plane_qhh.f06"), format!("{}{to}{}", &text[..at], &text[at + row.len()..])).unwrap();
+        let line = text[..at].lines().count() + 1;
+        let args = import_args(&dir, true);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        refused(&args, &[&format!("bah_plane_qhh.f06:{line}:"), "mode 3", what]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+/// Eight small files that include each other ten times each would expand 10^8 times: the
+/// expansion count is bounded (and so is the depth, for a file that includes itself).
+#[test]
+fn include_bombs_and_cycles_stop_at_a_limit() {
+    let op4 = format!("{BAH}/bah_plane_qhh.op4");
+    refused(&["import", "nastran", "--bdf", &format!("{BAD}/include-bomb/deck.bdf"), "--op4", &op4, "-o", &out()], &["a7.inc:", "INCLUDE 'a8.inc'", "limit of 1000 INCLUDE expansions"]);
+    let dir = std::env::temp_dir().join(format!("flutterlab-cycle-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("deck.bdf"), "BEGIN BULK\nINCLUDE 'self.inc'\nENDDATA\n").unwrap();
+    std::fs::write(dir.join("self.inc"), "$ includes itself\nINCLUDE 'self.inc'\n").unwrap();
+    refused(&["import", "nastran", "--bdf", &dir.join("deck.bdf").to_string_lossy(), "--op4", &op4, "-o", &out()], &["self.inc:2:", "limit of 10 deep"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The JSON corpus: each file is refused naming itself and the field.
+#[test]
+fn json_corpus_names_the_file_and_the_field() {
+    let cases: &[(&str, &[&str], &[&str])] = &[
+        ("control-zero-den.json", &["--closed-loop"], &["control.actuator.den", "nonzero leading coefficient"]),
+        ("control-gain-string.json", &["--closed-loop"], &["control.gain", "expected a number, found \"strong\""]),
+        ("control-short-shape.json", &["--closed-loop"], &["control.sensor.shape", "expected 2"]),
+        ("sweep-unknown-mach.json", &[], &["no aero block at Mach 0.7"]),
+        ("sweep-too-many-points.json", &[], &["sweep.points", "limit of 10000"]),
+        ("modes-over-limit.json", &[], &["modes", "limit of 1000"]),
+        ("truncated.json", &[], &["invalid JSON", "line 20"]),
+        ("k-1e200.json", &[], &["non-finite"]),
+    ];
+    for (file, opts, expect) in cases {
+        let p = format!("{BAD}/{file}");
+        let mut args = vec!["analyze", p.as_str()];
+        args.extend_from_slice(opts);
+        let mut all = vec![format!("{file}: ")];
+        all.extend(expect.iter().map(|s| s.to_string()));
+        let all: Vec<&str> = all.iter().map(String::as_str).collect();
+        refused(&args, &all);
+    }
+}
+
+/// A window in a windows file that cannot be fitted names the windows file and its row.
+#[test]
+fn a_windows_file_error_names_that_file_and_row() {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/example.json");
+    refused(&["analyze", data, "--windows", &format!("{BAD}/windows-too-narrow.json")], &["windows-too-narrow.json: [0]:", "example.json", "holds 1 tabular k"]);
+    refused(&["analyze", data, "--points", "20000"], &["--points", "limit of 10000"]);
 }

@@ -6,7 +6,7 @@ use common::*;
 use flutterlab::control::Control;
 use flutterlab::examples::typical::Flap;
 use flutterlab::examples::{Goland, TypicalSection};
-use flutterlab::flutter::{self, Method, Settings, Structure, System, Windows};
+use flutterlab::flutter::{self, Method, Settings, Structure, Windows};
 use flutterlab::Model;
 use serde_json::json;
 
@@ -158,7 +158,6 @@ fn closed_loop_roots_satisfy_the_transfer_function_form_and_the_seed_order() {
         checked += 1;
     }
     assert!(checked >= 5, "{checked} roots checked");
-    let _ = System::order;
 }
 
 #[test]

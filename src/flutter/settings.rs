@@ -156,9 +156,9 @@ impl Sweep {
 
     /// Check the range and point count.
     pub fn check(&self) -> Result<()> {
-        let ok = self.from.is_finite() && self.to.is_finite() && self.to > self.from && self.points >= 2 && self.points <= 100_000;
+        let ok = self.from.is_finite() && self.to.is_finite() && self.to > self.from && self.points >= 2 && self.points <= crate::limits::MAX_SWEEP_POINTS;
         if !ok {
-            return Err(Error::Settings(format!("sweep range {} to {} with {} points: need from < to and 2 to 100000 points", self.from, self.to, self.points)));
+            return Err(Error::Settings(format!("sweep range {} to {} with {} points: need from < to and 2 to {} points (the limit)", self.from, self.to, self.points, crate::limits::MAX_SWEEP_POINTS)));
         }
         match self.kind {
             SweepKind::Velocity => {

@@ -40,7 +40,13 @@ pub fn rel(a: f64, b: f64) -> f64 {
 pub fn ha145b(test: &str) -> Option<Model> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data/nastran/ha145b/ha145b.op4");
     let Ok(text) = std::fs::read_to_string(path) else {
-        println!("SKIPPED {test}: {path} is not beside the repository");
+        // written to the process's stderr directly, not through the test harness's capture, so the
+        // skip shows in every run; CI sets FLUTTERLAB_REQUIRE_SHARED and fails instead
+        if std::env::var_os("FLUTTERLAB_REQUIRE_SHARED").is_some() {
+            panic!("{test}: {path} is missing and FLUTTERLAB_REQUIRE_SHARED is set");
+        }
+        use std::io::Write;
+        let _ = writeln!(std::io::stderr().lock(), "SKIPPED {test}: {path} is not beside the repository");
         return None;
     };
     let mut files = HashMap::new();

@@ -1,0 +1,48 @@
+//! The bounds that are part of the `flutter-aero/1` format and of the Nastran import
+//! (docs/flutter-aero-1.md, "Limits"). Each is checked before anything of that size is
+//! allocated, and an input over one is refused with an error that names the limit.
+//!
+//! They are set from the cost of the work, not from the files at hand: a sweep point costs one
+//! eigensolve of order `2 n` (about `(2n)^3` operations), so the mode and point bounds keep the
+//! largest allowed run within minutes on one core; the byte bounds keep every file in memory
+//! at once well under a browser tab's budget.
+
+/// Largest file the command line reads (a data file, a deck, an include, an OUTPUT4 or f06).
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
+
+/// Most columns of `Q` (structural, rigid, control and gust modes together).
+pub const MAX_MODES: usize = 1000;
+
+/// Most reduced frequencies in one aero block.
+pub const MAX_K: usize = 1000;
+
+/// Most aero blocks (Mach numbers) in one data set.
+pub const MAX_BLOCKS: usize = 100;
+
+/// Most complex entries of `Q` over all blocks (rows x columns x k x blocks): 2^27, 2 GiB of
+/// doubles, is the ceiling a 4 GiB wasm memory can hold beside its fits.
+pub const MAX_Q_ENTRIES: usize = 1 << 27;
+
+/// Most sweep points (a 12-mode sweep of this size takes about a second).
+pub const MAX_SWEEP_POINTS: usize = 10_000;
+
+/// Most rows and most columns of one OUTPUT4 matrix (a wide QHH holds every k side by side).
+pub const MAX_OP4_DIM: usize = 1_000_000;
+
+/// Most entries (rows x columns) of one OUTPUT4 matrix.
+pub const MAX_OP4_ENTRIES: usize = 1 << 26;
+
+/// Deepest nesting of INCLUDE statements.
+pub const MAX_INCLUDE_DEPTH: usize = 10;
+
+/// Most INCLUDE statements expanded while reading one deck (a file included twice counts twice).
+pub const MAX_INCLUDES: usize = 1000;
+
+/// Most bytes of included text expanded while reading one deck (counted at every expansion).
+pub const MAX_INCLUDE_BYTES: u64 = 256 << 20;
+
+/// Most values one FLFACT card may list or generate with THRU.
+pub const MAX_FLFACT: usize = 10_000;
+
+/// Highest order of the actuator and of the control law (states of each).
+pub const MAX_CONTROL_ORDER: usize = 100;
