@@ -131,6 +131,9 @@ pub struct Analysis {
     /// Minimum-state: the double least-squares iterations, whether they converged, and the
     /// weighted rms fit error.
     pub fit_info: Option<(usize, bool, f64)>,
+    /// What did not converge but did not stop the analysis (a p-k root whose k still moved
+    /// after [`pk::PK_MAX_ITERATIONS`] steps, named by root and velocity).
+    pub notes: Vec<String>,
 }
 
 impl Analysis {
@@ -174,7 +177,7 @@ pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windo
         Method::Pade(_) | Method::MinState(_) => rational_system(model, block, settings, settings.pade_range.unwrap_or_else(|| default_pade_range(model, block, settings)), &[])?,
         Method::PK => {
             let kfloor = block.k.iter().cloned().find(|&k| k > 0.0).unwrap_or(1e-3);
-            System::PK(PkSystem { interp: Interpolant::new(&block.k, &block.q, settings.spline), kfloor })
+            System::PK(PkSystem { interp: Interpolant::new(&block.k, &block.q, settings.spline), kfloor, unsettled: Default::default() })
         }
         Method::K => return Err(Error::Settings("the k-method has no state system".into())),
     })
@@ -248,7 +251,14 @@ pub fn run_sweep(model: &Model, block: &AeroBlock, st: &Structure, sys: &System,
 pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st: &Structure, sys: &System, settings: &Settings, windows: Vec<Window>, passes: usize) -> Result<Analysis> {
     let sweep = &settings.sweep;
     let params = sweep.values();
+    if let System::PK(pk) = sys {
+        pk.unsettled.lock().map(|mut v| v.clear()).ok();
+    }
     let points = engine.sweep(st, sys, sweep, &params)?;
+    let notes = match sys {
+        System::PK(pk) => pk.unsettled.lock().map(|mut v| std::mem::take(&mut *v)).unwrap_or_default(),
+        _ => vec![],
+    };
     let branches = track_owned(points, st.omega_scale);
     let (flutter, mut root_divergence) = crossings(st, sys, sweep, &params, &branches)?;
     let divergence = match sys {
@@ -275,6 +285,7 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
         divergence,
         root_divergence,
         window_passes: passes,
+        notes,
         pade_range: match sys {
             System::Pade { fit } => Some(fit.range),
             System::MinState { fit } => Some(fit.range),

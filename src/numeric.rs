@@ -2,7 +2,7 @@
 //! on a bracket, and Newton's method for one eigenpair of a quadratic eigenproblem.
 
 use crate::eigen::Quadratic;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use nalgebra::DVector;
 use num_complex::Complex64 as C64;
 
@@ -71,8 +71,11 @@ pub fn brent<F: FnMut(f64) -> Result<f64>>(mut f: F, mut a: f64, mut b: f64, mut
         fa = fb;
         b += if d.abs() > tol1 { d } else { tol1 * xm.signum() };
         fb = f(b)?;
+        if !fb.is_finite() {
+            return Err(Error::Numeric(format!("root search: the function is not finite at {b}")));
+        }
     }
-    Ok(b)
+    Err(Error::Numeric(format!("root search: the bracket [{}, {}] did not close in 200 steps", b.min(c), b.max(c))))
 }
 
 /// Newton's method on `P(p) x = 0, v^H x = 1` (v the reference vector) from p0: the bordered

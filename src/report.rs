@@ -33,6 +33,7 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
         "pade_range": an.pade_range.map_or(Value::Null, |r| json!([r.0, r.1])),
         "exact_k": an.exact_k,
         "fit": an.fit_info.map_or(Value::Null, |(it, conv, e)| json!({"iterations": it, "converged": conv, "error": e})),
+        "notes": an.notes,
         "sweep": {
             "kind": an.sweep.kind.as_str(),
             "from": an.sweep.from, "to": an.sweep.to, "points": an.sweep.points,
@@ -134,6 +135,15 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
     for f in &an.flutter {
         let kind = match f.kind { CrossingKind::Onset => "onset", CrossingKind::Recovery => "recovery" };
         let _ = writeln!(s, "  {kind:8} V = {:.6}  rho = {:.6}  q = {:.6}  omega = {:.6} rad/s ({:.6} Hz)  k = {:.6}  mode {} ({}){}", f.velocity, f.density, f.dynamic_pressure, f.frequency, f.frequency / two_pi, f.k, f.mode, model.modes.get(f.mode).map(|m| m.name.as_str()).unwrap_or(""), if f.rigid { "  [rigid-body root: flight dynamics, not the flutter point]" } else { "" });
+    }
+    if !an.notes.is_empty() {
+        let _ = writeln!(s, "\nNOTES");
+        for n in an.notes.iter().take(20) {
+            let _ = writeln!(s, "  {n}");
+        }
+        if an.notes.len() > 20 {
+            let _ = writeln!(s, "  ... and {} more", an.notes.len() - 20);
+        }
     }
     let _ = writeln!(s, "\nDIVERGENCE POINTS");
     if an.divergence.is_empty() {

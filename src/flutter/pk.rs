@@ -14,6 +14,9 @@ pub struct PkSystem {
     pub interp: Interpolant,
     /// Smallest positive tabular k (floor of k in Q^I / k).
     pub kfloor: f64,
+    /// Roots of the last sweep that did not settle (filled by [`FlutterSystem::open_roots`],
+    /// moved into [`Analysis::notes`]).
+    pub unsettled: std::sync::Mutex<Vec<String>>,
 }
 
 impl FlutterSystem for PkSystem {
@@ -34,7 +37,14 @@ impl FlutterSystem for PkSystem {
     }
 
     fn open_roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
-        pk_roots(st, &self.interp, self.kfloor, c, hint)
+        let mut notes = vec![];
+        let roots = pk_roots(st, &self.interp, self.kfloor, c, hint, &mut notes)?;
+        if !notes.is_empty() {
+            if let Ok(mut v) = self.unsettled.lock() {
+                v.extend(notes);
+            }
+        }
+        Ok(roots)
     }
 
     fn state_form(&self) -> bool {
@@ -62,14 +72,18 @@ pub(crate) fn pk_quadratic(st: &Structure, interp: &Interpolant, kfloor: f64, c:
     Quadratic { m: cplx(&st.m), b: cplx(&(&st.b - qi * (h * v * st.bref / ke))), k: kk }
 }
 
-pub(crate) fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
+pub(crate) fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hint: Option<&[Root]>, notes: &mut Vec<String>) -> Result<Vec<Root>> {
     let starts: Vec<(C64, Option<DVector<C64>>)> = match hint {
         Some(h) if !h.is_empty() => h.iter().map(|r| (r.p, Some(r.x.clone()))).collect(),
         _ => pk_starts(st, interp, kfloor, c)?,
     };
     let mut out: Vec<(usize, Root)> = Vec::with_capacity(starts.len());
     for (i, (p0, x0)) in starts.iter().enumerate() {
-        if let Some(r) = pk_iterate(st, interp, kfloor, c, *p0, x0.clone(), &[])? {
+        let (r, moved) = pk_iterate(st, interp, kfloor, c, *p0, x0.clone(), &[])?;
+        if let Some(dk) = moved {
+            notes.push(format!("p-k: root {i} did not settle in {PK_MAX_ITERATIONS} steps at V = {} (k still moved by {dk:.1e}); its last iterate is kept", c.velocity));
+        }
+        if let Some(r) = r {
             out.push((i, r));
         }
     }
@@ -84,7 +98,7 @@ pub(crate) fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Co
             }
             let far = if (starts[out[a].0].0 - pa).norm() > (starts[out[b].0].0 - pb).norm() { a } else { b };
             let (p0, x0) = &starts[out[far].0];
-            if let Some(r) = pk_iterate(st, interp, kfloor, c, *p0, x0.clone(), &[pa])? {
+            if let (Some(r), _) = pk_iterate(st, interp, kfloor, c, *p0, x0.clone(), &[pa])? {
                 if (r.p - pa).norm() > 1e-7 * pa.norm() {
                     out[far].1 = r;
                 }
@@ -131,12 +145,16 @@ pub(crate) fn pk_starts(st: &Structure, interp: &Interpolant, kfloor: f64, c: &C
 /// a closed loop, the loop at the current root), take the root nearest to the current one
 /// (eigenvector correlation breaking near-ties, roots within 1e-3 |p| of `exclude` skipped),
 /// until k and p settle.
-pub(crate) fn pk_iterate(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, p0: C64, x0: Option<DVector<C64>>, exclude: &[C64]) -> Result<Option<Root>> {
+/// Returns the root and, when it did not settle in [`PK_MAX_ITERATIONS`] steps, how far k moved
+/// in the last one.
+pub(crate) fn pk_iterate(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, p0: C64, x0: Option<DVector<C64>>, exclude: &[C64]) -> Result<(Option<Root>, Option<f64>)> {
     let mut p = p0;
     let mut x = x0;
     let mut k = p.im.max(0.0) * st.bref / c.velocity;
     let mut last = None;
-    for _ in 0..100 {
+    let mut settled = false;
+    let mut dk = f64::NAN;
+    for _ in 0..PK_MAX_ITERATIONS {
         let quad = pk_quadratic(st, interp, kfloor, c, k, p);
         // Newton's method on the n x n bordered system from the current root: accepted when it
         // converges near it ([`PK_NEWTON_REACH`]) with a correlated eigenvector (MAC >= 0.9)
@@ -152,7 +170,9 @@ pub(crate) fn pk_iterate(st: &Structure, interp: &Interpolant, kfloor: f64, c: &
                     p = r.p;
                     x = Some(r.x.clone());
                     last = Some(r);
+                    dk = knew - k;
                     if (knew - k).abs() <= 1e-8 && (st.control.is_none() || moved <= 1e-10 * p.norm()) {
+                        settled = true;
                         break;
                     }
                     k = knew;
@@ -186,7 +206,10 @@ pub(crate) fn pk_iterate(st: &Structure, interp: &Interpolant, kfloor: f64, c: &
         }
         let q = match best {
             Some(q) => q,
-            None => break,
+            None => {
+                settled = true;
+                break;
+            }
         };
         let knew = q.im.max(0.0) * st.bref / c.velocity;
         let moved = (q - p).norm();
@@ -194,10 +217,16 @@ pub(crate) fn pk_iterate(st: &Structure, interp: &Interpolant, kfloor: f64, c: &
         let xv = quad.eigenvector(q);
         x = Some(xv.clone());
         last = Some(Root { p: q, x: xv });
+        dk = knew - k;
         if (knew - k).abs() <= 1e-8 && (st.control.is_none() || moved <= 1e-10 * q.norm()) {
+            settled = true;
             break;
         }
         k = knew;
     }
-    Ok(last)
+    Ok((last, (!settled).then_some(dk)))
 }
+
+/// The most p-k steps for one root at one sweep point; a root whose k still moves after them
+/// is kept and named in the analysis's notes (root and velocity).
+pub const PK_MAX_ITERATIONS: usize = 100;
