@@ -240,6 +240,8 @@ impl Model {
 
     /// Parse and validate a `flutter-aero/1` JSON text. `file` names the file in errors.
     pub fn from_json_str(text: &str, file: Option<&str>) -> Result<Model> {
+        // a UTF-8 byte-order mark (some editors on Windows write one) is not part of the text
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let v: Value = serde_json::from_str(text).map_err(|e| Error::Parse {
             file: file.map(str::to_string),
             message: e.to_string(),
@@ -386,7 +388,12 @@ impl Model {
             Some(s) => Some(parse_sweep(s)?),
         };
         let control = obj.get("control").filter(|c| !c.is_null()).cloned();
-        Ok(Model { name, description, units, length_unit, reference_length, density, velocity, modes, mass, stiffness, damping, aero, sweep, control })
+        let model = Model { name, description, units, length_unit, reference_length, density, velocity, modes, mass, stiffness, damping, aero, sweep, control };
+        // a control section is checked when the data is read, whether or not the loop is closed
+        if let Some(c) = &model.control {
+            crate::control::Control::parse(c, &model)?;
+        }
+        Ok(model)
     }
 
     /// The document as a JSON value (numbers written with round-trip precision).

@@ -270,6 +270,10 @@ fn read_bulk_into(file: &str, text: &str, files: &HashMap<String, String>, mut i
             continue;
         }
         if !in_bulk {
+            // an INCLUDE before the bulk data is not expanded, but its name follows the same rule
+            if up.starts_with("INCLUDE") {
+                include_name(raw.trim_start().get(7..).unwrap_or("")).map_err(|(name, why)| nerr(file, ln, format!("INCLUDE '{name}': {why}")))?;
+            }
             if up.starts_with("BEGIN BULK") || up.starts_with("BEGIN  BULK") {
                 in_bulk = true;
             }

@@ -69,6 +69,12 @@ impl Session {
         let mut s = Session { windows: vec![], auto: vec![], seed: None, auto_analysis: None, pade_plot: None, auto_k: None, sys: None, engine: flutter::Engine::new(), st, settings, model };
         s.refresh_rules()?;
         s.windows = s.auto.clone();
+        // data that cannot be analyzed at all is refused here, so that a page keeps what it
+        // had; the result is the first live result
+        if s.auto_analysis.is_none() {
+            let an = s.analyze()?;
+            s.auto_analysis = Some(an);
+        }
         Ok(s)
     }
 

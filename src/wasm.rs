@@ -32,6 +32,12 @@ pub fn last_panic() -> String {
     PANIC.lock().map(|p| p.clone()).unwrap_or_default()
 }
 
+/// The largest file the page reads (the format's limit, [`crate::limits::MAX_FILE_BYTES`]).
+#[wasm_bindgen(js_name = maxFileBytes)]
+pub fn max_file_bytes() -> f64 {
+    crate::limits::MAX_FILE_BYTES as f64
+}
+
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {
@@ -84,7 +90,7 @@ impl Session {
     #[wasm_bindgen(js_name = fromJson)]
     pub fn from_json(text: &str, file: &str) -> Result<Session, JsError> {
         let model = Model::from_json_str(text, Some(file)).map_err(err)?;
-        Ok(Session { inner: session::Session::new(model).map_err(err)? })
+        Ok(Session { inner: session::Session::new(model).map_err(|e| err(e.in_file(file)))? })
     }
 
     /// Import a Nastran set: `files` maps file names to their text (the deck, its INCLUDE
@@ -93,7 +99,8 @@ impl Session {
     pub fn from_nastran(files: JsValue, bdf: Option<String>, op4: &str, f06: Option<String>) -> Result<Session, JsError> {
         let files: HashMap<String, String> = serde_wasm_bindgen::from_value(files).map_err(|e| JsError::new(&format!("Nastran set: {e}")))?;
         let model = crate::nastran::import(bdf.as_deref(), op4, f06.as_deref(), &files, &Default::default()).map_err(err)?;
-        Ok(Session { inner: session::Session::new(model).map_err(err)? })
+        let name = bdf.as_deref().unwrap_or(op4);
+        Ok(Session { inner: session::Session::new(model).map_err(|e| err(e.in_file(name)))? })
     }
 
     /// Names, kinds, units, blocks and frequencies of the data set.

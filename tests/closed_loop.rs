@@ -43,8 +43,10 @@ fn the_control_section_is_validated_field_by_field() {
         (Box::new(|c| c["gain"] = json!("big")), "control.gain"),
     ];
     for (edit, field) in cases {
-        let m = with_control(&model, edit);
-        let e = Control::from_model(&m).unwrap_err().to_string();
+        // refused when the data is read, closed loop or not
+        let mut v = model.to_value();
+        edit(&mut v["control"]);
+        let e = Model::from_value(&v).unwrap_err().to_string();
         assert!(e.contains(field), "expected the error to name {field}: {e}");
     }
     // a second-order actuator is fine for p-k but refused, with the reason, by the state forms

@@ -291,6 +291,39 @@ test('a malformed file shows an error naming file and field, and the loaded data
   await page.screenshot({ path: path.join(artifacts, 'error.png'), fullPage: true });
 });
 
+test('every file of the bad corpus dropped on the page is refused naming it, and the loaded data stays and keeps working', async () => {
+  const bad = path.join(root, 'tests', 'data', 'bad');
+  const bah = path.join(root, 'tests', 'data', 'bah_plane');
+  const name = await page.textContent('#dataset-name');
+  const v = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  const sets = [
+    ...fs.readdirSync(bad).filter((f) => f.endsWith('.json') && !f.startsWith('windows-')).map((f) => ({ files: [path.join(bad, f)], expect: f })),
+    // INCLUDE outside the folder: the page reads only the files dropped together, by the command line's rule
+    ...['include-absolute.bdf', 'include-dotdot.bdf', 'include-device.bdf'].map((f) => ({ files: [path.join(bad, f), path.join(bah, 'bah_plane_qhh.op4')], expect: f, also: /deck's folder/ })),
+    { files: [path.join(bad, 'op4-negative-columns.op4')], expect: 'op4-negative-columns.op4', also: /negative column count/ },
+    { files: [path.join(bad, 'include-bomb', 'deck.bdf'), ...fs.readdirSync(path.join(bad, 'include-bomb')).filter((f) => f.endsWith('.inc')).map((f) => path.join(bad, 'include-bomb', f)), path.join(bah, 'bah_plane_qhh.op4')], expect: 'a7.inc', also: /limit of 1000 INCLUDE expansions/ },
+  ];
+  for (const s of sets) {
+    await page.evaluate(() => { document.querySelector('[data-testid=error]').textContent = ''; });
+    const t0 = Date.now();
+    await page.setInputFiles('[data-testid=file-input]', s.files);
+    await page.waitForFunction((e) => document.querySelector('[data-testid=error]').textContent.includes(e), s.expect, { timeout: 20000 })
+      .catch(async () => assert.fail(`${s.expect}: the error says ${JSON.stringify(await page.textContent('[data-testid=error]'))}`));
+    const msg = await page.textContent('[data-testid=error]');
+    assert.ok(Date.now() - t0 < 10000, `${s.expect}: ${Date.now() - t0} ms`);
+    assert.doesNotMatch(msg, /internal error|root:x:|undefined|NaN/, `${s.expect}: ${msg}`);
+    if (s.also) assert.match(msg, s.also, msg);
+    assert.equal(await page.textContent('#dataset-name'), name, `${s.expect}: the loaded data stays`);
+    assert.equal(await page.getAttribute('[data-testid=flutter-velocity]', 'data-value'), v, `${s.expect}: its flutter point stays`);
+  }
+  // and it still answers: a window moved one tabular k moves the point as the command line says
+  await page.fill('[data-testid=window-kmax-3]', '1.2');
+  await page.dispatchEvent('[data-testid=window-kmax-3]', 'change');
+  await flutterChange(v);
+  assert.ok(Number.isFinite(await value('flutter-velocity')));
+  assert.equal(consoleErrors.filter((e) => /panic|RuntimeError|unreachable/.test(e)).length, 0, consoleErrors.join('\n'));
+});
+
 test('no flutter in the range says so and leaves data-value empty', async () => {
   await selectSample('typical-section.json');
   const want = onset(cli(['analyze', 'www/data/typical-section.json', '--json']));

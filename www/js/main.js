@@ -1,7 +1,7 @@
 // The page: loads the wasm core, a data set, and keeps the flutter point, the plots and the
 // comparison table live while the windows move. Input events are merged into one update per
 // animation frame.
-import init, { Session, lastPanic, version } from '../pkg/flutterlab.js';
+import init, { Session, lastPanic, version, maxFileBytes } from '../pkg/flutterlab.js';
 import { Plot, COLORS } from './plot.js';
 import { Strips } from './strips.js';
 import { toSI, display, fromDisplay, fmt, pct } from './units.js';
@@ -428,9 +428,12 @@ async function loadSample(file, text = null) {
 }
 
 async function loadFiles(list) {
-  const files = await Promise.all(Array.from(list, async (f) => ({ name: f.name, text: await f.text() })));
-  const c = classify(files);
+  // the format's file limit, checked before a byte is read
+  const big = Array.from(list).find((f) => f.size > maxFileBytes());
+  if (big) { showError(`${big.name}: larger than the limit of ${maxFileBytes() / 2 ** 20} MB for one file`); return; }
   try {
+    const files = await Promise.all(Array.from(list, async (f) => ({ name: f.name, text: await f.text() })));
+    const c = classify(files);
     if (c.kind === 'error') throw new Error(c.message);
     const s = c.kind === 'json' ? Session.fromJson(c.file.text, c.file.name) : Session.fromNastran(c.map, c.bdf, c.op4, c.f06);
     adopt(s);
