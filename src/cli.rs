@@ -135,7 +135,22 @@ fn read_file(path: &str) -> Result<String> {
         return Err(too_big());
     }
     let mut bytes = Vec::new();
-    std::fs::File::open(path).map_err(io)?.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
+    let mut file = open_without_waiting(path, &meta).map_err(io)?;
+    let mut buf = vec![0u8; 1 << 16];
+    loop {
+        match file.read(&mut buf) {
+            Ok(0) => break,
+            Ok(n) => {
+                bytes.extend_from_slice(&buf[..n]);
+                if bytes.len() as u64 > MAX_FILE_BYTES {
+                    return Err(too_big());
+                }
+            }
+            // a pipe whose writer has not written yet
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock || e.kind() == std::io::ErrorKind::Interrupted => std::thread::sleep(std::time::Duration::from_millis(2)),
+            Err(e) => return Err(io(e)),
+        }
+    }
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(too_big());
     }
@@ -154,6 +169,38 @@ fn read_file(path: &str) -> Result<String> {
 
 fn write_file(path: &str, text: &str) -> Result<()> {
     std::fs::write(path, text).map_err(|e| Error::Io { file: path.to_string(), message: e.to_string() })
+}
+
+/// Open a file to read. A FIFO is opened without waiting for a writer (opening one blocks until
+/// a writer comes; with none, reading it then ends at once, as an empty file).
+fn open_without_waiting(path: &str, meta: &std::fs::Metadata) -> std::io::Result<std::fs::File> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+        if meta.file_type().is_fifo() {
+            return std::fs::OpenOptions::new().read(true).custom_flags(libc::O_NONBLOCK).open(path);
+        }
+    }
+    let _ = meta;
+    std::fs::File::open(path)
+}
+
+/// Whether two paths name one file (the same path once links are resolved, or on Unix the same
+/// device and inode: a hard link).
+fn same_file(a: &str, b: &str) -> bool {
+    if let (Ok(x), Ok(y)) = (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        if x == y {
+            return true;
+        }
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+            return x.dev() == y.dev() && x.ino() == y.ino();
+        }
+    }
+    false
 }
 
 /// Parse a windows file: `[[k_min, k_max], ...]`, one pair per row.
@@ -270,6 +317,16 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
     if let Some(p) = a.vals.get("--points") {
         s.sweep.points = p.parse().ok().filter(|n| (2..=crate::limits::MAX_SWEEP_POINTS).contains(n)).ok_or_else(|| Error::Settings(format!("--points {p:?}: expected a whole number from 2 to the limit of {}", crate::limits::MAX_SWEEP_POINTS)))?;
     }
+    if let Some(l) = &s.lags {
+        let mut sorted = l.clone();
+        sorted.sort_by(f64::total_cmp);
+        if let Some(x) = sorted.iter().find(|x| !(**x > 0.0)) {
+            return Err(Error::Settings(format!("--lags: {x} is not > 0 (the lag roots b_j of s / (s + b_j V / b) are positive reduced frequencies)")));
+        }
+        if let Some(w) = sorted.windows(2).find(|w| w[1] - w[0] <= 1e-6 * w[1]) {
+            return Err(Error::Settings(format!("--lags: {} is given twice (the lag roots must be distinct)", w[0])));
+        }
+    }
     if s.lags.is_some() && !matches!(s.method, Method::Pade(_) | Method::MinState(_)) {
         return Err(Error::Settings(format!("--lags sets the roots of the Padé and minimum-state fits; --method {} has none", s.method.name())));
     }
@@ -351,14 +408,8 @@ pub fn run(args: &[String]) -> Result<String> {
             let a = parse_args(&args[2..], &["--bdf", "--op4", "--f06", "-o", "--name", "--description", "--refc", "--rhoref", "--mach", "--k", "--matrix", "--units", "--length-unit"], &[])?;
             let op4 = a.vals.get("--op4").ok_or_else(|| Error::Settings("import nastran needs --op4".into()))?;
             let out = a.vals.get("-o").ok_or_else(|| Error::Settings("import nastran needs -o OUT.json".into()))?;
-            // the output never replaces an input
-            for input in ["--op4", "--bdf", "--f06"].iter().filter_map(|k| a.vals.get(*k)) {
-                if let (Ok(x), Ok(y)) = (std::fs::canonicalize(out), std::fs::canonicalize(input)) {
-                    if x == y {
-                        return Err(Error::Settings(format!("-o {out} is the input file {input}; write the JSON to another file")));
-                    }
-                }
-            }
+            // every file read, so that the output never replaces one of them
+            let mut inputs: Vec<String> = ["--op4", "--bdf", "--f06"].iter().filter_map(|k| a.vals.get(*k)).cloned().collect();
             let mut files = HashMap::new();
             files.insert(op4.clone(), read_file(op4)?);
             let bdf = a.vals.get("--bdf").cloned();
@@ -387,6 +438,7 @@ pub fn run(args: &[String]) -> Result<String> {
                                 if total > MAX_INCLUDE_BYTES {
                                     return Err(Error::Nastran { file: from, line: Some(ln + 1), message: format!("INCLUDE '{name}': the included files exceed the limit of {} MB in all", MAX_INCLUDE_BYTES >> 20) });
                                 }
+                                inputs.push(p.to_string_lossy().into_owned());
                                 pending.push((name.clone(), inc.clone()));
                                 files.insert(name, inc);
                             }
@@ -397,6 +449,9 @@ pub fn run(args: &[String]) -> Result<String> {
             let f06 = a.vals.get("--f06").cloned();
             if let Some(f) = &f06 {
                 files.insert(f.clone(), read_file(f)?);
+            }
+            if let Some(input) = inputs.iter().find(|i| same_file(out, i)) {
+                return Err(Error::Settings(format!("-o {out} is the input file {input}; write the JSON to another file")));
             }
             let mut opts = nastran::ImportOptions { name: a.vals.get("--name").cloned(), description: a.vals.get("--description").cloned(), matrix: a.vals.get("--matrix").cloned(), refc: a.num("--refc")?, rhoref: a.num("--rhoref")?, ..Default::default() };
             opts.units = match a.vals.get("--units") {

@@ -29,8 +29,9 @@ pub const MAX_SWEEP_POINTS: usize = 10_000;
 /// Most rows and most columns of one OUTPUT4 matrix (a wide QHH holds every k side by side).
 pub const MAX_OP4_DIM: usize = 1_000_000;
 
-/// Most entries (rows x columns) of one OUTPUT4 matrix.
-pub const MAX_OP4_ENTRIES: usize = 1 << 26;
+/// Most entries (rows x columns, summed over the matrices) of one OUTPUT4 file: 2^24 complex
+/// entries are 256 MB.
+pub const MAX_OP4_ENTRIES: usize = 1 << 24;
 
 /// Deepest nesting of INCLUDE statements.
 pub const MAX_INCLUDE_DEPTH: usize = 10;

@@ -58,6 +58,7 @@ pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
     let lines: Vec<&str> = text.lines().collect();
     let mut i = 0;
     let mut out = Vec::new();
+    let mut entries = 0u64;
     let int_at = |l: &str, f: usize, ln: usize| -> Result<i64> {
         let s = l.get(f * 8..((f + 1) * 8).min(l.len())).unwrap_or("").trim();
         s.parse::<i64>().map_err(|_| nerr(file, ln, format!("expected an integer in columns {}-{}, found {s:?}", f * 8 + 1, f * 8 + 8)))
@@ -84,8 +85,12 @@ pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
         if ncol as u64 > MAX_OP4_DIM as u64 || nrow as u64 > MAX_OP4_DIM as u64 {
             return Err(nerr(file, hl, format!("matrix {name}: {nrow} x {ncol} is over the limit of {MAX_OP4_DIM} rows and columns")));
         }
-        if (nrow as u64) * (ncol as u64) > MAX_OP4_ENTRIES as u64 {
-            return Err(nerr(file, hl, format!("matrix {name}: {nrow} x {ncol} = {} entries is over the limit of {MAX_OP4_ENTRIES}", nrow as u64 * ncol as u64)));
+        if nrow == 0 || ncol == 0 {
+            return Err(nerr(file, hl, format!("matrix {name}: {nrow} x {ncol} is empty")));
+        }
+        entries += nrow as u64 * ncol as u64;
+        if entries > MAX_OP4_ENTRIES as u64 {
+            return Err(nerr(file, hl, format!("matrix {name}: {nrow} x {ncol} brings the file's matrices to {entries} entries, over the limit of {MAX_OP4_ENTRIES}")));
         }
         if !(1..=4).contains(&typ) {
             return Err(nerr(file, hl, format!("matrix {name}: unknown type {typ} (1-4 expected)")));
@@ -109,6 +114,9 @@ pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
             }
             i += 1;
             let nw = nw as usize;
+            if complex && nw % 2 == 1 && icol as usize <= ncol {
+                return Err(nerr(file, ln, format!("matrix {name}: column {icol} has {nw} words, an odd count for a complex matrix (two words per entry)")));
+            }
             if nw > 2 * nrow.max(1) {
                 return Err(nerr(file, ln, format!("matrix {name}: column {icol} has {nw} words, more than its {nrow} rows hold")));
             }
@@ -395,7 +403,11 @@ pub fn read_f06_eigenvalues(file: &str, text: &str) -> Result<Vec<EigRow>> {
         if v[3] < 0.0 || v[5] <= 0.0 {
             return Err(nerr(file, ln, format!("REAL EIGENVALUES: mode {}: {}", t[0], if v[3] < 0.0 { format!("negative frequency {} rad/s", v[3]) } else { format!("generalized mass {} must be > 0", v[5]) })));
         }
-        rows.push(EigRow { mode: v[0] as usize, radians: v[3], mass: v[5], stiffness: v[6] });
+        let want = rows.len() + 1;
+        if v[0] != want as f64 {
+            return Err(nerr(file, ln, format!("REAL EIGENVALUES: mode number {} where mode {want} was expected (modes run 1, 2, 3, ...)", t[0])));
+        }
+        rows.push(EigRow { mode: want, radians: v[3], mass: v[5], stiffness: v[6] });
     }
     if rows.is_empty() {
         return Err(nerr(file, start + 1, "the REAL EIGENVALUES table has no rows"));
@@ -661,7 +673,8 @@ fn flutter_sweep(cards: &[Card], deck: &str, rhoref: Option<f64>) -> Result<Opti
         None => return Ok(None),
     };
     let fid = |j: usize| c.fields.get(j).and_then(|s| s.trim().parse::<i64>().ok());
-    let flfact = |id: Option<i64>| -> Result<Vec<f64>> {
+    // the values of the FLFACT card `id`, each checked by `ok` (what it must be, else the message)
+    let flfact = |id: Option<i64>, what: &str, ok: fn(f64) -> bool, must: &str| -> Result<Vec<f64>> {
         let id = match id {
             Some(i) => i,
             None => return Ok(vec![]),
@@ -670,27 +683,15 @@ fn flutter_sweep(cards: &[Card], deck: &str, rhoref: Option<f64>) -> Result<Opti
             Some(x) => x,
             None => return Ok(vec![]),
         };
-        let f = &card.fields[1..];
-        let finite = |s: &str| parse_real(s).filter(|v| v.is_finite());
-        if f.get(1).map(|s| s.trim().eq_ignore_ascii_case("THRU")).unwrap_or(false) {
-            let a = finite(&f[0]).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: F1 {:?} is not a finite number", f[0].trim())))?;
-            let b = f.get(2).and_then(|s| finite(s)).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: FNF is not a finite number")))?;
-            let nf = f.get(3).and_then(|s| s.trim().parse::<usize>().ok()).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: NF is not a whole number")))?;
-            if nf > MAX_FLFACT {
-                return Err(nerr(&card.file, card.line, format!("FLFACT {id}: NF = {nf} is over the limit of {MAX_FLFACT} values")));
-            }
-            return Ok((0..nf).map(|i| a + (b - a) * i as f64 / (nf.max(2) - 1) as f64).collect());
+        let values = flfact_values(card, id)?;
+        if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !ok(**v)) {
+            return Err(nerr(&card.file, card.line, format!("FLFACT {id} ({what} of FLUTTER {}): value {} = {v} {must}", c.fields.first().map(|s| s.trim()).unwrap_or(""), i + 1)));
         }
-        // every value a finite number (a bad one is an error, never dropped)
-        f.iter()
-            .enumerate()
-            .filter(|(_, s)| !s.trim().is_empty())
-            .map(|(i, s)| finite(s).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: value {} {:?} is not a finite number", i + 1, s.trim()))))
-            .collect()
+        Ok(values)
     };
-    let dens = flfact(fid(2))?;
-    let mach = flfact(fid(3))?;
-    let vel: Vec<f64> = flfact(fid(4))?.into_iter().map(f64::abs).collect();
+    let dens = flfact(fid(2), "density ratios", |v| v > 0.0, "must be > 0")?;
+    let mach = flfact(fid(3), "Mach numbers", |v| v >= 0.0, "must be >= 0")?;
+    let vel: Vec<f64> = flfact(fid(4), "velocities", |_| true, "")?.into_iter().map(f64::abs).collect();
     if vel.len() < 2 {
         return Ok(None);
     }
@@ -709,6 +710,28 @@ fn flutter_sweep(cards: &[Card], deck: &str, rhoref: Option<f64>) -> Result<Opti
         velocity: None,
         mach: mach.first().copied(),
     }))
+}
+
+/// The values of an FLFACT card: listed, or generated by `F1, THRU, FNF, NF`; every one a
+/// finite number (a bad one is an error naming the card's line and the value's index).
+fn flfact_values(card: &Card, id: i64) -> Result<Vec<f64>> {
+    let f = &card.fields[1..];
+    let finite = |s: &str| parse_real(s).filter(|v| v.is_finite());
+    if f.get(1).map(|s| s.trim().eq_ignore_ascii_case("THRU")).unwrap_or(false) {
+        let a = finite(&f[0]).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: F1 {:?} is not a finite number", f[0].trim())))?;
+        let b = f.get(2).and_then(|s| finite(s)).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: FNF is not a finite number")))?;
+        let nf = f.get(3).and_then(|s| s.trim().parse::<usize>().ok()).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: NF is not a whole number")))?;
+        if nf > MAX_FLFACT {
+            return Err(nerr(&card.file, card.line, format!("FLFACT {id}: NF = {nf} is over the limit of {MAX_FLFACT} values")));
+        }
+        return Ok((0..nf).map(|i| a + (b - a) * i as f64 / (nf.max(2) - 1) as f64).collect());
+    }
+    // every value a finite number (a bad one is an error, never dropped)
+    f.iter()
+        .enumerate()
+        .filter(|(_, s)| !s.trim().is_empty())
+        .map(|(i, s)| finite(s).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: value {} {:?} is not a finite number", i + 1, s.trim()))))
+        .collect()
 }
 
 #[cfg(test)]

@@ -178,6 +178,15 @@ impl Sweep {
                 }
             }
         }
+        // the end of the sweep in both forms: q_D = rho V^2 / 2 and V must be finite numbers
+        let (v, q) = match self.kind {
+            SweepKind::Velocity => (self.to, 0.5 * self.density * self.to * self.to),
+            SweepKind::DynamicPressure => (self.velocity, self.to),
+        };
+        let rho = 2.0 * q / (v * v);
+        if !(q.is_finite() && rho.is_finite() && (rho * v).is_finite()) {
+            return Err(Error::Settings(format!("sweep: at its end (V = {v:e}, q = {q:e}, density {rho:e}) the dynamic pressure or the density overflows a double; choose values of a physical size")));
+        }
         Ok(())
     }
 }
