@@ -232,7 +232,7 @@ fn json_corpus_names_the_file_and_the_field() {
         ("control-short-shape.json", &["--closed-loop"], &["control.sensor.shape", "expected 2"]),
         ("sweep-unknown-mach.json", &[], &["no aero block at Mach 0.7"]),
         ("sweep-too-many-points.json", &[], &["sweep.points", "limit of 10000"]),
-        ("modes-over-limit.json", &[], &["modes", "limit of 1000"]),
+        ("modes-over-limit.json", &[], &["modes", "has 501 modes, over the limit of 500"]),
         ("truncated.json", &[], &["invalid JSON", "line 20"]),
         ("k-1e200.json", &[], &["non-finite"]),
     ];
