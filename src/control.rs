@@ -127,7 +127,7 @@ pub fn tf_to_ss(num: &[f64], den: &[f64]) -> StateSpace {
 }
 
 /// A validated control section.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Control {
     /// Column of Q of the control surface.
     pub surface: usize,
@@ -143,6 +143,8 @@ pub struct Control {
     pub law: StateSpace,
     /// Gain.
     pub gain: f64,
+    /// The section as it was given (written back unchanged with the data).
+    pub source: Value,
 }
 
 fn inv(field: &str, m: impl Into<String>) -> Error {
@@ -197,10 +199,9 @@ fn tf(v: Option<&Value>, field: &str) -> Result<StateSpace> {
 }
 
 impl Control {
-    /// Validate the model's control section (field names in errors start with `control`).
+    /// The model's control section, parsed when the data was read.
     pub fn from_model(model: &Model) -> Result<Control> {
-        let v = model.control.as_ref().ok_or_else(|| Error::Settings("the data has no control section (needed by --closed-loop)".into()))?;
-        Control::parse(v, model)
+        model.control.clone().ok_or_else(|| Error::Settings("the data has no control section (needed by --closed-loop)".into()))
     }
 
     /// Validate a control section against a model.
@@ -257,7 +258,7 @@ impl Control {
             None | Some(Value::Null) => 1.0,
             Some(g) => crate::model::finite(Some(g), "control.gain")?,
         };
-        Ok(Control { surface, surface_name: name.to_string(), actuator, shape: DVector::from_vec(shape), quantity, law, gain })
+        Ok(Control { surface, surface_name: name.to_string(), actuator, shape: DVector::from_vec(shape), quantity, law, gain, source: v.clone() })
     }
 
     /// Scalar loop factor `h(p) = act(p) gain law(p) p^r`.

@@ -170,8 +170,9 @@ pub struct Model {
     pub aero: Vec<AeroBlock>,
     /// Optional default sweep.
     pub sweep: Option<SweepSpec>,
-    /// Optional closed-loop section, kept as given (validated by the control module).
-    pub control: Option<Value>,
+    /// Optional closed-loop section, parsed and validated when the data is read (its JSON is
+    /// kept in [`Control::source`] and written back unchanged).
+    pub control: Option<crate::control::Control>,
 }
 
 impl Model {
@@ -387,11 +388,10 @@ impl Model {
             None | Some(Value::Null) => None,
             Some(s) => Some(parse_sweep(s)?),
         };
-        let control = obj.get("control").filter(|c| !c.is_null()).cloned();
-        let model = Model { name, description, units, length_unit, reference_length, density, velocity, modes, mass, stiffness, damping, aero, sweep, control };
-        // a control section is checked when the data is read, whether or not the loop is closed
-        if let Some(c) = &model.control {
-            crate::control::Control::parse(c, &model)?;
+        let mut model = Model { name, description, units, length_unit, reference_length, density, velocity, modes, mass, stiffness, damping, aero, sweep, control: None };
+        // a control section is parsed when the data is read, whether or not the loop is closed
+        if let Some(c) = obj.get("control").filter(|c| !c.is_null()) {
+            model.control = Some(crate::control::Control::parse(c, &model)?);
         }
         Ok(model)
     }
@@ -450,7 +450,7 @@ impl Model {
             .collect();
         o.insert("aero".into(), Value::Array(blocks));
         if let Some(c) = &self.control {
-            o.insert("control".into(), c.clone());
+            o.insert("control".into(), c.source.clone());
         }
         Value::Object(o)
     }

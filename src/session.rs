@@ -329,7 +329,7 @@ impl Session {
         if self.settings.closed_loop {
             c.check_state_form()?;
         }
-        self.model.control = Some(control);
+        self.model.control = Some(c);
         self.auto_analysis = None;
         Ok(())
     }

@@ -245,7 +245,7 @@ impl Session {
     /// The data's control section as JSON text ("" when it has none).
     #[wasm_bindgen(js_name = controlJson)]
     pub fn control_json(&self) -> String {
-        self.inner.model.control.as_ref().map(|c| c.to_string()).unwrap_or_default()
+        self.inner.model.control.as_ref().map(|c| c.source.to_string()).unwrap_or_default()
     }
 
     /// Replace the control section from JSON text (validated; errors name the field).

@@ -397,7 +397,7 @@ impl Goland {
             description.push_str(" Gust column: uniform vertical gust (up), coordinate w_g / V, Sears' function referred to midchord.");
         }
         description.push_str(&format!(" Units {}: lengths in {lu}, velocities in {vu}, density in {ru}.", self.units.as_str()));
-        super::typical::valid(Model {
+        super::typical::valid_with(Model {
             name: "goland".into(),
             description,
             units: self.units,
@@ -411,7 +411,7 @@ impl Goland {
             damping: DMatrix::zeros(nm, nm),
             aero: vec![AeroBlock { mach: 0.0, k: self.k.clone(), q }],
             sweep: Some(SweepSpec { kind: SweepKind::Velocity, from: vf / 4.5, to: vf * 1.5, points: 60, density: Some(rho), velocity: None, mach: None }),
-            control,
-        }, "goland")
+            control: None,
+        }, control, "goland")
     }
 }

@@ -256,7 +256,7 @@ impl TypicalSection {
             Some(f) if f.as_control => Some(flap_control(n)),
             _ => None,
         };
-        valid(Model {
+        valid_with(Model {
             name: name.into(),
             description,
             modes,
@@ -270,8 +270,8 @@ impl TypicalSection {
             stiffness: k,
             aero: vec![AeroBlock { mach: 0.0, k: self.k.clone(), q }],
             sweep: Some(SweepSpec { kind: SweepKind::Velocity, from: 0.1 * uf_guess, to: 1.6 * uf_guess, points: 60, density: Some(self.density), velocity: None, mach: None }),
-            control,
-        }, "typical section")
+            control: None,
+        }, control, "typical section")
     }
 
     /// Exact flutter point from the analytic C(k): the zero-damping (k-method) condition
@@ -385,9 +385,13 @@ fn flap_control(n: usize) -> serde_json::Value {
 
 /// A generated model checked by the format's own validation: parameters that are finite but
 /// so large or small that the forces or matrices overflow are refused, naming the generator.
-pub(crate) fn valid(model: Model, generator: &str) -> Result<Model> {
+pub(crate) fn valid_with(model: Model, control: Option<serde_json::Value>, generator: &str) -> Result<Model> {
     // (a number that overflowed is written as null, which the reader names)
-    Model::from_value(&model.to_value()).map_err(|e| Error::Settings(format!("{generator}: these parameters give data that is not valid ({}); some value is too large or too small", e.to_string().replace("expected a number, found null", "not a finite number"))))
+    let mut v = model.to_value();
+    if let Some(c) = control {
+        v["control"] = c;
+    }
+    Model::from_value(&v).map_err(|e| Error::Settings(format!("{generator}: these parameters give data that is not valid ({}); some value is too large or too small", e.to_string().replace("expected a number, found null", "not a finite number"))))
 }
 
 /// The default typical section as a model.
