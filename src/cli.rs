@@ -84,7 +84,7 @@ impl Args {
         match self.vals.get(key) {
             None => Ok(None),
             Some(v) => match v.trim().parse::<f64>() {
-                Ok(x) if x.is_finite() => Ok(Some(x)),
+                Ok(x) if crate::limits::in_range(x) => Ok(Some(x)),
                 _ => Err(Error::Settings(format!("{key} {v:?}: expected a number"))),
             },
         }
@@ -95,7 +95,7 @@ impl Args {
             Some(v) => v
                 .split(',')
                 .filter(|s| !s.trim().is_empty())
-                .map(|s| s.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| Error::Settings(format!("{key}: {s:?} is not a number"))))
+                .map(|s| s.trim().parse::<f64>().ok().filter(|x| crate::limits::in_range(*x)).ok_or_else(|| Error::Settings(format!("{key}: {s:?} is not a finite number within 1e100"))))
                 .collect::<Result<Vec<f64>>>()
                 .map(Some),
         }
@@ -214,8 +214,8 @@ pub fn parse_windows(text: &str, file: &str, n: usize) -> Result<Vec<(f64, f64)>
     let mut out = Vec::with_capacity(n);
     for (i, w) in arr.iter().enumerate() {
         let pair = w.as_array().filter(|p| p.len() == 2).ok_or_else(|| inv(format!("[{i}]"), "expected [k_min, k_max]".into()))?;
-        let a = pair[0].as_f64().filter(|x| x.is_finite()).ok_or_else(|| inv(format!("[{i}][0]"), "not a finite number".into()))?;
-        let b = pair[1].as_f64().filter(|x| x.is_finite()).ok_or_else(|| inv(format!("[{i}][1]"), "not a finite number".into()))?;
+        let a = pair[0].as_f64().filter(|x| crate::limits::in_range(*x)).ok_or_else(|| inv(format!("[{i}][0]"), "not a finite number within 1e100".into()))?;
+        let b = pair[1].as_f64().filter(|x| crate::limits::in_range(*x)).ok_or_else(|| inv(format!("[{i}][1]"), "not a finite number within 1e100".into()))?;
         if b < a {
             return Err(inv(format!("[{i}]"), format!("k_max {b} is below k_min {a}")));
         }
@@ -336,6 +336,10 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
 /// Run the command line; returns the text for stdout.
 pub fn run(args: &[String]) -> Result<String> {
     let cmd = args.first().map(String::as_str).unwrap_or("--help");
+    // `flutterlab analyze --help` and the like: the usage (every command's options are in it)
+    if args.iter().skip(1).any(|a| a == "--help" || a == "-h") {
+        return Ok(USAGE.to_string());
+    }
     match cmd {
         "--help" | "-h" | "help" => Ok(USAGE.to_string()),
         "--version" | "-V" => Ok(format!("flutterlab {}\n", env!("CARGO_PKG_VERSION"))),

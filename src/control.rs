@@ -126,6 +126,24 @@ pub fn tf_to_ss(num: &[f64], den: &[f64]) -> StateSpace {
     StateSpace { a: am, b: bm, c, d }
 }
 
+/// A third-order actuator `w^3 / ((s + w)(s^2 + 1.4 w s + w^2))` as a `flutter-aero/1`
+/// transfer function (the seed's actuator form; the generators and the page's presets use it).
+pub fn actuator_tf(w: f64) -> Value {
+    serde_json::json!({"num": [w * w * w], "den": [1.0, 2.4 * w, 2.4 * w * w, w * w * w]})
+}
+
+/// The page's control presets: `{id, title, patch}`, where `patch` replaces those fields of the
+/// control section (an empty patch is the data's own section).
+pub fn presets() -> Value {
+    serde_json::json!([
+        {"id": "data", "title": "the data's own section", "patch": {}},
+        {"id": "act300", "title": "actuator: 3rd order, 300 rad/s", "patch": {"actuator": actuator_tf(300.0)}},
+        {"id": "act1000", "title": "actuator: 3rd order, 1000 rad/s", "patch": {"actuator": actuator_tf(1000.0)}},
+        {"id": "lag200", "title": "law: first-order lag 200 rad/s", "patch": {"law": {"num": [200.0], "den": [1.0, 200.0]}}},
+        {"id": "unit", "title": "law: 1 (no dynamics)", "patch": {"law": {"num": [1.0], "den": [1.0]}}},
+    ])
+}
+
 /// A validated control section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Control {
@@ -191,6 +209,10 @@ fn tf(v: Option<&Value>, field: &str) -> Result<StateSpace> {
     }
     if num.is_empty() {
         return Err(inv(&format!("{field}.num"), "needs at least one coefficient"));
+    }
+    // normalized by the leading coefficient, as the state form is built
+    if num.iter().chain(&den).any(|c| !(c / den[0]).is_finite() || (c / den[0]).abs() > crate::limits::MAX_MAGNITUDE) {
+        return Err(inv(&format!("{field}.den"), format!("the leading coefficient {:e} is too small for the others: divided by it they exceed 1e100", den[0])));
     }
     if num.len() > den.len() {
         return Err(inv(field, format!("is not proper: numerator degree {} exceeds denominator degree {}", num.len() - 1, den.len() - 1)));

@@ -108,7 +108,11 @@ pub fn nonpade(model: &Model, block: &AeroBlock, options: &NonPadeOptions) -> Re
     Ok(fit)
 }
 
-fn pad_flags(f: &[bool], nc: usize) -> Vec<bool> {
+/// The fewest tabular k a window may hold (three coefficients per entry).
+pub const MIN_WINDOW_POINTS: usize = 3;
+
+/// Zero-C0 flags padded (or cut) to `nc` columns, missing ones false.
+pub fn pad_flags(f: &[bool], nc: usize) -> Vec<bool> {
     (0..nc).map(|j| f.get(j).copied().unwrap_or(false)).collect()
 }
 
@@ -121,8 +125,8 @@ impl NonPadeFit {
             return Err(ferr(format!("window [{}, {}] is not an increasing pair of finite numbers", window.0, window.1)));
         }
         let idx: Vec<usize> = (0..block.k.len()).filter(|&i| in_window(block.k[i], window)).collect();
-        if idx.len() < 3 {
-            return Err(ferr(format!("window [{}, {}] holds {} tabular k; at least 3 are needed", window.0, window.1, idx.len())));
+        if idx.len() < MIN_WINDOW_POINTS {
+            return Err(ferr(format!("window [{}, {}] holds {} tabular k; at least {MIN_WINDOW_POINTS} are needed", window.0, window.1, idx.len())));
         }
         let nc = model.ncols();
         let ks: Vec<f64> = idx.iter().map(|&i| block.k[i]).collect();

@@ -24,6 +24,7 @@ pub mod nastran;
 pub mod numeric;
 pub mod report;
 pub mod session;
+pub mod units;
 pub mod cli;
 pub mod control;
 

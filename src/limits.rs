@@ -9,6 +9,16 @@
 //! 0.12 ms a point) near one second. The byte bounds keep every file in memory at once well
 //! under a browser tab's budget.
 
+/// Largest magnitude of any number read (data, Nastran values, options): its square and its
+/// products with the other inputs stay far inside a double (1e308), so an eigenproblem built
+/// from numbers of this size cannot overflow; no physical input in consistent units comes near.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// Whether `x` is a number the readers accept: finite and at most [`MAX_MAGNITUDE`] in size.
+pub fn in_range(x: f64) -> bool {
+    x.is_finite() && x.abs() <= MAX_MAGNITUDE
+}
+
 /// Largest file the command line reads (a data file, a deck, an include, an OUTPUT4 or f06).
 pub const MAX_FILE_BYTES: u64 = 256 << 20;
 

@@ -186,11 +186,7 @@ impl Model {
     }
     /// Metres per stored length unit.
     pub fn metres_per_length(&self) -> f64 {
-        match self.length() {
-            "in" => 0.0254,
-            "ft" => 0.3048,
-            _ => 1.0,
-        }
+        crate::units::metres_per(self.length())
     }
     /// Number of structural plus rigid modes (rows of Q).
     pub fn n(&self) -> usize {
@@ -389,6 +385,10 @@ impl Model {
             Some(s) => Some(parse_sweep(s)?),
         };
         let mut model = Model { name, description, units, length_unit, reference_length, density, velocity, modes, mass, stiffness, damping, aero, sweep, control: None };
+        // the stored sweep's Mach names a block (the same match as --mach)
+        if let Some(m) = model.sweep.as_ref().and_then(|s| s.mach) {
+            model.block_index(Some(m)).map_err(|e| Error::invalid("sweep.mach", e.to_string().trim_start_matches("settings: ").to_string()))?;
+        }
         // a control section is parsed when the data is read, whether or not the loop is closed
         if let Some(c) = obj.get("control").filter(|c| !c.is_null()) {
             model.control = Some(crate::control::Control::parse(c, &model)?);
@@ -494,7 +494,8 @@ fn opt_str(obj: &Map<String, Value>, key: &str) -> Result<Option<String>> {
 pub(crate) fn finite(v: Option<&Value>, path: &str) -> Result<f64> {
     match v {
         Some(Value::Number(x)) => match x.as_f64() {
-            Some(f) if f.is_finite() => Ok(f),
+            Some(f) if crate::limits::in_range(f) => Ok(f),
+            Some(f) if f.is_finite() => Err(Error::invalid(path, format!("{f:e} is over the limit of 1e100 in size"))),
             _ => Err(Error::invalid(path, "not a finite number")),
         },
         None => Err(Error::invalid(path, "missing")),
@@ -534,7 +535,7 @@ pub(crate) fn real_matrix(v: Option<&Value>, path: &str, rows: usize, cols: usiz
         for (c, x) in ra.iter().enumerate() {
             // the field's path is formatted only for an error
             m[(r, c)] = match x.as_f64() {
-                Some(f) if f.is_finite() => f,
+                Some(f) if crate::limits::in_range(f) => f,
                 _ => finite(Some(x), &format!("{path}[{r}][{c}]"))?,
             };
         }

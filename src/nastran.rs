@@ -28,7 +28,7 @@ fn nerr(file: &str, line: usize, message: impl Into<String>) -> Error {
 /// Parse a Nastran real number: `1.5`, `.2`, `10.`, `1.-3`, `1.5+2`, `1.0D-3`, `7`. Only
 /// finite numbers: `NaN`, `inf` and values that overflow a double are not numbers here.
 pub fn parse_real(s: &str) -> Option<f64> {
-    parse_real_any(s).filter(|v| v.is_finite())
+    parse_real_any(s).filter(|v| crate::limits::in_range(*v))
 }
 
 fn parse_real_any(s: &str) -> Option<f64> {
@@ -129,7 +129,7 @@ pub fn read_op4(file: &str, text: &str) -> Result<Vec<Op4Matrix>> {
                 let take = per_line.min(nw - words.len());
                 for f in 0..take {
                     let s = l.get(f * width..((f + 1) * width).min(l.len())).unwrap_or("");
-                    let v = parse_real(s).ok_or_else(|| nerr(file, i + 1, format!("matrix {name}: field {} {:?} is not a finite number", f + 1, s.trim())))?;
+                    let v = parse_real(s).ok_or_else(|| nerr(file, i + 1, format!("matrix {name}: field {} {:?} is not a finite number (within 1e100)", f + 1, s.trim())))?;
                     words.push(v);
                 }
                 i += 1;
@@ -182,15 +182,19 @@ pub struct Card {
 }
 
 fn expand_tabs(l: &str) -> String {
+    // columns are characters (a multibyte character takes one column)
     let mut s = String::with_capacity(l.len() + 16);
+    let mut col = 0;
     for ch in l.chars() {
         if ch == '\t' {
-            let next = (s.len() / 8 + 1) * 8;
-            while s.len() < next {
+            let next = (col / 8 + 1) * 8;
+            while col < next {
                 s.push(' ');
+                col += 1;
             }
         } else {
             s.push(ch);
+            col += 1;
         }
     }
     s
@@ -207,19 +211,21 @@ fn split_line(line: &str) -> (Vec<String>, bool) {
         let f: Vec<String> = l.split(',').map(|s| s.trim().to_string()).collect();
         return (f, false);
     }
-    let l = expand_tabs(l);
-    let large = l.get(0..8).map_or(false, |s| s.trim_end().ends_with('*'));
-    let mut f = vec![l.get(0..8.min(l.len())).unwrap_or("").trim().to_string()];
+    let l: Vec<char> = expand_tabs(l).chars().collect();
+    // the characters of columns a..b (1-based a + 1 to b), however many bytes each takes
+    let cols = |a: usize, b: usize| -> String { l.get(a.min(l.len())..b.min(l.len())).unwrap_or(&[]).iter().collect::<String>().trim().to_string() };
+    let large = cols(0, 8).ends_with('*');
+    let mut f = vec![cols(0, 8)];
     if large {
         for t in 0..4 {
             let a = 8 + 16 * t;
-            f.push(l.get(a..(a + 16).min(l.len())).unwrap_or("").trim().to_string());
+            f.push(cols(a, a + 16));
         }
-        f.push(l.get(72..80.min(l.len())).unwrap_or("").trim().to_string());
+        f.push(cols(72, 80));
     } else {
         for t in 0..9 {
             let a = 8 + 8 * t;
-            f.push(l.get(a..(a + 8).min(l.len())).unwrap_or("").trim().to_string());
+            f.push(cols(a, a + 8));
         }
     }
     (f, large)
@@ -230,6 +236,14 @@ fn split_line(line: &str) -> (Vec<String>, bool) {
 pub fn read_bulk(main: &str, files: &HashMap<String, String>) -> Result<Vec<Card>> {
     let mut cards = Vec::new();
     let text = lookup(files, main).ok_or_else(|| Error::Io { file: main.to_string(), message: "file not provided".into() })?;
+    // a deck with old Mac line ends (a carriage return alone) is split at them too
+    let cr;
+    let text = if text.contains('\r') && !text.contains('\n') {
+        cr = text.replace('\r', "\n");
+        &cr
+    } else {
+        text
+    };
     let has_begin = text.lines().any(|l| l.trim_start().to_uppercase().starts_with("BEGIN BULK"));
     let mut budget = Expansion { includes: 0, bytes: 0 };
     read_bulk_into(main, text, files, !has_begin, &mut cards, 0, &mut budget)?;
@@ -398,7 +412,7 @@ pub fn read_f06_eigenvalues(file: &str, text: &str) -> Result<Vec<EigRow>> {
         }
         let mut v = [0.0; 7];
         for (f, s) in t.iter().enumerate() {
-            v[f] = parse_real(s).ok_or_else(|| nerr(file, ln, format!("REAL EIGENVALUES: mode {}: {} {s:?} is not a finite number", t[0], FIELDS[f])))?;
+            v[f] = parse_real(s).ok_or_else(|| nerr(file, ln, format!("REAL EIGENVALUES: mode {}: {} {s:?} is not a finite number (within 1e100)", t[0], FIELDS[f])))?;
         }
         if v[3] < 0.0 || v[5] <= 0.0 {
             return Err(nerr(file, ln, format!("REAL EIGENVALUES: mode {}: {}", t[0], if v[3] < 0.0 { format!("negative frequency {} rad/s", v[3]) } else { format!("generalized mass {} must be > 0", v[5]) })));
@@ -440,7 +454,7 @@ fn num_field(c: &Card, idx: usize, what: &str) -> Result<Option<f64>> {
     match c.fields.get(idx) {
         None => Ok(None),
         Some(s) if s.trim().is_empty() => Ok(None),
-        Some(s) => parse_real(s).map(Some).ok_or_else(|| nerr(&c.file, c.line, format!("{}: field {} ({what}) {:?} is not a finite number", c.name, idx + 2, s.trim()))),
+        Some(s) => parse_real(s).map(Some).ok_or_else(|| nerr(&c.file, c.line, format!("{}: field {} ({what}) {:?} is not a finite number (within 1e100)", c.name, idx + 2, s.trim()))),
     }
 }
 
@@ -718,8 +732,8 @@ fn flfact_values(card: &Card, id: i64) -> Result<Vec<f64>> {
     let f = &card.fields[1..];
     let finite = |s: &str| parse_real(s).filter(|v| v.is_finite());
     if f.get(1).map(|s| s.trim().eq_ignore_ascii_case("THRU")).unwrap_or(false) {
-        let a = finite(&f[0]).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: F1 {:?} is not a finite number", f[0].trim())))?;
-        let b = f.get(2).and_then(|s| finite(s)).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: FNF is not a finite number")))?;
+        let a = finite(&f[0]).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: F1 {:?} is not a finite number (within 1e100)", f[0].trim())))?;
+        let b = f.get(2).and_then(|s| finite(s)).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: FNF is not a finite number (within 1e100)")))?;
         let nf = f.get(3).and_then(|s| s.trim().parse::<usize>().ok()).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: NF is not a whole number")))?;
         if nf > MAX_FLFACT {
             return Err(nerr(&card.file, card.line, format!("FLFACT {id}: NF = {nf} is over the limit of {MAX_FLFACT} values")));
@@ -730,7 +744,7 @@ fn flfact_values(card: &Card, id: i64) -> Result<Vec<f64>> {
     f.iter()
         .enumerate()
         .filter(|(_, s)| !s.trim().is_empty())
-        .map(|(i, s)| finite(s).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: value {} {:?} is not a finite number", i + 1, s.trim()))))
+        .map(|(i, s)| finite(s).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: value {} {:?} is not a finite number (within 1e100)", i + 1, s.trim()))))
         .collect()
 }
 

@@ -178,12 +178,16 @@ pub fn model_info(model: &Model) -> Value {
         "natural_frequencies": model.natural_frequencies(),
         "blocks": model.aero.iter().map(|b| json!({"mach": b.mach, "k": b.k})).collect::<Vec<_>>(),
         "has_control": model.control.is_some(),
+        "to_si": crate::units::to_si(model.units == crate::model::Units::US, model.metres_per_length()),
+        "display": crate::units::display_systems(),
+        "min_window_points": crate::fit::MIN_WINDOW_POINTS,
+        "control_presets": crate::control::presets(),
     })
 }
 
 /// The tracked roots as flat lists per branch: for branch b, `param[j]`, `re[j]`, `im[j]`
-/// and `g[j]` (the swept parameter, Re p, Im p and the damping g = 2 Re p / Im p, or 0 for
-/// non-oscillatory roots), with the branch's dominant mode at its first point (the same rule
+/// and `g[j]` (the swept parameter, Re p, Im p and the damping g = 2 Re p / Im p, or NaN for a
+/// real root by [`crate::flutter::real_root`], which V-g and V-f leave out), with the branch's dominant mode at its first point (the same rule
 /// as the flutter point's mode).
 pub struct BranchData {
     /// First sweep index.
@@ -202,6 +206,7 @@ pub struct BranchData {
 
 /// Flatten the branches of an analysis.
 pub fn branch_data(an: &Analysis, model: &Model) -> Vec<BranchData> {
+    let scale = crate::flutter::Structure::new(model).omega_scale;
     an.branches
         .iter()
         .enumerate()
@@ -209,7 +214,7 @@ pub fn branch_data(an: &Analysis, model: &Model) -> Vec<BranchData> {
             let param = (0..br.roots.len()).map(|j| an.param_of(b, j)).collect();
             let re = br.roots.iter().map(|r| r.p.re).collect();
             let im = br.roots.iter().map(|r| r.p.im).collect();
-            let g = br.roots.iter().map(|r| if r.p.im.abs() > 1e-9 { damping(r.p) } else { 0.0 }).collect();
+            let g = br.roots.iter().map(|r| if crate::flutter::real_root(r.p, scale) { f64::NAN } else { damping(r.p) }).collect();
             let mode = br.roots.first().map(|r| crate::flutter::dominant_row(&model.mass, &r.x)).unwrap_or(0);
             BranchData { start: br.start, param, re, im, g, mode }
         })

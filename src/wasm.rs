@@ -141,7 +141,7 @@ impl Session {
             "pade_range": self.inner.pade_range().ok().map(|r| vec![r.0, r.1]),
             "pade_range_auto": self.inner.settings.pade_range.is_none(),
             "pade_exact": self.inner.settings.pade_exact,
-            "zero_c0": (0..self.inner.model.ncols()).map(|j| self.inner.settings.zero_c0.get(j).copied().unwrap_or(false)).collect::<Vec<_>>(),
+            "zero_c0": crate::fit::pad_flags(&self.inner.settings.zero_c0, self.inner.model.ncols()),
         });
         to_js(&v)
     }

@@ -48,9 +48,13 @@ fn out() -> String {
 
 #[test]
 fn a_reduced_frequency_whose_powers_overflow_is_refused_not_a_hang() {
+    // over the format's magnitude limit: refused when read, naming the value
     let f = format!("{BAD}/k-1e200.json");
-    refused(&["analyze", &f], &["non-finite", "mode 0"]);
-    refused(&["analyze", &f, "--method", "pade:2"], &["non-finite"]);
+    refused(&["analyze", &f], &["aero[0].k[2]", "limit of 1e100"]);
+    // inside it, the fit's SVD is bounded: a clear refusal, not a hang
+    let f = format!("{BAD}/k-1e99.json");
+    refused(&["analyze", &f], &["k-1e99.json", "fit of mode 0", "rank deficient"]);
+    refused(&["analyze", &f, "--method", "pade:2"], &["k-1e99.json", "rank deficient"]);
 }
 
 #[test]
@@ -234,7 +238,8 @@ fn json_corpus_names_the_file_and_the_field() {
         ("sweep-too-many-points.json", &[], &["sweep.points", "limit of 10000"]),
         ("modes-over-limit.json", &[], &["modes", "has 501 modes, over the limit of 500"]),
         ("truncated.json", &[], &["invalid JSON", "line 20"]),
-        ("k-1e200.json", &[], &["non-finite"]),
+        ("k-1e200.json", &[], &["aero[0].k[2]", "over the limit of 1e100"]),
+        ("sweep-unknown-mach.json", &[], &["sweep.mach", "no aero block at Mach 0.7"]),
     ];
     for (file, opts, expect) in cases {
         let p = format!("{BAD}/{file}");
@@ -253,4 +258,47 @@ fn a_windows_file_error_names_that_file_and_row() {
     let data = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/example.json");
     refused(&["analyze", data, "--windows", &format!("{BAD}/windows-too-narrow.json")], &["windows-too-narrow.json: [0]:", "example.json", "holds 1 tabular k"]);
     refused(&["analyze", data, "--points", "20000"], &["--points", "limit of 10000"]);
+}
+
+/// From an independent hostile run: an empty OUTPUT4 matrix, an odd word count in a complex
+/// column, `-o` naming an INCLUDE file, a multibyte character in a small-field card, a FIFO with
+/// no writer, and a `--help` after a command.
+#[test]
+fn more_nastran_and_file_cases_are_refused() {
+    let p = format!("{BAD}/op4-empty.op4");
+    refused(&["import", "nastran", "--op4", &p, "--refc", "4", "--k", "0,0.1,0.2", "-o", &out()], &["op4-empty.op4:1:", "is empty"]);
+    // the first column of QHH with 19 words: half a complex number
+    let dir = bah_copy("odd", &[("bah_plane_qhh.op4", "       1       1      20", "       1       1      19")]);
+    let args = import_args(&dir, true);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    refused(&args, &["bah_plane_qhh.op4:2:", "odd count for a complex matrix"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    // -o is one of the files the deck includes: refused, and the file is untouched
+    let dir = bah_copy("o-include", &[]);
+    let inc = dir.join("aero_bah.inc");
+    let before = std::fs::read(&inc).unwrap();
+    let mut args = import_args(&dir, true);
+    let n = args.len();
+    args[n - 1] = inc.to_string_lossy().into_owned();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    refused(&args, &["-o", "is the input file", "aero_bah.inc"]);
+    assert_eq!(std::fs::read(&inc).unwrap(), before);
+    std::fs::remove_dir_all(&dir).unwrap();
+    // a small-field AERO card with an accented character: columns are characters, so RHOREF
+    // "1.225é" is one field, and not a number
+    let dir = bah_copy("multibyte", &[("aero_bah.inc", "AERO,2,1.,4.,1.225, 1", "AERO           2      1.      4.  1.225é       1")]);
+    let args = import_args(&dir, true);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    refused(&args, &["aero_bah.inc:11:", "RHOREF", "1.225é"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    #[cfg(unix)]
+    {
+        let fifo = std::env::temp_dir().join(format!("flutterlab-fifo-{}.json", std::process::id()));
+        let _ = std::fs::remove_file(&fifo);
+        assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+        refused(&["analyze", &fifo.to_string_lossy()], &["flutterlab-fifo", "invalid JSON"]);
+        std::fs::remove_file(&fifo).unwrap();
+    }
+    let help = Command::new(env!("CARGO_BIN_EXE_flutterlab")).args(["analyze", "--help"]).output().unwrap();
+    assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("usage:"));
 }

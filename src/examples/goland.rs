@@ -23,9 +23,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
 use std::f64::consts::PI;
 
-/// Unit conversions from US (ft, slug, lbf) to SI.
-const FT: f64 = 0.3048;
-const SLUG: f64 = 14.593_902_937_206_364;
+use crate::units::{FT, SLUG};
 
 /// Parameters of the Goland wing (stored in US units; `units` picks the output system).
 #[derive(Debug, Clone, PartialEq)]

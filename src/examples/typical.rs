@@ -364,11 +364,7 @@ impl TypicalSection {
     }
 }
 
-/// A third-order actuator `w^3 / ((s + w)(s^2 + 1.4 w s + w^2))` as a `flutter-aero/1`
-/// transfer function.
-pub fn actuator_tf(w: f64) -> serde_json::Value {
-    serde_json::json!({"num": [w * w * w], "den": [1.0, 2.4 * w, 2.4 * w * w, w * w * w]})
-}
+pub use crate::control::actuator_tf;
 
 /// The typical section's documented law: pitch through a lead filter to the flap, gain -0.2.
 fn flap_control(n: usize) -> serde_json::Value {
