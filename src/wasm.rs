@@ -5,8 +5,7 @@
 //! and the index). A panic is reported by the panic hook to the console and kept for
 //! [`last_panic`], so the page can show it.
 
-use crate::flutter::Sweep;
-use crate::model::{Model, SweepKind};
+use crate::model::Model;
 use crate::session;
 use js_sys::{Array, Float64Array, Object, Reflect};
 use std::collections::HashMap;
@@ -114,98 +113,29 @@ impl Session {
         self.inner.model.to_json_string()
     }
 
-    /// The windows of the seed's rule at the current settings (rows of [k_min, k_max]), computed
-    /// on the first call after each change of the settings.
-    #[wasm_bindgen(js_name = seedWindows)]
-    pub fn seed_windows(&mut self) -> Result<JsValue, JsError> {
-        let w = self.inner.seed_windows().map_err(err)?;
-        to_js(&serde_json::json!(w.iter().map(|w| vec![w.0, w.1]).collect::<Vec<_>>()))
+    /// The settings and what the controls are drawn from (see [`session::View`]): windows
+    /// with their point counts, the automatic and full windows, the sweep, the Padé range, the
+    /// loop.
+    pub fn view(&self) -> Result<JsValue, JsError> {
+        to_js(&serde_json::to_value(self.inner.view().map_err(err)?).map_err(|e| JsError::new(&e.to_string()))?)
     }
 
-    /// Current settings: sweep, Mach, windows, automatic windows, zero-C0 flags.
-    pub fn settings(&self) -> Result<JsValue, JsError> {
-        let s = &self.inner.settings;
-        let sw = &s.sweep;
-        let mach = match s.mach {
-            Some(m) => m,
-            None => self.inner.model.aero[0].mach,
-        };
-        let v = serde_json::json!({
-            "sweep": {
-                "kind": sw.kind.as_str(),
-                "from": sw.from, "to": sw.to, "points": sw.points, "density": sw.density, "velocity": sw.velocity,
-            },
-            "mach": mach,
-            "windows": self.inner.windows.iter().map(|w| vec![w.0, w.1]).collect::<Vec<_>>(),
-            "auto": self.inner.auto.iter().map(|w| vec![w.0, w.1]).collect::<Vec<_>>(),
-            "pade_range": self.inner.pade_range().ok().map(|r| vec![r.0, r.1]),
-            "pade_range_auto": self.inner.settings.pade_range.is_none(),
-            "pade_exact": self.inner.settings.pade_exact,
-            "zero_c0": crate::fit::pad_flags(&self.inner.settings.zero_c0, self.inner.model.ncols()),
-        });
-        to_js(&v)
-    }
-
-    /// Set the sweep and the Mach block. `kind` is "velocity" or "dynamic-pressure". With
-    /// `keep_windows` false the windows become the seed's automatic windows for the new sweep.
-    #[wasm_bindgen(js_name = setSweep)]
-    #[allow(clippy::too_many_arguments)]
-    pub fn set_sweep(&mut self, kind: &str, from: f64, to: f64, points: u32, density: f64, velocity: f64, mach: f64, keep_windows: bool) -> Result<(), JsError> {
-        let kind = SweepKind::parse(kind).ok_or_else(|| JsError::new(&format!("sweep kind {kind:?}: expected velocity or dynamic-pressure")))?;
-        for (name, v) in [("density", density), ("velocity", velocity)] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(JsError::new(&format!("sweep {name} {v}: must be a positive number")));
-            }
+    /// Carry out one intent (`{type: "window", row, kmin, kmax}`, `{type: "sweep", ...}`, ...:
+    /// [`session::Intent`]) and answer `{view, analysis}` (or `{view, error}` when the intent
+    /// was carried out but the analysis failed). An intent that cannot be carried out throws,
+    /// and nothing changes.
+    pub fn apply(&mut self, intent: JsValue) -> Result<JsValue, JsError> {
+        let intent: session::Intent = serde_wasm_bindgen::from_value(intent).map_err(|e| JsError::new(&format!("intent: {e}")))?;
+        let an = self.inner.apply_and_analyze(intent).map_err(err)?;
+        let out = Object::new();
+        set(&out, "view", &self.view()?);
+        match an {
+            Ok(an) => set(&out, "analysis", &analysis_js(&an, &self.inner.model)?),
+            Err(e) => set(&out, "error", &JsValue::from_str(&e.to_string())),
         }
-        let mut s = self.inner.settings.clone();
-        s.sweep = Sweep { kind, from, to, points: points as usize, density, velocity };
-        s.mach = Some(mach);
-        self.inner.set_settings(s, keep_windows).map_err(err)
-    }
-
-    /// The current sweep as another kind ("velocity" or "dynamic-pressure"), its range carried
-    /// over as the command line's `--sweep` does: [from, to, density, velocity].
-    #[wasm_bindgen(js_name = sweepForKind)]
-    pub fn sweep_for_kind(&self, kind: &str) -> Result<Vec<f64>, JsError> {
-        let kind = SweepKind::parse(kind).ok_or_else(|| JsError::new(&format!("sweep kind {kind:?}: expected velocity or dynamic-pressure")))?;
-        let s = self.inner.settings.sweep.with_kind(kind, self.inner.model.density.unwrap_or(self.inner.settings.sweep.density));
-        Ok(vec![s.from, s.to, s.density, s.velocity])
-    }
-
-    /// Move one row's window (refits that row only).
-    #[wasm_bindgen(js_name = setWindow)]
-    pub fn set_window(&mut self, row: u32, kmin: f64, kmax: f64) -> Result<(), JsError> {
-        self.inner.set_window(row as usize, (kmin, kmax)).map_err(err)
-    }
-
-    /// Set every window from a flat array [kmin0, kmax0, kmin1, ...].
-    #[wasm_bindgen(js_name = setWindows)]
-    pub fn set_windows(&mut self, flat: &[f64]) -> Result<(), JsError> {
-        if flat.len() % 2 != 0 {
-            return Err(JsError::new("windows: expected pairs of k_min, k_max"));
-        }
-        self.inner.set_windows(flat.chunks(2).map(|c| (c[0], c[1])).collect()).map_err(err)
-    }
-
-    /// Set the Padé and minimum-state fit range; NaN for either end goes back to the default
-    /// rule.
-    #[wasm_bindgen(js_name = setPadeRange)]
-    pub fn set_pade_range(&mut self, kmin: f64, kmax: f64) -> Result<(), JsError> {
-        let r = if kmin.is_nan() || kmax.is_nan() { None } else { Some((kmin, kmax)) };
-        self.inner.set_pade_range(r).map_err(err)
-    }
-
-    /// Make the Padé and minimum-state fits pass through the table at their flutter k (true,
-    /// the default) or fit by plain weighted least squares (false).
-    #[wasm_bindgen(js_name = setPadeExact)]
-    pub fn set_pade_exact(&mut self, on: bool) {
-        self.inner.set_pade_exact(on);
-    }
-
-    /// Force C0 of column `col` to zero (or not).
-    #[wasm_bindgen(js_name = setZeroC0)]
-    pub fn set_zero_c0(&mut self, col: u32, on: bool) -> Result<(), JsError> {
-        self.inner.set_zero_c0(col as usize, on).map_err(err)
+        let st = self.inner.engine_stats();
+        set(&out, "stats", &to_js(&serde_json::json!({ "full": st.full, "continued": st.continued, "from_frame": st.from_frame }))?);
+        Ok(out.into())
     }
 
     /// The live result: non-Padé over the current windows.
@@ -228,31 +158,6 @@ impl Session {
     pub fn analyze_method(&mut self, name: &str, closed: bool) -> Result<JsValue, JsError> {
         let an = self.inner.analyze_method(name, closed).map_err(err)?;
         analysis_js(&an, &self.inner.model)
-    }
-
-    /// Open or close the loop; `gain` overrides the data's gain (NaN: keep the data's).
-    #[wasm_bindgen(js_name = setLoop)]
-    pub fn set_loop(&mut self, closed: bool, gain: f64) -> Result<(), JsError> {
-        self.inner.set_loop(closed, if gain.is_nan() { None } else { Some(gain) }).map_err(err)
-    }
-
-    /// Change only the gain (live slider; windows stay).
-    #[wasm_bindgen(js_name = setGain)]
-    pub fn set_gain(&mut self, gain: f64) -> Result<(), JsError> {
-        self.inner.set_gain(gain).map_err(err)
-    }
-
-    /// The data's control section as JSON text ("" when it has none).
-    #[wasm_bindgen(js_name = controlJson)]
-    pub fn control_json(&self) -> String {
-        self.inner.model.control.as_ref().map(|c| c.source.to_string()).unwrap_or_default()
-    }
-
-    /// Replace the control section from JSON text (validated; errors name the field).
-    #[wasm_bindgen(js_name = setControl)]
-    pub fn set_control(&mut self, text: &str) -> Result<(), JsError> {
-        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| JsError::new(&format!("control: {e}")))?;
-        self.inner.set_control(v).map_err(err)
     }
 
     /// Fit-quality curves of entry Q_ij: typed arrays `k`, `table_re`, `table_im`, `k_fit`,

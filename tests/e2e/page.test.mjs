@@ -40,8 +40,15 @@ async function selectSample(file) {
   return page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
 }
 
+/** Wait until the flutter point changed and the live worker has answered every intent sent. */
 async function flutterChange(before) {
   await page.waitForFunction((b) => document.querySelector('[data-testid=flutter-velocity]').dataset.value !== b, before, { timeout: 20000 });
+  await settled();
+}
+
+async function settled() {
+  await page.waitForFunction(() => document.body.dataset.live === 'idle', null, { timeout: 20000 });
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 }
 
 before(async () => {

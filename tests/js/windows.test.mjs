@@ -1,14 +1,8 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { countIn, snap, step, shiftWindow, axis, nearestIndex } from '../../www/js/windows.js';
+import { snap, step, shiftWindow, axis, nearestIndex } from '../../www/js/windows.js';
 
 const K = [0.001, 0.05, 0.1, 0.2, 0.5, 1, 1.2, 1.5, 2, 3];
-
-test('count uses the fit tolerance at the ends', () => {
-  assert.equal(countIn(K, 0.05, 0.5), 4);
-  assert.equal(countIn(K, 0.05 + 1e-12, 0.5 - 1e-12), 4);
-  assert.equal(countIn(K, 0.06, 0.19), 1);
-});
 
 test('snap and step move to tabular k', () => {
   assert.equal(snap(K, 0.16), 0.2);
@@ -19,6 +13,9 @@ test('snap and step move to tabular k', () => {
   assert.equal(step(K, 0.001, -1), 0.001);
   assert.equal(step(K, 0.3, 1), 0.5);
   assert.equal(nearestIndex(K, 1.05), 5);
+  // a typed k a rounding away from a tabular k steps from that k
+  assert.equal(step(K, 0.2 + 1e-12, 1), 0.5);
+  assert.equal(step(K, 0.2 - 1e-12, -1), 0.1);
 });
 
 test('a body drag keeps the number of points and stays in the table', () => {

@@ -37,12 +37,12 @@ export class Plot {
     this.hover = null;
     this.dirty = true;
     this.canvas.addEventListener('pointermove', (e) => this.onMove(e));
-    this.canvas.addEventListener('pointerleave', () => { this.hover = null; this.tip.hidden = true; this.dirty = true; this.draw(); });
+    this.canvas.addEventListener('pointerleave', () => { this.hover = null; this.tip.hidden = true; this.request(); });
     // sizes come from the observer, so drawing never forces a layout
     this.width = 0;
     new ResizeObserver((entries) => {
       const w = Math.round(entries[entries.length - 1].contentRect.width);
-      if (w !== this.width) { this.width = w; this.dirty = true; this.draw(); }
+      if (w !== this.width) { this.width = w; this.request(); }
     }).observe(container);
   }
 
@@ -201,7 +201,13 @@ export class Plot {
       this.tip.style.left = `${Math.min(best.X + 12, this.frame.w - 200)}px`;
       this.tip.style.top = `${Math.max(best.Y - 30, 0)}px`;
     } else this.tip.hidden = true;
+    this.request();
+  }
+
+  /** Redraw in the page's next redraw pass (opts.schedule), or at once without one. */
+  request() {
     this.dirty = true;
-    this.draw();
+    if (this.opts.schedule) this.opts.schedule(this, () => this.draw());
+    else this.draw();
   }
 }

@@ -1,7 +1,8 @@
 // One strip per mode row: the tabular k as ticks, the window as a band whose ends and body
 // drag (mouse, pen, touch) and snap to tabular k; arrow keys step the active end; numeric
 // inputs mirror both ends.
-import { axis, countIn, snap, step, nearestIndex, shiftWindow } from './windows.js';
+import { axis, snap, step, nearestIndex, shiftWindow } from './windows.js';
+import { schedule } from './store.js';
 
 export class Strips {
   /** handlers: {onWindow(i, lo, hi), onZeroC0(i, on), onReset(i)};
@@ -16,6 +17,28 @@ export class Strips {
     this.rows = [];
     this.log = true;
     this.kMark = null;
+    this.min = 3;
+  }
+
+  /** The core's count of tabular k in each row's window (`view.window_points`) and the least a
+   *  fit needs; `refused` marks the rows whose shown window differs from the core's (a window
+   *  the core refused). */
+  setCounts(points, min, refused = false) {
+    this.min = min;
+    this.rows.forEach((row, i) => {
+      row.points = points[i];
+      row.refused = refused && (row.lo !== row.core?.[0] || row.hi !== row.core?.[1]);
+      this.syncCount(i);
+      this.drawRow(i);
+    });
+  }
+
+  syncCount(i) {
+    const row = this.rows[i];
+    const bad = row.refused || !(row.points >= this.min);
+    row.count.textContent = row.refused ? `< ${this.min} pts` : `${row.points ?? '…'} pts`;
+    row.count.classList.toggle('warn', bad);
+    row.count.title = bad ? `a window needs at least ${this.min} tabular k; this row keeps its last valid fit` : '';
   }
 
   /** modes: [{name}], ks: tabular k, windows: [[lo, hi]], zero: [bool] */
@@ -44,6 +67,7 @@ export class Strips {
         zero: el.querySelector('.zero-c0'),
         lo: windows[i][0],
         hi: windows[i][1],
+        core: windows[i],
         active: 'hi',
       };
       if (row.zero) {
@@ -73,19 +97,16 @@ export class Strips {
     this.h.onWindow(i, lo, hi);
   }
 
+  /** The core's windows (after each result, while no intent is waiting). */
   setWindows(windows) {
-    windows.forEach((w, i) => { if (this.rows[i]) { this.rows[i].lo = w[0]; this.rows[i].hi = w[1]; this.sync(i); } });
+    windows.forEach((w, i) => { if (this.rows[i]) { this.rows[i].core = w; this.rows[i].lo = w[0]; this.rows[i].hi = w[1]; this.rows[i].refused = false; this.sync(i); } });
   }
 
   sync(i) {
     const row = this.rows[i];
     row.kmin.value = +row.lo.toPrecision(12);
     row.kmax.value = +row.hi.toPrecision(12);
-    const n = countIn(this.ks, row.lo, row.hi);
-    row.count.textContent = `${n} pts`;
-    const bad = n < 3 || !(row.hi >= row.lo);
-    row.count.classList.toggle('warn', bad);
-    row.count.title = bad ? 'a window needs at least 3 tabular k; this row keeps its last valid fit' : '';
+    this.syncCount(i);
     this.drawRow(i);
   }
 
@@ -161,7 +182,12 @@ export class Strips {
     this.rows.forEach((_, i) => this.drawRow(i));
   }
 
+  /** Redraw a row in the page's next redraw pass. */
   drawRow(i) {
+    schedule(this.rows[i], () => this.paintRow(i));
+  }
+
+  paintRow(i) {
     const row = this.rows[i];
     if (!row) return;
     const c = row.canvas;
@@ -175,7 +201,7 @@ export class Strips {
     const X = (k) => 6 + ax.to(k) * (w - 12);
     g.fillStyle = '#f4f6f8';
     g.fillRect(0, 0, w, h);
-    const bad = countIn(this.ks, row.lo, row.hi) < 3;
+    const bad = row.refused || !(row.points >= this.min);
     g.fillStyle = bad ? 'rgba(214,39,40,0.25)' : 'rgba(31,119,180,0.25)';
     g.fillRect(X(row.lo), 3, Math.max(1, X(row.hi) - X(row.lo)), h - 6);
     g.strokeStyle = '#555';

@@ -1,27 +1,13 @@
-// Unit conversion and number formatting for display. Stored numbers never change: the data's
-// own units are converted to SI, then to the display system.
+// Number formatting and display units. The unit factors come from Rust (info.to_si: stored
+// units to SI; info.display: the display systems), set once per data set with `useSystems`;
+// stored numbers never change.
 
-const LBF = 4.4482216152605; // N
-const KNOT = 1852 / 3600; // m/s
+let SYSTEMS = null;
 
-/** Factors from the data's stored units to SI, from the model info (units, metres_per_length). */
-export function toSI(info) {
-  const L = info.metres_per_length || 1;
-  if (info.units === 'SI') return { length: L, velocity: L, density: 1, pressure: 1 };
-  return { length: L, velocity: L, density: LBF / L ** 4, pressure: LBF / L ** 2 };
+/** The display systems of the data set's info (`info.display`). */
+export function useSystems(systems) {
+  SYSTEMS = systems;
 }
-
-/** Display systems: SI (m/s, Pa, kg/m^3) or US (ft/s and knots, psf, slug/ft^3). */
-export const SYSTEMS = {
-  SI: { velocity: ['m/s', 1], velocity2: null, pressure: ['Pa', 1], density: ['kg/m³', 1], length: ['m', 1] },
-  US: {
-    velocity: ['ft/s', 0.3048],
-    velocity2: ['kn', KNOT],
-    pressure: ['psf', LBF / 0.3048 ** 2],
-    density: ['slug/ft³', LBF / 0.3048 ** 4],
-    length: ['ft', 0.3048],
-  },
-};
 
 /** Convert an SI value of a quantity to the display system: returns [value, unit]. */
 export function display(si, quantity, system) {
@@ -33,6 +19,9 @@ export function display(si, quantity, system) {
 export function fromDisplay(v, quantity, system) {
   return v * SYSTEMS[system][quantity][1];
 }
+
+/** Whether the system has a second velocity unit (knots). */
+export const hasVelocity2 = (system) => !!SYSTEMS[system].velocity2;
 
 /** A number with `digits` significant figures, plain notation for ordinary magnitudes. */
 export function fmt(x, digits = 5) {

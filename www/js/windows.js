@@ -1,12 +1,5 @@
-// Pure logic of the window strips: snapping to tabular k, stepping, counting, axis mapping.
-
-const TOL = 1e-9;
-
-/** Number of tabular k inside [lo, hi] (the same tolerance as the Rust fit). */
-export function countIn(ks, lo, hi) {
-  const t = TOL * (1 + Math.abs(hi));
-  return ks.filter((k) => k >= lo - t && k <= hi + t).length;
-}
+// Pure view logic of the window strips: snapping to tabular k, stepping, axis mapping (the
+// count of points in a window and its rule are the core's: view.window_points).
 
 /** The tabular k nearest to x. */
 export function snap(ks, x) {
@@ -22,15 +15,14 @@ export function nearestIndex(ks, x) {
   return bi;
 }
 
-/** The next tabular k above (dir = +1) or below (dir = -1) x, or x itself at the end. */
+/** The next tabular k above (dir = +1) or below (dir = -1) x, or x itself at the end. A
+ * typed x within a millionth of the grid spacing of a tabular k counts as that k. */
 export function step(ks, x, dir) {
-  const t = TOL * (1 + Math.abs(x));
-  if (dir > 0) {
-    const k = ks.find((k) => k > x + t);
-    return k === undefined ? x : k;
-  }
-  for (let i = ks.length - 1; i >= 0; i--) if (ks[i] < x - t) return ks[i];
-  return x;
+  const i = nearestIndex(ks, x);
+  const gap = ks.length > 1 ? Math.abs(ks[Math.min(i + 1, ks.length - 1)] - ks[Math.max(i - 1, 0)]) : 1;
+  const on = Math.abs(ks[i] - x) <= 1e-6 * gap;
+  const j = dir > 0 ? (on || ks[i] < x ? i + 1 : i) : (on || ks[i] > x ? i - 1 : i);
+  return j >= 0 && j < ks.length ? ks[j] : x;
 }
 
 /** Move the window by a body drag from its position at drag start: both ends shift by the same

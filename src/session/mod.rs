@@ -9,6 +9,9 @@ use crate::flutter::{self, Analysis, Method, Settings, Structure, System, Window
 use crate::model::Model;
 use num_complex::Complex64 as C64;
 
+mod intent;
+pub use intent::{Intent, State, SweepState, View};
+
 /// One data set under analysis.
 pub struct Session {
     /// The data.

@@ -1,0 +1,155 @@
+// The page's side of the workers. `Rpc` is one worker with promise calls. `Live` sends the
+// page's intents to the live worker: one apply in flight, and what arrives meanwhile waits as
+// one batch (a row's newer window replaces its older one, a newer gain the older), so every
+// result answers the latest intents and none is computed for a stale one. `Table` computes
+// the comparison rows in a second worker, one at a time, with progress; `cancel` stops it at
+// once (the worker is ended and a fresh one reopens the data set).
+
+export class Rpc {
+  constructor() { this.start(); }
+  start() {
+    this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    this.calls = new Map();
+    this.next = 0;
+    this.worker.onmessage = (e) => {
+      const c = this.calls.get(e.data.id);
+      if (!c) return;
+      this.calls.delete(e.data.id);
+      if (e.data.ok) c.resolve(e.data.value); else c.reject(new Error(e.data.error));
+    };
+    this.worker.onerror = (e) => {
+      e.preventDefault();
+      for (const c of this.calls.values()) c.reject(new Error(`internal error in the worker: ${e.message || 'it stopped'}`));
+      this.calls.clear();
+    };
+  }
+  call(op, ...args) {
+    return new Promise((resolve, reject) => {
+      const id = ++this.next;
+      this.calls.set(id, { resolve, reject });
+      this.worker.postMessage({ id, op, args });
+    });
+  }
+  get busy() { return this.calls.size > 0; }
+  /** End the worker now (whatever it computes is dropped) and start a fresh one. */
+  restart() {
+    this.worker.terminate();
+    for (const c of this.calls.values()) c.reject(new Error('cancelled'));
+    this.start();
+  }
+}
+
+/** Merge an intent into the waiting list: the latest window of a row, the latest gain. */
+function merge(list, intent, kind) {
+  const same = (a) => a.intent.type === intent.type && (intent.type !== 'window' || a.intent.row === intent.row);
+  if (intent.type === 'window' || intent.type === 'gain') {
+    const i = list.findIndex(same);
+    if (i >= 0) { list[i] = { intent, kind }; return; }
+  }
+  list.push({ intent, kind });
+}
+
+export class Live {
+  /** onResult(res, ms, kinds): res is {view, analysis | error, stats}; ms the round trip of its
+   *  apply; kinds the page's names of the intents it answers.
+   *  onError(message, kinds): an intent was refused (nothing changed). */
+  constructor(rpc, onResult, onError) {
+    this.rpc = rpc;
+    this.onResult = onResult;
+    this.onError = onError;
+    this.waiting = [];
+    this.flying = false;
+  }
+  send(intent, kind = intent.type) {
+    merge(this.waiting, intent, kind);
+    if (!this.flying) this.flush();
+  }
+  get idle() { return !this.flying && this.waiting.length === 0; }
+  async flush() {
+    if (!this.waiting.length) return;
+    const batch = this.waiting;
+    this.waiting = [];
+    this.flying = true;
+    const intent = batch.length === 1 ? batch[0].intent : { type: 'batch', intents: batch.map((b) => b.intent) };
+    const kinds = new Set(batch.map((b) => b.kind));
+    const t0 = performance.now();
+    try {
+      const res = await this.rpc.call('apply', intent);
+      this.flying = false;
+      this.onResult(res, performance.now() - t0, kinds);
+    } catch (e) {
+      this.flying = false;
+      this.onError(e.message, kinds);
+    }
+    this.flush();
+  }
+}
+
+export class Table {
+  /** onRow(key, {an | error, ms}), onProgress(text) */
+  constructor(onRow, onProgress) {
+    this.rpc = new Rpc();
+    this.onRow = onRow;
+    this.onProgress = onProgress;
+    this.queue = [];
+    this.source = null;
+    this.opened = null;
+    this.running = false;
+    this.generation = 0;
+  }
+  /** A new data set: the queue is dropped and the worker opens it. */
+  open(source) {
+    this.cancel();
+    this.source = source;
+    this.opened = this.rpc.call('open', source).catch(() => null);
+  }
+  /** Compute these rows (keys like `pk` or `pade:2@cl`) at `state`, after the waiting ones. */
+  run(keys, state) {
+    for (const k of keys) {
+      const i = this.queue.findIndex((q) => q.key === k);
+      if (i >= 0) this.queue.splice(i, 1);
+      this.queue.push({ key: k, state });
+    }
+    if (!this.running) this.pump();
+  }
+  /** Stop: the waiting rows are dropped, a row being computed is ended with its worker.
+   *  Returns the keys of the rows that were not computed. */
+  cancel() {
+    const dropped = [...(this.current ? [this.current] : []), ...this.queue.map((q) => q.key)];
+    this.queue = [];
+    this.current = null;
+    this.generation++;
+    if (this.running || this.rpc.busy) {
+      this.rpc.restart();
+      this.running = false;
+      if (this.source) this.opened = this.rpc.call('open', this.source).catch(() => null);
+    }
+    this.onProgress('');
+    return dropped;
+  }
+  async pump() {
+    const gen = this.generation;
+    this.running = true;
+    let done = 0;
+    while (this.queue.length && gen === this.generation) {
+      const { key, state } = this.queue.shift();
+      this.current = key;
+      const total = done + 1 + this.queue.length;
+      this.onProgress(`computing ${key} (${done + 1} of ${total})…`);
+      await this.opened;
+      const t0 = performance.now();
+      const [name, cl] = key.split('@');
+      try {
+        const an = await this.rpc.call('method', name, cl === 'cl', state);
+        if (gen !== this.generation) return;
+        this.onRow(key, { an, ms: performance.now() - t0 });
+      } catch (e) {
+        if (gen !== this.generation) return;
+        this.onRow(key, { error: e.message, ms: performance.now() - t0 });
+      }
+      this.current = null;
+      done++;
+    }
+    if (gen === this.generation) { this.running = false; this.onProgress(''); }
+  }
+}

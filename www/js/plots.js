@@ -1,0 +1,83 @@
+// The four plots of the page: root locus, V-g, V-f (live non-Padé solid, p-k dashed) and the
+// fit quality of one entry. Roots arrive as columns (typed arrays per branch); a real root's g
+// is NaN (Rust's rule), so V-g and V-f leave it out and the locus keeps it.
+import { Plot, COLORS } from './plot.js';
+import { store, renderer, schedule } from './store.js';
+import { fmt } from './units.js';
+import { TWO_PI, isQ, paramDisplay, paramUnit, modeLabel, velSI, presSI } from './quantities.js';
+
+let plots = null;
+
+export function makePlots($) {
+  const pname = () => (isQ() ? 'q' : 'V');
+  plots = {
+    locus: new Plot($('p-locus'), { schedule, xlabel: 'Re p (1/s)', ylabel: 'Im p (rad/s)', zeroLine: true,
+      readout: (s, i) => `${s.name}\nRe p ${fmt(s.x[i], 5)}, Im p ${fmt(s.y[i], 5)} rad/s\n${pname()} = ${s.param ? fmt(s.param[i], 5) : ''}` }),
+    vg: new Plot($('p-vg'), { schedule, xlabel: '', ylabel: 'g', zeroLine: true,
+      ylim: (a, b) => [Math.max(a, -0.6), Math.min(b, 0.4)],
+      readout: (s, i) => `${s.name}\n${pname()} ${fmt(s.x[i], 6)}, g ${fmt(s.y[i], 4)}` }),
+    vf: new Plot($('p-vf'), { schedule, xlabel: '', ylabel: 'f (Hz)',
+      readout: (s, i) => `${s.name}\n${pname()} ${fmt(s.x[i], 6)}, f ${fmt(s.y[i], 5)} Hz (${fmt(s.y[i] * TWO_PI, 5)} rad/s)` }),
+    fit: new Plot($('p-fit'), { schedule, xlabel: 'Re Q_ij', ylabel: 'Im Q_ij', height: 300,
+      readout: (s, i) => `${s.name}${s.k ? ` k = ${fmt(s.k[i], 4)}` : ''}\n${fmt(s.x[i], 5)} ${s.y[i] >= 0 ? '+' : '−'} ${fmt(Math.abs(s.y[i]), 5)} i` }),
+  };
+  renderer('plots', drawPlots);
+  renderer('fit', () => plots.fit.draw());
+  renderer('units', () => { for (const p of Object.values(plots)) p.dirty = true; drawPlots(); });
+  return plots;
+}
+
+function branchSeries(an, dashed) {
+  const vg = [], vf = [], loc = [];
+  for (const b of an.branches) {
+    const n = b.im.length;
+    const param = new Float64Array(n);
+    for (let j = 0; j < n; j++) param[j] = paramDisplay(b.param[j]);
+    const osc = [];
+    for (let j = 0; j < n; j++) if (Number.isFinite(b.g[j])) osc.push(j);
+    const color = COLORS[b.mode % COLORS.length];
+    const name = `${dashed ? 'p-k ' : ''}${modeLabel(b.mode)}`;
+    const base = { color, name, dash: dashed ? [5, 4] : null, width: dashed ? 1.2 : 1.8 };
+    if (osc.length) {
+      const x = Float64Array.from(osc, (j) => param[j]);
+      vg.push({ ...base, x, y: Float64Array.from(osc, (j) => b.g[j]) });
+      vf.push({ ...base, x, y: Float64Array.from(osc, (j) => b.im[j] / TWO_PI) });
+    }
+    if (!dashed && n) loc.push({ ...base, x: b.re, y: b.im, mode: 'both', radius: 1.8, param });
+  }
+  return { vg, vf, loc };
+}
+
+function drawPlots() {
+  const an = store.result;
+  if (!an || !plots) return;
+  const live = branchSeries(an, false);
+  const ref = store.pk ? branchSeries(store.pk, true) : { vg: [], vf: [] };
+  const fp = an.flutter_point;
+  const rp = store.pk && store.pk.flutter_point;
+  const xl = `${isQ() ? 'dynamic pressure' : 'velocity'} (${paramUnit()})`;
+  plots.vg.opts.xlabel = xl; plots.vf.opts.xlabel = xl;
+  const px = (f) => (isQ() ? paramDisplay(f.dynamic_pressure) : paramDisplay(f.velocity));
+  const marks = (f, y, label, color) => (f ? [{ x: px(f), y, label, color }] : []);
+  plots.vg.setData([...ref.vg, ...live.vg], [...marks(fp, 0, 'non-Padé', '#000'), ...marks(rp, 0, 'p-k', '#777')]);
+  plots.vf.setData([...ref.vf, ...live.vf], [...marks(fp, fp ? fp.frequency / TWO_PI : 0, 'flutter', '#000')]);
+  plots.locus.setData(live.loc, fp ? [{ x: 0, y: fp.frequency, label: 'flutter', color: '#000' }] : []);
+  for (const p of ['vg', 'vf', 'locus']) plots[p].draw();
+}
+
+/** The fit-quality curves of entry Q_ij (from the live worker) into the fit plot. */
+export function setFitCurves(c, errEl) {
+  if (!plots) return;
+  if (!c) { errEl.textContent = ''; return; }
+  // tabular points inside the view (the window and two tabular k on each side)
+  const idx = Array.from(c.k.keys()).filter((t) => c.k[t] >= c.view_lo && c.k[t] <= c.view_hi);
+  const pick = (arr) => Float64Array.from(idx, (t) => arr[t]);
+  plots.fit.setData([
+    { name: 'table', color: '#333', x: pick(c.table_re), y: pick(c.table_im), mode: 'points', radius: 3, labels: idx.map((t) => fmt(c.k[t], 3)), k: pick(c.k) },
+    { name: 'non-Padé', color: '#1f77b4', x: c.fit_re, y: c.fit_im, width: 2.2, k: c.k_fit },
+    { name: 'Padé n_L = 2', color: '#d62728', x: c.pade_re, y: c.pade_im, dash: [6, 4], k: c.k_pade },
+  ]);
+  errEl.textContent = `rms error: non-Padé ${fmt(100 * c.error_nonpade, 3)} % over its window, Padé ${fmt(100 * c.error_pade, 3)} % over its fit range (non-Padé solid, Padé dashed)`;
+}
+
+export { velSI, presSI };

@@ -1,0 +1,54 @@
+// The summary cards: the live flutter point, the p-k reference, the difference, divergence and
+// the roots unstable at the start. Every number is Rust's (flutter_point, divergence, the
+// warnings); this file only formats them.
+import { store, renderer } from './store.js';
+import { fmt, pct } from './units.js';
+import { velSI, presSI, vText, qText, wText, isQ, modeLabel } from './quantities.js';
+
+export function makeSummary($, strips) {
+  const setField = (id, text, value) => {
+    const el = $(id);
+    el.textContent = text;
+    el.dataset.value = value === null || value === undefined ? '' : String(value);
+  };
+  renderer('summary', () => {
+    const an = store.result;
+    const f = an && an.flutter_point;
+    $('order').textContent = an ? `(order ${an.order})` : '';
+    if (f) {
+      setField('fv', vText(velSI(f.velocity)), velSI(f.velocity));
+      setField('fq', qText(presSI(f.dynamic_pressure)), presSI(f.dynamic_pressure));
+      setField('fw', wText(f.frequency), f.frequency);
+      $('fk').textContent = fmt(f.k, 5);
+      $('fm').textContent = f.mode_name ? `${f.mode}: ${f.mode_name}` : String(f.mode);
+    } else {
+      const none = an ? 'no flutter in the sweep range' : '—';
+      setField('fv', none, null); setField('fq', none, null); setField('fw', none, null);
+      $('fk').textContent = '—'; $('fm').textContent = '—';
+    }
+    const r = store.pk && store.pk.flutter_point;
+    $('rv').textContent = r ? vText(velSI(r.velocity)) : store.pk ? 'no flutter in the sweep range' : 'computing…';
+    $('rq').textContent = r ? qText(presSI(r.dynamic_pressure)) : '—';
+    $('rw').textContent = r ? wText(r.frequency) : '—';
+    const key = isQ() ? 'dynamic_pressure' : 'velocity';
+    $('rd').textContent = f && r ? `${pct(f[key], r[key])} in ${key === 'velocity' ? 'V' : 'q'}, ${pct(f.frequency, r.frequency)} in ω` : '—';
+    const d = an && an.divergence[0];
+    const rd = an && an.root_divergence && an.root_divergence[0];
+    const warn = (an && an.divergence_warnings) || [];
+    $('divergence').textContent = (d ? `static divergence: ${vText(velSI(d.velocity))}, q ${qText(presSI(d.dynamic_pressure))}` : an ? 'no static divergence in the sweep range' : '')
+      + (warn.length && rd ? ` (the fit's real root crosses zero at ${vText(velSI(rd.velocity))})` : '');
+    $('divergence').title = warn.join('\n');
+    const un = $('unstable');
+    const list = an ? an.unstable_at_start || [] : [];
+    un.hidden = list.length === 0;
+    un.textContent = list.length ? `unstable already at the start of the sweep (${list.map((b) => modeLabel(an.branches[b].mode)).join('; ')}): its flutter lies below the range — lower “from”` : '';
+    strips.setMark(f ? f.k : null);
+    const um = $('update-ms');
+    if (Number.isFinite(store.ms)) {
+      um.textContent = `${store.ms.toFixed(1)} ms`;
+      um.dataset.value = String(store.ms);
+    }
+    const es = store.stats;
+    if (es) { um.title = `round trip to the worker; sweep points: ${es.full} solved in full, ${es.continued} continued along the sweep, ${es.from_frame} from the last frame`; um.dataset.full = String(es.full); }
+  });
+}

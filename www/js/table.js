@@ -1,0 +1,86 @@
+// The method comparison table. Its rows are computed in the table's worker (client.js Table),
+// one at a time with progress, and cancelled by a new drag; the live row is the live result.
+import { store, renderer, invalidate } from './store.js';
+import { fmt, pct } from './units.js';
+import { velSI, presSI, vText, qText, isQ, TWO_PI } from './quantities.js';
+
+export const METHODS = [
+  ['pk', 'p-k (reference)'],
+  ['nonpade', 'non-Padé, current windows'],
+  ['nonpade-full', 'non-Padé, unrestricted (all k)'],
+  ['nonpade-real', 'non-Padé, real coefficients'],
+  ['pade:1', 'Padé n_L = 1'],
+  ['pade:2', 'Padé n_L = 2'],
+  ['pade:3', 'Padé n_L = 3'],
+  ['pade:4', 'Padé n_L = 4'],
+  ['ms', 'minimum-state'],
+  ['k', 'k-method'],
+];
+const RATIONAL = ['pade:1', 'pade:2', 'pade:3', 'pade:4', 'ms'];
+
+export const liveKey = () => (store.closed ? 'nonpade@cl' : 'nonpade');
+export const refKey = () => (store.closed ? 'pk@cl' : 'pk');
+export function tableKeys() {
+  const keys = [];
+  for (const [m] of METHODS) { keys.push(m); if (store.closed) keys.push(`${m}@cl`); }
+  return keys;
+}
+export const rationalKeys = () => tableKeys().filter((m) => RATIONAL.includes(m.split('@')[0]));
+/** The rows that depend on the windows (a drag makes them stale). */
+export const windowKeys = () => (store.closed ? ['nonpade-real', 'nonpade-real@cl', 'nonpade'] : ['nonpade-real']);
+
+export function makeTable($, tableClient) {
+  /** Ask for rows at the live state; the live row is the live result. */
+  const request = (keys) => {
+    const want = keys.filter((k) => k !== liveKey());
+    for (const k of want) store.table.delete(k);
+    invalidate('table');
+    tableClient.run(want, store.view.state);
+  };
+  renderer('table', () => render($));
+  return { request };
+}
+
+function render($) {
+  const body = $('method-table').querySelector('tbody');
+  if (store.result) store.table.set(liveKey(), { an: store.result, ms: store.ms });
+  const refRow = store.table.get(refKey());
+  const ref = refRow && refRow.an && refRow.an.flutter_point;
+  const key = isQ() ? 'dynamic_pressure' : 'velocity';
+  const labels = Object.fromEntries(METHODS);
+  const rows = tableKeys().map((m) => {
+    const [name, cl] = m.split('@');
+    const label = `${labels[name]}${cl ? ' — closed loop' : store.closed ? ' — open loop' : ''}`;
+    const tr = document.createElement('tr');
+    tr.dataset.method = m;
+    if (m === refKey()) tr.className = 'ref';
+    if (m === liveKey()) tr.className = 'live';
+    const r = store.table.get(m);
+    const range = r && r.an && r.an.pade_range;
+    const states = r && r.an && r.an.method.startsWith('ms:') ? ` N = ${r.an.method.slice(3)}` : '';
+    const cells = [range ? `${label}${states}, k ${fmt(range[0], 3)} to ${fmt(range[1], 3)}` : label];
+    if (!r) cells.push('…', '', '', '', '', '', '');
+    else if (r.error) cells.push({ err: r.error });
+    else {
+      const f = r.an.flutter_point;
+      if (f) cells.push(vText(velSI(f.velocity)), qText(presSI(f.dynamic_pressure)), fmt(f.frequency, 6), fmt(f.frequency / TWO_PI, 6), m === refKey() ? '—' : ref ? pct(f[key], ref[key]) : '…');
+      else cells.push('no flutter', '', '', '', '');
+      cells.push(String(r.an.order), Number.isFinite(r.ms) ? r.ms.toFixed(1) : '');
+    }
+    for (const c of cells) {
+      const td = document.createElement('td');
+      if (c && c.err) { td.colSpan = 7; td.className = 'err'; td.textContent = c.err; } else td.textContent = c;
+      tr.append(td);
+    }
+    if (r && r.an) {
+      const f = r.an.flutter_point;
+      tr.dataset.velocity = f ? String(velSI(f.velocity)) : '';
+      tr.dataset.frequency = f ? String(f.frequency) : '';
+      tr.dataset.order = String(r.an.order);
+      if (range) tr.dataset.padeRange = range.join(',');
+    }
+    return tr;
+  });
+  body.replaceChildren(...rows);
+  $('table-status').textContent = store.tableStatus;
+}

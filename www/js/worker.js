@@ -1,0 +1,47 @@
+// The numbers, in a module worker: one wasm session per worker. The page posts {id, op, args}
+// and receives {id, ok: true, value} or {id, ok: false, error}. Every rule lives in Rust; this
+// file only passes intents in and results out.
+import init, { Session, lastPanic, version, maxFileBytes } from '../pkg/flutterlab.js';
+
+const ready = init({ module_or_path: new URL('../pkg/flutterlab_bg.wasm', import.meta.url) });
+let session = null;
+
+function describe(e) {
+  if (e instanceof WebAssembly.RuntimeError) {
+    const p = lastPanic();
+    return `internal error in the solver${p ? `: ${p}` : ''} — please report it; reload the page to continue`;
+  }
+  return e && e.message ? e.message : String(e);
+}
+
+// a new data set replaces the old one only once it opened and analyzed
+function open(make) {
+  const s = make();
+  const opened = { info: s.info(), view: s.view(), analysis: s.analyze(), stats: s.engineStats() };
+  if (session) session.free();
+  session = s;
+  return opened;
+}
+
+const need = () => { if (!session) throw new Error('no data set is open'); return session; };
+
+const ops = {
+  hello: () => ({ version: version(), maxFileBytes: maxFileBytes() }),
+  open: (src) => open(() => (src.kind === 'json' ? Session.fromJson(src.text, src.name) : Session.fromNastran(src.map, src.bdf, src.op4, src.f06))),
+  apply: (intent) => need().apply(intent),
+  // a table row at a given state (the live worker's): the state is applied first when it differs
+  method: (name, closed, state) => { const s = need(); if (state) s.apply({ type: 'state', state }); return s.analyzeMethod(name, closed); },
+  fit: (i, j, points) => need().fitCurves(i, j, points),
+  toJson: () => need().toJson(),
+};
+
+self.onmessage = async (e) => {
+  const { id, op, args } = e.data;
+  try {
+    await ready;
+    const value = ops[op](...args);
+    self.postMessage({ id, ok: true, value });
+  } catch (err) {
+    self.postMessage({ id, ok: false, error: describe(err) });
+  }
+};
