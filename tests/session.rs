@@ -60,3 +60,48 @@ fn fit_curves_follow_the_analytic_forces_over_a_tight_window() {
     // the view is the window widened by two tabular k on each side
     assert!((c.view.0 - 0.22).abs() < 1e-12 && (c.view.1 - 0.38).abs() < 1e-12, "{:?}", c.view);
 }
+
+/// The page's intents, as serde JSON: a window moved, a rule, the Padé range and the loop each
+/// give what the command line gives for the same settings; and a second session set to the
+/// first's `State` (the table worker's path) gives the same numbers for every method.
+#[test]
+fn intents_give_the_command_lines_numbers_and_a_state_copies_a_session() {
+    use flutterlab::session::Intent;
+    let model = bah_model();
+    let mut s = Session::new(model.clone()).unwrap();
+    let intent = |j: serde_json::Value| -> Intent { serde_json::from_value(j).unwrap() };
+    let mode = s.analyze().unwrap().flutter_point().unwrap().mode;
+    let an = s.apply_and_analyze(intent(serde_json::json!({"type": "window", "row": mode, "kmin": 0.1, "kmax": 0.5}))).unwrap().unwrap();
+    let cli = flutter::analyze(&model, &s.settings_for(Method::NonPade, Windows::Given(s.windows.clone()))).unwrap();
+    assert!(rel(an.flutter_point().unwrap().velocity, cli.flutter_point().unwrap().velocity) < 1e-9);
+    // the full rule: the block's first and last k in every row, as --windows full
+    s.apply(intent(serde_json::json!({"type": "rule", "rule": "full"}))).unwrap();
+    let full = flutter::analyze(&model, &s.settings_for(Method::NonPade, Windows::Full)).unwrap();
+    assert_eq!(s.windows, full.windows);
+    let v = s.view().unwrap();
+    assert_eq!(v.full, full.windows);
+    assert!(v.window_points.iter().all(|&n| n == v.k.len()), "full windows hold every tabular k");
+    // a refused intent changes nothing
+    let before = s.state();
+    assert!(s.apply(intent(serde_json::json!({"type": "window", "row": 0, "kmin": 0.05, "kmax": 0.1}))).is_err());
+    assert_eq!(s.state(), before);
+    // a batch, then a copy through State
+    s.apply(intent(serde_json::json!({"type": "batch", "intents": [
+        {"type": "window", "row": mode, "kmin": 0.05, "kmax": 0.5},
+        {"type": "pade-range", "range": [0.001, 1.0]},
+        {"type": "zero-c0", "col": 0, "on": true}
+    ]}))).unwrap();
+    let mut t = Session::new(model.clone()).unwrap();
+    t.apply(Intent::State { state: s.state() }).unwrap();
+    assert_eq!(t.state(), s.state());
+    for m in ["nonpade", "pk", "pade:2"] {
+        let (a, b) = (s.analyze_method(m, false).unwrap(), t.analyze_method(m, false).unwrap());
+        let (fa, fb) = (a.flutter_point().unwrap(), b.flutter_point().unwrap());
+        assert!(rel(fa.velocity, fb.velocity) < 1e-9, "{m}: {} vs {}", fa.velocity, fb.velocity);
+    }
+    // and the command line agrees with the copied session's Padé row
+    let mut cs = s.settings_for(Method::Pade(2), Windows::Given(s.windows.clone()));
+    cs.pade_range = Some((0.001, 1.0));
+    let cli = flutter::analyze(&model, &cs).unwrap();
+    assert!(rel(t.analyze_method("pade:2", false).unwrap().flutter_point().unwrap().velocity, cli.flutter_point().unwrap().velocity) < 1e-9);
+}

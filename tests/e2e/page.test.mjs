@@ -408,6 +408,49 @@ test('once loaded the page keeps working offline', async () => {
   }
 });
 
+test('a 40-mode wing: the page answers a click within 50 ms while the table computes, and the table finishes', async () => {
+  const file = path.join(tmp, 'goland40.json');
+  const g = spawnSync(bin, ['generate', 'goland', '--modes', '40', '--elements', '80', '-o', file], { encoding: 'utf8' });
+  assert.equal(g.status, 0, g.stderr);
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.setInputFiles('[data-testid=file-input]', file);
+  await flutterChange(before);
+  const want = onset(cli(['analyze', file, '--json']));
+  // the page shows SI; the wing's data (and the command line) are in ft/s
+  const toSI = await page.evaluate(() => window.flutterlab.info.to_si.velocity);
+  assert.ok(rel(await value('flutter-velocity') / toSI, want.velocity) < 1e-6);
+  await page.waitForFunction(() => /computing/.test(document.querySelector('[data-testid=table-status]').textContent), null, { timeout: 20000 });
+  // the delay from each click to its handler (the event's time stamp to the handler's run),
+  // the page's long tasks, and the longest gap of a 10 ms timer, while the table computes
+  await page.evaluate(() => {
+    window.__delays = [];
+    document.addEventListener('click', (e) => window.__delays.push(performance.now() - e.timeStamp), true);
+    window.__gap = 0;
+    let last = performance.now();
+    window.__timer = setInterval(() => { const t = performance.now(); window.__gap = Math.max(window.__gap, t - last); last = t; }, 10);
+    window.__long = [];
+    new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__long.push(`${e.duration.toFixed(0)}ms@${(e.startTime / 1000).toFixed(2)}s`); }).observe({ type: 'longtask' });
+  });
+  for (let i = 0; i < 6; i++) { await page.click('#w-log'); await page.waitForTimeout(150); }
+  const [delays, gap, still, long] = await page.evaluate(() => { clearInterval(window.__timer); return [window.__delays, window.__gap, document.querySelector('[data-testid=table-status]').textContent, window.__long]; });
+  console.log(`40-mode wing while the table computes: click delays ${delays.map((d) => d.toFixed(1)).join(', ')} ms; longest timer gap ${gap.toFixed(1)} ms; long tasks ${long.join(' ')}`);
+  assert.ok(still, 'the table was still computing while the clicks were answered');
+  assert.equal(delays.length, 6);
+  assert.ok(Math.max(...delays) < 50, `click delays ${delays.map((d) => d.toFixed(1)).join(', ')} ms`);
+  // no task on the page's thread took 50 ms or more (the browser's long-task entries; a 10 ms
+  // timer's gap also counts time the two busy workers take the machine's two cores, so it is
+  // printed, not asserted)
+  assert.deepEqual(long, [], `long tasks on the page's thread: ${long.join(' ')}`);
+  assert.equal(await page.isChecked('#w-log'), true, 'six clicks left the box as it was');
+  // the table finishes, and its p-k row is the command line's
+  await page.waitForFunction(() => !document.querySelector('[data-testid=table-status]').textContent, null, { timeout: 600000 });
+  const pk = onset(cli(['analyze', file, '--method', 'pk', '--json']));
+  const row = page.locator('[data-testid=method-table] tr[data-method=pk]');
+  assert.ok(rel(parseFloat(await row.getAttribute('data-velocity')) / toSI, pk.velocity) < 1e-6);
+  const rows = await page.$$eval('[data-testid=method-table] tr[data-method]', (trs) => trs.map((t) => [t.dataset.method, t.dataset.order || t.textContent.slice(0, 60)]));
+  assert.ok(rows.every(([, o]) => /^\d+$/.test(o)), `every row computed: ${JSON.stringify(rows)}`);
+});
+
 test('no console errors and no request outside the page\'s origin', () => {
   assert.deepEqual(consoleErrors, []);
   assert.deepEqual(foreign, []);
