@@ -6,7 +6,8 @@
 //    grabbed right of its window, which moves k_max there, then dragged left and right across
 //    the tabular k; each frame that moved the window runs the page's one update (refit of that
 //    row, the sweep continued from the previous frame, tracking, crossings, summary, plots, the
-//    live table row), whose time the page shows in data-testid=update-ms.
+//    live table row); data-testid=update-ms shows the round trip of each intent to the live
+//    worker and back (the apply in wasm, both structured clones, the wait for the worker).
 // 3. The same through the number inputs (k_max between two tabular k), as before.
 import path from 'node:path';
 import { chromium } from 'playwright-core';
@@ -47,10 +48,15 @@ const n = await page.evaluate(() => document.querySelectorAll('#strips .strip').
 const strip = page.locator(`[data-testid=window-strip-${mode}]`);
 await strip.scrollIntoViewIfNeeded();
 const box = await strip.boundingBox();
-const readMs = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => { const u = document.querySelector('[data-testid=update-ms]'); r(`${u.dataset.value}|${u.dataset.full}`); }))));
+// the page computes in a worker: wait until it answered every intent, then one frame
+const readMs = () => page.evaluate(() => new Promise((r) => {
+  const poll = () => (document.body.dataset.live === 'idle' ? requestAnimationFrame(() => { const u = document.querySelector('[data-testid=update-ms]'); r(`${u.dataset.value}|${u.dataset.full}|${u.dataset.worker}`); }) : requestAnimationFrame(poll));
+  poll();
+}));
 const y = box.y + box.height / 2;
 const drag = [];
 const fulls = [];
+const inWorker = [];
 let last = await readMs();
 await page.mouse.move(box.x + box.width - 8, y);
 await page.mouse.down();
@@ -60,7 +66,7 @@ for (let rep = 0; rep < 2; rep++) {
     const u = rep % 2 === 0 ? 1 - j / steps : j / steps;
     await page.mouse.move(box.x + box.width * (0.45 + 0.55 * u) - 8, y);
     const ms = await readMs();
-    if (ms !== last) { drag.push(parseFloat(ms)); fulls.push(Number(ms.split('|')[1])); }
+    if (ms !== last) { drag.push(parseFloat(ms)); fulls.push(Number(ms.split('|')[1])); inWorker.push(Number(ms.split('|')[2])); }
     last = ms;
   }
 }
@@ -68,7 +74,7 @@ await page.mouse.up();
 
 // 3. number inputs
 const inputs = await page.evaluate(async ({ mode, steps }) => {
-  const frame = () => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+  const frame = () => new Promise((r) => { const poll = () => (document.body.dataset.live === 'idle' ? requestAnimationFrame(r) : requestAnimationFrame(poll)); requestAnimationFrame(poll); });
   const hi = document.querySelector(`[data-testid=window-kmax-${mode}]`);
   const times = [];
   for (let i = 0; i < steps; i++) {
@@ -82,7 +88,7 @@ const inputs = await page.evaluate(async ({ mode, steps }) => {
 
 console.log(`\nflutterlab browser benchmark (Chromium ${browser.version()}): BAH plane, ${n} modes, ${points} sweep points`);
 console.log(`page load to the first flutter point, ${loads.length} fresh contexts: median ${median(loads).toFixed(0)} ms (min ${Math.min(...loads).toFixed(0)}, max ${Math.max(...loads).toFixed(0)}); goal <= 400 ms`);
-console.log(`live update, mouse drag on window-strip-${mode}, ${drag.length} updates: median ${median(drag).toFixed(2)} ms, p10 ${pct(drag, 0.1).toFixed(2)} ms, p90 ${pct(drag, 0.9).toFixed(2)} ms, median ${median(fulls)} of ${points} sweep points solved in full; goal <= 4 ms`);
+console.log(`live update, mouse drag on window-strip-${mode}, ${drag.length} updates: median ${median(drag).toFixed(2)} ms, p10 ${pct(drag, 0.1).toFixed(2)} ms, p90 ${pct(drag, 0.9).toFixed(2)} ms, median ${median(fulls)} of ${points} sweep points solved in full; goal <= 4 ms (round trip; ${median(inWorker).toFixed(2)} ms of it is the apply in the worker)`);
 console.log(`live update, k_max of row ${mode} through its input, ${inputs.length} updates: median ${median(inputs).toFixed(2)} ms, p10 ${pct(inputs, 0.1).toFixed(2)} ms, p90 ${pct(inputs, 0.9).toFixed(2)} ms`);
 await ctx.close();
 await browser.close();

@@ -1,3 +1,4 @@
+import { note } from './store.js';
 // The page's side of the workers. `Rpc` is one worker with promise calls. `Live` sends the
 // page's intents to the live worker: one apply in flight, and what arrives meanwhile waits as
 // one batch (a row's newer window replaces its older one, a newer gain the older), so every
@@ -6,12 +7,14 @@
 // once (the worker is ended and a fresh one reopens the data set).
 
 export class Rpc {
-  constructor() { this.start(); }
+  constructor(lazy = false) { if (!lazy) this.start(); }
   start() {
     this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
     this.calls = new Map();
     this.next = 0;
     this.worker.onmessage = (e) => {
+      const t0 = performance.now();
+      queueMicrotask(() => note('message', performance.now() - t0));
       const c = this.calls.get(e.data.id);
       if (!c) return;
       this.calls.delete(e.data.id);
@@ -30,7 +33,8 @@ export class Rpc {
       this.worker.postMessage({ id, op, args });
     });
   }
-  get busy() { return this.calls.size > 0; }
+  get busy() { return !!this.calls && this.calls.size > 0; }
+  get started() { return !!this.worker; }
   /** End the worker now (whatever it computes is dropped) and start a fresh one. */
   restart() {
     this.worker.terminate();
@@ -88,7 +92,8 @@ export class Live {
 export class Table {
   /** onRow(key, {an | error, ms}), onProgress(text) */
   constructor(onRow, onProgress) {
-    this.rpc = new Rpc();
+    // started with the first data set, so that it does not compete with the page's first load
+    this.rpc = new Rpc(true);
     this.onRow = onRow;
     this.onProgress = onProgress;
     this.queue = [];
@@ -100,6 +105,7 @@ export class Table {
   /** A new data set: the queue is dropped and the worker opens it. */
   open(source) {
     this.cancel();
+    if (!this.rpc.started) this.rpc.start();
     this.source = source;
     this.opened = this.rpc.call('open', source).catch(() => null);
   }
@@ -116,10 +122,12 @@ export class Table {
    *  Returns the keys of the rows that were not computed. */
   cancel() {
     const dropped = [...(this.current ? [this.current] : []), ...this.queue.map((q) => q.key)];
+    const computing = !!this.current;
     this.queue = [];
     this.current = null;
     this.generation++;
-    if (this.running || this.rpc.busy) {
+    // only a row being computed ends the worker (one that is opening the data set goes on)
+    if (computing) {
       this.rpc.restart();
       this.running = false;
       if (this.source) this.opened = this.rpc.call('open', this.source).catch(() => null);

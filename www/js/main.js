@@ -2,7 +2,7 @@
 // every intent with the new analysis; the table's computes the comparison rows and is
 // cancelled by a drag). This file wires the controls to intents and the results to the store;
 // everything is drawn in the store's one redraw per animation frame.
-import { store, renderer, invalidate } from './store.js';
+import { store, invalidate, slowest, note } from './store.js';
 import { Rpc, Live, Table } from './client.js';
 import { Strips } from './strips.js';
 import { useSystems } from './units.js';
@@ -21,10 +21,12 @@ let strips, padeStrip, tableApi, control;
 // rows a drag cancelled, computed again once the drag settles
 const resume = new Set();
 let settleTimer = 0;
+let fitDirty = false;
 
 const table = new Table(
   (key, row) => {
     store.table.set(key, row);
+    store.tableVersion = (store.tableVersion || 0) + 1;
     if (key === refKey()) { store.pk = row.an || null; invalidate('summary', 'plots'); }
     invalidate('table');
   },
@@ -33,6 +35,7 @@ const table = new Table(
 
 const live = new Live(rpc, onResult, onRefused);
 window.flutterlab = store; // for tests and the console: the store (info, view, result)
+store.slowest = slowest;
 
 function busy() { document.body.dataset.live = live.idle ? 'idle' : 'busy'; }
 
@@ -44,9 +47,16 @@ function send(intent, kind) {
 }
 
 function onResult(res, ms, kinds) {
+  const t0 = performance.now();
+  handle(res, ms, kinds);
+  note('result', performance.now() - t0);
+}
+
+function handle(res, ms, kinds) {
   store.view = res.view;
   if (res.analysis) { store.result = res.analysis; store.error = ''; } else store.error = res.error;
   store.ms = ms;
+  store.workerMs = res.worker_ms;
   store.stats = res.stats;
   showError(store.error);
   const has = (...k) => k.some((x) => kinds.has(x));
@@ -54,15 +64,18 @@ function onResult(res, ms, kinds) {
   if (live.idle) strips.setWindows(store.view.state.windows);
   strips.setCounts(store.view.window_points, store.info.min_window_points);
   if (has('sweep', 'loop', 'gain', 'gain-set', 'pade')) buildPadeStrip();
-  if (has('sweep', 'loop')) { store.pk = null; store.table = new Map(); resume.clear(); tableApi.request(tableKeys()); }
+  if (has('sweep', 'loop')) { store.pk = null; store.table = new Map(); store.tableVersion++; resume.clear(); tableApi.request(tableKeys()); }
   if (has('gain', 'gain-set')) {
     store.pk = store.closed ? null : store.pk;
     for (const k of [...store.table.keys()]) if (k.endsWith('@cl') && k !== liveKey()) store.table.delete(k);
+    store.tableVersion++;
     settle(tableKeys().filter((k) => k.endsWith('@cl')), 200);
   }
   if (has('window', 'rule', 'zero')) settle(windowKeys(), 150);
   if (has('pade')) tableApi.request(rationalKeys());
-  if (has('window', 'rule', 'zero', 'pade', 'sweep', 'loop')) drawFit();
+  // the fit plot follows once the intents rest (it shares the live worker)
+  if (has('window', 'rule', 'zero', 'pade', 'sweep', 'loop')) fitDirty = true;
+  if (fitDirty && live.idle) { fitDirty = false; drawFit(); }
   invalidate('summary', 'plots', 'table');
   busy();
 }
@@ -135,6 +148,7 @@ async function open(source, sample) {
     const res = await rpc.call('open', source);
     adopt(res, source);
     store.ms = performance.now() - t0;
+    store.workerMs = NaN;
     store.sample = sample;
     $('sample').value = sample;
     showError('');
@@ -157,6 +171,7 @@ function adopt(res, source) {
   store.source = source;
   store.pk = null;
   store.table = new Map();
+  store.tableVersion = (store.tableVersion || 0) + 1;
   store.closed = false;
   store.gain = NaN;
   store.ctlOriginal = res.view.state.control;

@@ -10,6 +10,7 @@ export const store = {
   error: '', // the live analysis's error, if any
   pk: null, // the p-k reference of the current loop
   table: new Map(), // key -> {an | error, ms}
+  tableVersion: 0, // counts changes of the rows other than the live one
   tableStatus: '',
   system: 'SI', // display units
   entry: [0, 0], // the Q entry of the fit plot
@@ -48,8 +49,19 @@ function flush() {
   frame = 0;
   const now = new Set(dirty);
   dirty.clear();
-  for (const [part, fn] of order) if (now.has(part) || now.has('all')) fn();
+  for (const [part, fn] of order) {
+    if (!(now.has(part) || now.has('all'))) continue;
+    const t0 = performance.now();
+    fn();
+    note(part, performance.now() - t0);
+  }
   const more = [...extra.values()];
   extra.clear();
   for (const fn of more) fn();
+}
+
+/** The longest run of each part of the page's work (window.flutterlab.slowest: for tests). */
+export const slowest = {};
+export function note(part, ms) {
+  if (!(slowest[part] >= ms)) slowest[part] = ms;
 }

@@ -49,6 +49,10 @@ export function makeSummary($, strips) {
       um.dataset.value = String(store.ms);
     }
     const es = store.stats;
-    if (es) { um.title = `round trip to the worker; sweep points: ${es.full} solved in full, ${es.continued} continued along the sweep, ${es.from_frame} from the last frame`; um.dataset.full = String(es.full); }
+    if (es) {
+      um.title = `round trip to the live worker${Number.isFinite(store.workerMs) ? ` (${store.workerMs.toFixed(1)} ms of it in the worker)` : ''}; sweep points: ${es.full} solved in full, ${es.continued} continued along the sweep, ${es.from_frame} from the last frame`;
+      um.dataset.full = String(es.full);
+      um.dataset.worker = Number.isFinite(store.workerMs) ? String(store.workerMs) : '';
+    }
   });
 }

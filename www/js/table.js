@@ -34,6 +34,7 @@ export function makeTable($, tableClient) {
   const request = (keys) => {
     const want = keys.filter((k) => k !== liveKey());
     for (const k of want) store.table.delete(k);
+    store.tableVersion = (store.tableVersion || 0) + 1;
     invalidate('table');
     tableClient.run(want, store.view.state);
   };
@@ -41,46 +42,58 @@ export function makeTable($, tableClient) {
   return { request };
 }
 
+let lastVersion = -1;
+let lastKeys = '';
+
 function render($) {
   const body = $('method-table').querySelector('tbody');
   if (store.result) store.table.set(liveKey(), { an: store.result, ms: store.ms });
+  $('table-status').textContent = store.tableStatus;
+  // only the live row changed (a drag): that row alone is rebuilt
+  const keys = tableKeys().join() + store.system;
+  if (keys === lastKeys && store.tableVersion === lastVersion) {
+    const tr = body.querySelector(`tr[data-method="${liveKey()}"]`);
+    if (tr) { tr.replaceWith(row(liveKey())); return; }
+  }
+  lastKeys = keys;
+  lastVersion = store.tableVersion;
+  body.replaceChildren(...tableKeys().map(row));
+}
+
+function row(m) {
   const refRow = store.table.get(refKey());
   const ref = refRow && refRow.an && refRow.an.flutter_point;
   const key = isQ() ? 'dynamic_pressure' : 'velocity';
   const labels = Object.fromEntries(METHODS);
-  const rows = tableKeys().map((m) => {
-    const [name, cl] = m.split('@');
-    const label = `${labels[name]}${cl ? ' — closed loop' : store.closed ? ' — open loop' : ''}`;
-    const tr = document.createElement('tr');
-    tr.dataset.method = m;
-    if (m === refKey()) tr.className = 'ref';
-    if (m === liveKey()) tr.className = 'live';
-    const r = store.table.get(m);
-    const range = r && r.an && r.an.pade_range;
-    const states = r && r.an && r.an.method.startsWith('ms:') ? ` N = ${r.an.method.slice(3)}` : '';
-    const cells = [range ? `${label}${states}, k ${fmt(range[0], 3)} to ${fmt(range[1], 3)}` : label];
-    if (!r) cells.push('…', '', '', '', '', '', '');
-    else if (r.error) cells.push({ err: r.error });
-    else {
-      const f = r.an.flutter_point;
-      if (f) cells.push(vText(velSI(f.velocity)), qText(presSI(f.dynamic_pressure)), fmt(f.frequency, 6), fmt(f.frequency / TWO_PI, 6), m === refKey() ? '—' : ref ? pct(f[key], ref[key]) : '…');
-      else cells.push('no flutter', '', '', '', '');
-      cells.push(String(r.an.order), Number.isFinite(r.ms) ? r.ms.toFixed(1) : '');
-    }
-    for (const c of cells) {
-      const td = document.createElement('td');
-      if (c && c.err) { td.colSpan = 7; td.className = 'err'; td.textContent = c.err; } else td.textContent = c;
-      tr.append(td);
-    }
-    if (r && r.an) {
-      const f = r.an.flutter_point;
-      tr.dataset.velocity = f ? String(velSI(f.velocity)) : '';
-      tr.dataset.frequency = f ? String(f.frequency) : '';
-      tr.dataset.order = String(r.an.order);
-      if (range) tr.dataset.padeRange = range.join(',');
-    }
-    return tr;
-  });
-  body.replaceChildren(...rows);
-  $('table-status').textContent = store.tableStatus;
+  const [name, cl] = m.split('@');
+  const label = `${labels[name]}${cl ? ' — closed loop' : store.closed ? ' — open loop' : ''}`;
+  const tr = document.createElement('tr');
+  tr.dataset.method = m;
+  if (m === refKey()) tr.className = 'ref';
+  if (m === liveKey()) tr.className = 'live';
+  const r = store.table.get(m);
+  const range = r && r.an && r.an.pade_range;
+  const states = r && r.an && r.an.method.startsWith('ms:') ? ` N = ${r.an.method.slice(3)}` : '';
+  const cells = [range ? `${label}${states}, k ${fmt(range[0], 3)} to ${fmt(range[1], 3)}` : label];
+  if (!r) cells.push('…', '', '', '', '', '', '');
+  else if (r.error) cells.push({ err: r.error });
+  else {
+    const f = r.an.flutter_point;
+    if (f) cells.push(vText(velSI(f.velocity)), qText(presSI(f.dynamic_pressure)), fmt(f.frequency, 6), fmt(f.frequency / TWO_PI, 6), m === refKey() ? '—' : ref ? pct(f[key], ref[key]) : '…');
+    else cells.push('no flutter', '', '', '', '');
+    cells.push(String(r.an.order), Number.isFinite(r.ms) ? r.ms.toFixed(1) : '');
+  }
+  for (const c of cells) {
+    const td = document.createElement('td');
+    if (c && c.err) { td.colSpan = 7; td.className = 'err'; td.textContent = c.err; } else td.textContent = c;
+    tr.append(td);
+  }
+  if (r && r.an) {
+    const f = r.an.flutter_point;
+    tr.dataset.velocity = f ? String(velSI(f.velocity)) : '';
+    tr.dataset.frequency = f ? String(f.frequency) : '';
+    tr.dataset.order = String(r.an.order);
+    if (range) tr.dataset.padeRange = range.join(',');
+  }
+  return tr;
 }

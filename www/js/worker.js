@@ -28,7 +28,9 @@ const need = () => { if (!session) throw new Error('no data set is open'); retur
 const ops = {
   hello: () => ({ version: version(), maxFileBytes: maxFileBytes() }),
   open: (src) => open(() => (src.kind === 'json' ? Session.fromJson(src.text, src.name) : Session.fromNastran(src.map, src.bdf, src.op4, src.f06))),
-  apply: (intent) => need().apply(intent),
+  // the time of the apply in the worker travels with its result (the page shows it beside the
+  // round trip)
+  apply: (intent) => { const t0 = performance.now(); const r = need().apply(intent); r.worker_ms = performance.now() - t0; return r; },
   // a table row at a given state (the live worker's): the state is applied first when it differs
   method: (name, closed, state) => { const s = need(); if (state) s.apply({ type: 'state', state }); return s.analyzeMethod(name, closed); },
   fit: (i, j, points) => need().fitCurves(i, j, points),
