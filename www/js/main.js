@@ -16,7 +16,8 @@ import { makeControlPanel } from './control-panel.js';
 
 const $ = (id) => document.getElementById(id);
 const rpc = new Rpc();
-let maxBytes = 256 * 2 ** 20;
+// the format's file limit, from the worker's first answer
+let helloP = null;
 let strips, padeStrip, tableApi, control;
 // rows a drag cancelled, computed again once the drag settles
 const resume = new Set();
@@ -217,7 +218,7 @@ function wire() {
     try { await open({ kind: 'json', text: await fetchSample(f), name: f }, f); } catch (e) { showError(e.message); }
   });
   const files = async (list) => {
-    try { await open(await sourceOfFiles(list, maxBytes), ''); } catch (e) { showError(e.message); }
+    try { await open(await sourceOfFiles(list, (await helloP).maxFileBytes), ''); } catch (e) { showError(e.message); }
   };
   $('file').addEventListener('change', async () => { const f = $('file').files; if (f && f.length) await files(f); $('file').value = ''; });
   document.addEventListener('dragover', (e) => { e.preventDefault(); document.body.classList.add('dragging'); });
@@ -242,7 +243,7 @@ async function main() {
   performance.mark('flutterlab-start');
   document.body.dataset.live = 'busy';
   // the worker compiles the wasm module while the sample list and the opening sample arrive
-  const helloP = rpc.call('hello');
+  helloP = rpc.call('hello');
   const manifestP = fetch('data/samples.json').then((r) => r.json());
   const wanted = new URLSearchParams(location.search).get('sample');
   const firstP = manifestP.then((m) => (m.samples.some((s) => s.file === wanted) ? wanted : m.default));
@@ -250,7 +251,6 @@ async function main() {
   textP.catch(() => {});
   wire();
   const [hello, manifest] = await Promise.all([helloP, manifestP]);
-  maxBytes = hello.maxFileBytes;
   $('version').textContent = hello.version;
   const sel = $('sample');
   const blank = document.createElement('option');
