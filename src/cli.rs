@@ -21,6 +21,8 @@ usage:
       [--from X --to Y] [--points N] [--spline linear|cubic] [--lags B1,B2,...]
       [--pade-range KMIN,KMAX] [--pade-exact on|off]
       [--closed-loop [--gain G]] [--json | --jsonl] [--roots] [--threads N]
+  flutterlab sensitivity DATA.json [analyze options] [--json]
+      the change of the flutter point (%) when each row's k_min or k_max moves one tabular k
   flutterlab import nastran --bdf DECK.bdf --op4 QHH.op4 [--f06 RUN.f06] -o OUT.json
       [--name NAME] [--description TEXT] [--refc C --rhoref RHO --mach M --k K1,K2,...]
       [--units SI|US] [--length-unit m|ft|in]
@@ -402,6 +404,24 @@ pub fn run(args: &[String]) -> Result<String> {
                     |path, e| format!("== {path}\nerror: {e}\n\n"),
                     "see their tables",
                 ),
+            }
+        }
+        "sensitivity" => {
+            let a = parse_args(&args[1..], &["--mach", "--method", "--windows", "--sweep", "--density", "--velocity", "--from", "--to", "--points", "--spline", "--zero-c0", "--gain", "--threads"], &["--json", "--closed-loop"])?;
+            if let Some(t) = a.vals.get("--threads") {
+                let n: usize = t.parse().ok().filter(|&n| n >= 1).ok_or_else(|| Error::Settings(format!("--threads {t:?}: expected a whole number of at least 1")))?;
+                crate::flutter::set_default_threads(n);
+            }
+            let [path] = a.pos.as_slice() else {
+                return Err(Error::Settings("sensitivity needs one DATA.json file".into()));
+            };
+            let model = Model::from_json_str(&read_file(path)?, Some(path))?;
+            let settings = settings_from(&a, &model).map_err(|e| e.in_file(path))?;
+            let (base, rows) = crate::sensitivity::sensitivity(&model, &settings).map_err(|e| e.in_file(path))?;
+            if a.flags.iter().any(|f| f == "--json") {
+                Ok(format!("{}\n", crate::sensitivity::to_json(&model, &base, &rows)))
+            } else {
+                Ok(crate::sensitivity::to_table(&model, &base, &rows))
             }
         }
         "import" => {

@@ -23,6 +23,7 @@ pub mod model;
 pub mod nastran;
 pub mod numeric;
 pub mod report;
+pub mod sensitivity;
 pub mod session;
 pub mod units;
 pub mod cli;

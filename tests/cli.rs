@@ -269,3 +269,46 @@ fn threads_option_leaves_the_report_unchanged() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("--threads") && err.lines().count() == 1, "{err}");
 }
+
+/// `sensitivity`: each row's four numbers are the change of V_F that `analyze --windows` gives
+/// for the moved windows (the independent route: the analysis run again from the command line).
+#[test]
+fn sensitivity_numbers_are_the_command_lines_moved_windows() {
+    let data = import_bah();
+    let o = flutterlab(&["sensitivity", &data, "--mach", "0.2", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v0 = s["flutter_point"]["velocity"].as_f64().unwrap();
+    let rows = s["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 10);
+    let windows: Vec<(f64, f64)> = rows.iter().map(|r| (r["window"][0].as_f64().unwrap(), r["window"][1].as_f64().unwrap())).collect();
+    let model: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&data).unwrap()).unwrap();
+    let k: Vec<f64> = model["aero"][1]["k"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let idx = |x: f64| k.iter().position(|&y| y == x).expect("windows on tabular k");
+    let flutter_row = s["flutter_point"]["mode"].as_u64().unwrap() as usize;
+    let mut checked = 0;
+    for (row, (name, da, db)) in [(flutter_row, ("kmax_up", 0, 1)), (flutter_row, ("kmin_down", -1, 0)), (0, ("kmax_down", 0, -1))] {
+        let (a, b) = (idx(windows[row].0) as isize + da, idx(windows[row].1) as isize + db);
+        let got = &rows[row][name];
+        if a < 0 || b as usize >= k.len() || b - a + 1 < 3 {
+            assert!(got.is_null(), "row {row} {name}: the move is impossible, so no number: {got}");
+            continue;
+        }
+        let mut w = windows.clone();
+        w[row] = (k[a as usize], k[b as usize]);
+        let wf = tmp("moved.json");
+        std::fs::write(&wf, serde_json::to_string(&w.iter().map(|p| vec![p.0, p.1]).collect::<Vec<_>>()).unwrap()).unwrap();
+        let r = flutterlab(&["analyze", &data, "--mach", "0.2", "--windows", &wf, "--json"]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let an: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+        let v = an["flutter_point"]["velocity"].as_f64().unwrap();
+        let want = 100.0 * (v - v0) / v0;
+        assert!((got.as_f64().unwrap() - want).abs() <= 1e-9 * want.abs().max(1e-6), "row {row} {name}: {got} vs {want}");
+        checked += 1;
+    }
+    assert!(checked >= 2, "{checked} moves checked");
+    // the readable table names every row
+    let t = flutterlab(&["sensitivity", &data, "--mach", "0.2"]);
+    assert!(t.status.success());
+    assert_eq!(String::from_utf8_lossy(&t.stdout).lines().filter(|l| l.trim_start().starts_with(|c: char| c.is_ascii_digit())).count(), 10);
+}

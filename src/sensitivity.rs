@@ -1,0 +1,95 @@
+//! How much the flutter point depends on each row's window: for every mode row, the change of
+//! the flutter velocity (or dynamic pressure, in a dynamic-pressure sweep), in percent, when
+//! the row's k_min or k_max moves one tabular k down or up with the other windows kept
+//! (`flutterlab sensitivity`, and the page's numbers beside each strip). A move that leaves the
+//! table or the window with fewer than [`crate::fit::MIN_WINDOW_POINTS`] tabular k is not made.
+
+use crate::error::{Error, Result};
+use crate::fit::{self, Window};
+use crate::flutter::{self, Analysis, Method, Settings, Windows};
+use crate::model::{Model, SweepKind};
+
+/// The four moves of one row's window: percent change of the flutter point, None where the
+/// move cannot be made, or where the moved windows have no flutter point in the sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RowSensitivity {
+    /// k_min one tabular k down.
+    pub kmin_down: Option<f64>,
+    /// k_min one tabular k up.
+    pub kmin_up: Option<f64>,
+    /// k_max one tabular k down.
+    pub kmax_down: Option<f64>,
+    /// k_max one tabular k up.
+    pub kmax_up: Option<f64>,
+}
+
+/// The sensitivity of the non-Padé flutter point to every row's window, around the windows of
+/// `settings` (auto, seed, full or given): the base analysis and one result per row.
+pub fn sensitivity(model: &Model, settings: &Settings) -> Result<(Analysis, Vec<RowSensitivity>)> {
+    if settings.method != Method::NonPade {
+        return Err(Error::Settings(format!("sensitivity is that of the non-Padé windows; --method {} has none", settings.method.name())));
+    }
+    let base = flutter::analyze(model, settings)?;
+    let key = |an: &Analysis| an.flutter_point().map(|f| if settings.sweep.kind == SweepKind::DynamicPressure { f.dynamic_pressure } else { f.velocity });
+    let Some(v0) = key(&base) else {
+        return Err(Error::Settings("no flutter point in the sweep range: there is nothing to be sensitive".into()));
+    };
+    let block = &model.aero[model.block_index(settings.mach)?];
+    let k = &block.k;
+    let windows = base.windows.clone();
+    let nearest = |x: f64| (0..k.len()).min_by(|&a, &b| (k[a] - x).abs().total_cmp(&(k[b] - x).abs())).unwrap_or(0);
+    let mut out = Vec::with_capacity(windows.len());
+    for (row, w) in windows.iter().enumerate() {
+        let (ia, ib) = (nearest(w.0), nearest(w.1));
+        let moved = |a: isize, b: isize| -> Result<Option<f64>> {
+            if a < 0 || b as usize >= k.len() || (b - a + 1) < fit::MIN_WINDOW_POINTS as isize {
+                return Ok(None);
+            }
+            let mut ws: Vec<Window> = windows.clone();
+            ws[row] = (k[a as usize], k[b as usize]);
+            let mut s = settings.clone();
+            s.windows = Windows::Given(ws);
+            let an = flutter::analyze(model, &s)?;
+            Ok(key(&an).map(|v| 100.0 * (v - v0) / v0))
+        };
+        let (a, b) = (ia as isize, ib as isize);
+        out.push(RowSensitivity { kmin_down: moved(a - 1, b)?, kmin_up: moved(a + 1, b)?, kmax_down: moved(a, b - 1)?, kmax_up: moved(a, b + 1)? });
+    }
+    Ok((base, out))
+}
+
+/// The sensitivity as JSON: the base flutter point and windows, and per row its window and the
+/// four changes in percent (null where there is none).
+pub fn to_json(model: &Model, base: &Analysis, rows: &[RowSensitivity]) -> serde_json::Value {
+    let report = crate::report::to_json(base, model);
+    serde_json::json!({
+        "flutter_point": report["flutter_point"],
+        "sweep": report["sweep"],
+        "mach": base.mach,
+        "rows": rows.iter().enumerate().map(|(i, r)| serde_json::json!({
+            "mode": i,
+            "mode_name": model.modes[i].name,
+            "window": [base.windows[i].0, base.windows[i].1],
+            "kmin_down": r.kmin_down, "kmin_up": r.kmin_up, "kmax_down": r.kmax_down, "kmax_up": r.kmax_up,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// The sensitivity as a readable table.
+pub fn to_table(model: &Model, base: &Analysis, rows: &[RowSensitivity]) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let what = if base.sweep.kind == SweepKind::DynamicPressure { "q_F" } else { "V_F" };
+    if let Some(f) = base.flutter_point() {
+        let _ = writeln!(s, "flutterlab sensitivity | {} | Mach {} | {what}: V = {:.6}, q = {:.6}, k = {:.6}, mode {}", model.name, base.mach, f.velocity, f.dynamic_pressure, f.k, f.mode);
+    }
+    let _ = writeln!(s, "change of {what} in % when one end of a row's window moves one tabular k (others kept)");
+    let _ = writeln!(s, "  {:>4} {:<28} {:>21} {:>10} {:>10} {:>10} {:>10}", "ROW", "MODE", "WINDOW", "KMIN -", "KMIN +", "KMAX -", "KMAX +");
+    let cell = |x: Option<f64>| x.map_or_else(|| "—".to_string(), |v| format!("{v:+.4}"));
+    for (i, r) in rows.iter().enumerate() {
+        let w = base.windows[i];
+        let name: String = model.modes[i].name.chars().take(28).collect();
+        let _ = writeln!(s, "  {i:>4} {name:<28} {:>21} {:>10} {:>10} {:>10} {:>10}", format!("[{:.4}, {:.4}]", w.0, w.1), cell(r.kmin_down), cell(r.kmin_up), cell(r.kmax_down), cell(r.kmax_up));
+    }
+    s
+}
