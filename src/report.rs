@@ -161,6 +161,23 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
     s
 }
 
+/// Every root at every sweep point as CSV (the page's CSV export, and the columns of
+/// `--roots`): `branch,mode,velocity,dynamic_pressure,density,g,omega,f,re_p,im_p,k`, with `g`
+/// empty for a real root; numbers in the data's units, omega in rad/s, f in Hz.
+pub fn to_csv(an: &Analysis, model: &Model) -> String {
+    use std::fmt::Write;
+    let v = to_json_with_roots(an, model);
+    let mut s = String::from("branch,mode,velocity,dynamic_pressure,density,g,omega,f,re_p,im_p,k\n");
+    for b in v["roots"].as_array().into_iter().flatten() {
+        for p in b["points"].as_array().into_iter().flatten() {
+            let num = |k: &str| p[k].as_f64().map_or(String::new(), |x| format!("{x:e}"));
+            let w = p["frequency"].as_f64().unwrap_or(f64::NAN);
+            let _ = writeln!(s, "{},{},{},{},{},{},{},{:e},{},{},{}", b["branch"], b["mode"], num("velocity"), num("dynamic_pressure"), num("density"), num("g"), num("frequency"), w / (2.0 * std::f64::consts::PI), num("re"), num("im"), num("k"));
+        }
+    }
+    s
+}
+
 /// What the page shows of a data set: names, kinds, units, blocks, frequencies.
 pub fn model_info(model: &Model) -> Value {
     json!({

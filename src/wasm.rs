@@ -138,6 +138,29 @@ impl Session {
         Ok(out.into())
     }
 
+    /// The live result as `flutterlab analyze DATA --windows W.json --json` prints it for the
+    /// same settings (the page's JSON export).
+    #[wasm_bindgen(js_name = reportJson)]
+    pub fn report_json(&mut self) -> Result<String, JsError> {
+        let an = self.inner.analyze().map_err(err)?;
+        Ok(format!("{}\n", crate::report::to_json(&an, &self.inner.model)))
+    }
+
+    /// Every root of the live result at every sweep point as CSV ([`crate::report::to_csv`]).
+    #[wasm_bindgen(js_name = reportCsv)]
+    pub fn report_csv(&mut self) -> Result<String, JsError> {
+        let an = self.inner.analyze().map_err(err)?;
+        Ok(crate::report::to_csv(&an, &self.inner.model))
+    }
+
+    /// The sensitivity of the live flutter point to each row's window
+    /// ([`crate::sensitivity::to_json`]; `flutterlab sensitivity --windows W.json --json`).
+    pub fn sensitivity(&mut self) -> Result<JsValue, JsError> {
+        let s = self.inner.settings_for(crate::flutter::Method::NonPade, crate::flutter::Windows::Given(self.inner.windows.clone()));
+        let (base, rows) = crate::sensitivity::sensitivity(&self.inner.model, &s).map_err(err)?;
+        to_js(&crate::sensitivity::to_json(&self.inner.model, &base, &rows))
+    }
+
     /// The live result: non-Padé over the current windows.
     pub fn analyze(&mut self) -> Result<JsValue, JsError> {
         let an = self.inner.analyze().map_err(err)?;

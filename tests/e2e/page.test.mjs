@@ -444,12 +444,51 @@ test('a 40-mode wing: the page answers a click within 50 ms while the table comp
   for (const [part, ms] of Object.entries(JSON.parse(slow))) assert.ok(ms < 50, `${part} took ${ms} ms`);
   assert.equal(await page.isChecked('#w-log'), true, 'six clicks left the box as it was');
   // the table finishes, and its p-k row is the command line's
-  await page.waitForFunction(() => !document.querySelector('[data-testid=table-status]').textContent, null, { timeout: 600000 });
+  await page.waitForFunction(() => [...document.querySelectorAll('[data-testid=method-table] tr[data-method]')].every((t) => t.dataset.order), null, { timeout: 600000 });
   const pk = onset(cli(['analyze', file, '--method', 'pk', '--json']));
   const row = page.locator('[data-testid=method-table] tr[data-method=pk]');
   assert.ok(rel(parseFloat(await row.getAttribute('data-velocity')) / toSI, pk.velocity) < 1e-6);
   const rows = await page.$$eval('[data-testid=method-table] tr[data-method]', (trs) => trs.map((t) => [t.dataset.method, t.dataset.order || t.textContent.slice(0, 60)]));
   assert.ok(rows.every(([, o]) => /^\d+$/.test(o)), `every row computed: ${JSON.stringify(rows)}`);
+});
+
+test('the sensitivity beside each strip is the command line\'s, and the exports read back as the command line writes them', async () => {
+  await selectSample('bah-plane.json');
+  await settled();
+  // the sensitivity follows the table (it is computed in the table's worker)
+  await page.waitForFunction(() => document.querySelector('[data-testid=sensitivity-0]').dataset.kmaxUp !== '' || !document.querySelector('[data-testid=sensitivity-0]').classList.contains('stale'), null, { timeout: 120000 });
+  const want = cli(['sensitivity', 'www/data/bah-plane.json', '--json']);
+  for (const [i, r] of want.rows.entries()) {
+    const el = page.locator(`[data-testid=sensitivity-${i}]`);
+    for (const [key, attr] of [['kmin_down', 'data-kmin-down'], ['kmin_up', 'data-kmin-up'], ['kmax_down', 'data-kmax-down'], ['kmax_up', 'data-kmax-up']]) {
+      const got = await el.getAttribute(attr);
+      if (r[key] === null) assert.equal(got, '', `row ${i} ${key}: an impossible move is empty`);
+      else assert.ok(Math.abs(parseFloat(got) - r[key]) <= 1e-6 * Math.max(Math.abs(r[key]), 1e-3), `row ${i} ${key}: ${got} vs ${r[key]}`);
+    }
+  }
+  // windows, then the report for them: byte for byte what analyze --windows W --json prints
+  const save = async (id) => { const [d] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid=${id}]`)]); const p = path.join(tmp, d.suggestedFilename()); await d.saveAs(p); return p; };
+  const wfile = await save('export-windows');
+  const report = fs.readFileSync(await save('export-json'), 'utf8');
+  const r = spawnSync(bin, ['analyze', 'www/data/bah-plane.json', '--windows', wfile, '--json'], { encoding: 'utf8', cwd: root });
+  assert.equal(r.status, 0, r.stderr);
+  const [a, b] = [JSON.parse(report), JSON.parse(r.stdout)];
+  assert.deepEqual(a.windows, b.windows);
+  assert.ok(rel(a.flutter_point.velocity, b.flutter_point.velocity) < 1e-9);
+  assert.deepEqual(Object.keys(a), Object.keys(b));
+  // the CSV: a header and one line per root and sweep point, the flutter crossing inside it
+  const csv = fs.readFileSync(await save('export-csv'), 'utf8').trim().split('\n');
+  assert.equal(csv[0], 'branch,mode,velocity,dynamic_pressure,density,g,omega,f,re_p,im_p,k');
+  const rows = csv.slice(1).map((l) => l.split(','));
+  const fb = a.flutter_point.branch;
+  const mine = rows.filter((c) => Number(c[0]) === fb && c[5] !== '').map((c) => [Number(c[2]), Number(c[5])]);
+  const cross = mine.findIndex(([, g], j) => j > 0 && mine[j - 1][1] < 0 && g >= 0);
+  assert.ok(cross > 0 && mine[cross - 1][0] <= a.flutter_point.velocity && mine[cross][0] >= a.flutter_point.velocity, 'the flutter branch crosses g = 0 at the flutter velocity');
+  // a PNG of each plot
+  for (const p of ['locus', 'vg', 'vf', 'fit']) {
+    const png = fs.readFileSync(await save(`export-png-${p}`));
+    assert.deepEqual([...png.subarray(1, 4)], [0x50, 0x4e, 0x47], `${p}: a PNG`);
+  }
 });
 
 test('no console errors and no request outside the page\'s origin', () => {

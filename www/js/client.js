@@ -148,7 +148,7 @@ export class Table {
       const t0 = performance.now();
       const [name, cl] = key.split('@');
       try {
-        const an = await this.rpc.call('method', name, cl === 'cl', state);
+        const an = name === 'sensitivity' ? await this.rpc.call('sensitivity', state) : await this.rpc.call('method', name, cl === 'cl', state);
         if (gen !== this.generation) return;
         this.onRow(key, { an, ms: performance.now() - t0 });
       } catch (e) {

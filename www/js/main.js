@@ -26,6 +26,7 @@ let fitDirty = false;
 
 const table = new Table(
   (key, row) => {
+    if (key === 'sensitivity') { store.sensitivity = row.an || null; strips.setSensitivity(row.an ? row.an.rows : null); return; }
     store.table.set(key, row);
     store.tableVersion = (store.tableVersion || 0) + 1;
     if (key === refKey()) { store.pk = row.an || null; invalidate('summary', 'plots'); }
@@ -65,7 +66,7 @@ function handle(res, ms, kinds) {
   if (live.idle) strips.setWindows(store.view.state.windows);
   strips.setCounts(store.view.window_points, store.info.min_window_points);
   if (has('sweep', 'loop', 'gain', 'gain-set', 'pade')) buildPadeStrip();
-  if (has('sweep', 'loop')) { store.pk = null; store.table = new Map(); store.tableVersion++; resume.clear(); tableApi.request(tableKeys()); }
+  if (has('sweep', 'loop')) { store.pk = null; store.table = new Map(); store.tableVersion++; resume.clear(); strips.setSensitivity(null); tableApi.request([...tableKeys(), 'sensitivity']); }
   if (has('gain', 'gain-set')) {
     store.pk = store.closed ? null : store.pk;
     for (const k of [...store.table.keys()]) if (k.endsWith('@cl') && k !== liveKey()) store.table.delete(k);
@@ -95,8 +96,10 @@ function onRefused(message, kinds) {
 function settle(keys, ms) {
   for (const k of keys) resume.add(k);
   clearTimeout(settleTimer);
+  resume.add('sensitivity');
+  strips.setSensitivity(null);
   settleTimer = setTimeout(() => {
-    const all = tableKeys().filter((k) => resume.has(k));
+    const all = [...tableKeys(), 'sensitivity'].filter((k) => resume.has(k));
     resume.clear();
     tableApi.request(all);
   }, ms);
@@ -189,7 +192,8 @@ function adopt(res, source) {
   fillEntries();
   drawFit();
   table.open(source);
-  tableApi.request(tableKeys());
+  strips.setSensitivity(null);
+  tableApi.request([...tableKeys(), 'sensitivity']);
   invalidate('summary', 'plots', 'table');
 }
 
@@ -234,6 +238,21 @@ function wire() {
     if (store.source) rpc.call('open', store.source).then((res) => { adopt(res, store.source); }).catch((e) => showError(e.message));
   });
   $('table-cancel').addEventListener('click', () => { table.cancel(); resume.clear(); });
+  // exports: Blob URLs, nothing leaves the browser
+  const download = (name, blob) => {
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(blob);
+    a.download = name;
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 10000);
+  };
+  const base = () => (store.info.name || 'flutterlab').replace(/[^\w.-]+/g, '_');
+  $('export-json').addEventListener('click', async () => download(`${base()}-report.json`, new Blob([await rpc.call('report', 'json')], { type: 'application/json' })));
+  $('export-csv').addEventListener('click', async () => download(`${base()}-roots.csv`, new Blob([await rpc.call('report', 'csv')], { type: 'text/csv' })));
+  $('export-windows').addEventListener('click', () => download(`${base()}-windows.json`, new Blob([`${JSON.stringify(store.view.state.windows)}\n`], { type: 'application/json' })));
+  for (const p of ['locus', 'vg', 'vf', 'fit']) {
+    $(`export-png-${p}`).addEventListener('click', () => document.querySelector(`#p-${p} canvas`).toBlob((b) => download(`${base()}-${p}.png`, b), 'image/png'));
+  }
   makePlots($);
   makeSummary($, strips);
   tableApi = makeTable($, table);

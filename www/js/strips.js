@@ -33,6 +33,20 @@ export class Strips {
     });
   }
 
+  /** The sensitivity rows (`sensitivity.rows` from Rust) beside the strips; null: stale. */
+  setSensitivity(rows) {
+    const f = (x) => (x === null || x === undefined ? '—' : `${x >= 0 ? '+' : ''}${x.toFixed(2)}`);
+    this.rows.forEach((row, i) => {
+      if (!row.sens) return;
+      const r = rows && rows[i];
+      for (const [key, attr] of [['kmin_down', 'kminDown'], ['kmin_up', 'kminUp'], ['kmax_down', 'kmaxDown'], ['kmax_up', 'kmaxUp']]) {
+        row.sens.dataset[attr] = r && r[key] !== null && r[key] !== undefined ? String(r[key]) : '';
+      }
+      row.sens.textContent = r ? `k_min ${f(r.kmin_down)}/${f(r.kmin_up)} k_max ${f(r.kmax_down)}/${f(r.kmax_up)} %` : '…';
+      row.sens.classList.toggle('stale', !r);
+    });
+  }
+
   syncCount(i) {
     const row = this.rows[i];
     const bad = row.refused || !(row.points >= this.min);
@@ -55,6 +69,7 @@ export class Strips {
         <input type="number" step="any" class="kin" data-testid="${px}-kmin-${i}" aria-label="k min of ${escapeHtml(this.label(i))}">
         <input type="number" step="any" class="kin" data-testid="${px}-kmax-${i}" aria-label="k max of ${escapeHtml(this.label(i))}">
         <span class="strip-count"></span>
+        ${px === 'window' ? `<span class="sens" data-testid="sensitivity-${i}" data-kmin-down="" data-kmin-up="" data-kmax-down="" data-kmax-up="" title="change of the flutter point (%) when this row's k_min or k_max moves one tabular k down or up">…</span>` : ''}
         ${this.zeroC0 ? `<label class="zc" title="force C0 of this mode's column to zero in every row"><input type="checkbox" class="zero-c0" data-testid="zero-c0-${i}"> C0=0</label>` : '<span class="zc"></span>'}
         <button type="button" class="reset" data-testid="${px}-reset-${i}" title="back to the automatic window">reset</button>`;
       this.root.append(el);
@@ -64,6 +79,7 @@ export class Strips {
         kmin: el.querySelector(`[data-testid=${px}-kmin-${i}]`),
         kmax: el.querySelector(`[data-testid=${px}-kmax-${i}]`),
         count: el.querySelector('.strip-count'),
+        sens: el.querySelector('.sens'),
         zero: el.querySelector('.zero-c0'),
         lo: windows[i][0],
         hi: windows[i][1],

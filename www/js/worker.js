@@ -34,6 +34,9 @@ const ops = {
   // a table row at a given state (the live worker's): the state is applied first when it differs
   method: (name, closed, state) => { const s = need(); if (state) s.apply({ type: 'state', state }); return s.analyzeMethod(name, closed); },
   fit: (i, j, points) => need().fitCurves(i, j, points),
+  // the sensitivity to every window at a given state (the table's worker computes it)
+  sensitivity: (state) => { const s = need(); if (state) s.apply({ type: 'state', state }); return s.sensitivity(); },
+  report: (what) => (what === 'csv' ? need().reportCsv() : need().reportJson()),
   toJson: () => need().toJson(),
 };
 
