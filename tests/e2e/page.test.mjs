@@ -453,7 +453,7 @@ test('a 40-mode wing: the page answers a click within 50 ms while the table comp
 });
 
 test('the sensitivity beside each strip is the command line\'s, and the exports read back as the command line writes them', async () => {
-  await selectSample('bah-plane.json');
+  if (await page.inputValue('[data-testid=sample-select]') !== 'bah-plane.json') await selectSample('bah-plane.json');
   await settled();
   // the sensitivity follows the table (it is computed in the table's worker)
   await page.waitForFunction(() => document.querySelector('[data-testid=sensitivity-0]').dataset.kmaxUp !== '' || !document.querySelector('[data-testid=sensitivity-0]').classList.contains('stale'), null, { timeout: 120000 });
@@ -489,6 +489,53 @@ test('the sensitivity beside each strip is the command line\'s, and the exports 
     const png = fs.readFileSync(await save(`export-png-${p}`));
     assert.deepEqual([...png.subarray(1, 4)], [0x50, 0x4e, 0x47], `${p}: a PNG`);
   }
+});
+
+test('a share link opened in a fresh browser gives the same view and flutter point', async () => {
+  const check = async (prepare, what) => {
+    await prepare();
+    await settled();
+    await page.evaluate(() => { delete document.body.dataset.share; });
+    await page.waitForFunction(() => document.body.dataset.share === 'ready', null, { timeout: 20000 });
+    const href = await page.getAttribute('[data-testid=share-link]', 'href');
+    const v = await value('flutter-velocity');
+    const n = await page.$$eval('#strips .strip', (x) => x.length);
+    const windows = async (p) => { const w = []; for (let i = 0; i < n; i++) w.push([await p.inputValue(`[data-testid=window-kmin-${i}]`), await p.inputValue(`[data-testid=window-kmax-${i}]`)]); return w; };
+    const mine = await windows(page);
+    const units = await page.inputValue('[data-testid=units]');
+    const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-share-'));
+    const fresh = await chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true, viewport: { width: 1400, height: 1000 } });
+    try {
+      const p2 = fresh.pages()[0] || (await fresh.newPage());
+      await p2.goto(href);
+      await p2.waitForSelector('body[data-ready=true]', { timeout: 60000 });
+      await p2.waitForFunction(() => document.body.dataset.live === 'idle', null, { timeout: 20000 });
+      const v2 = parseFloat(await p2.getAttribute('[data-testid=flutter-velocity]', 'data-value'));
+      assert.ok(rel(v2, v) < 1e-9, `${what}: V ${v2} vs ${v}`);
+      assert.deepEqual(await windows(p2), mine, `${what}: the windows`);
+      assert.equal(await p2.inputValue('[data-testid=units]'), units);
+      assert.equal(await p2.isHidden('[data-testid=error]'), true, `${what}: ${await p2.textContent('[data-testid=error]')}`);
+    } finally { await fresh.close(); }
+    return href;
+  };
+  // a sample with a moved window, US units
+  await check(async () => {
+    if (await page.inputValue('[data-testid=sample-select]') !== 'bah-plane.json') await selectSample('bah-plane.json');
+    await settled();
+    const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+    await page.fill('[data-testid=window-kmax-3]', '1.2');
+    await page.dispatchEvent('[data-testid=window-kmax-3]', 'change');
+    await flutterChange(before);
+    await page.selectOption('[data-testid=units]', 'US');
+  }, 'sample');
+  // the user's own data set travels in the link (deflated, under the 64 KB limit)
+  const href = await check(async () => {
+    const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+    await page.setInputFiles('[data-testid=file-input]', path.join(root, 'www/data/typical-section-3dof.json'));
+    await flutterChange(before);
+  }, 'own data');
+  assert.ok(href.length < 100000, `link of ${href.length} characters`);
+  await page.selectOption('[data-testid=units]', 'SI');
 });
 
 test('no console errors and no request outside the page\'s origin', () => {

@@ -13,6 +13,7 @@ import { makeTable, tableKeys, rationalKeys, windowKeys, refKey, liveKey } from 
 import { fetchSample, sourceOfFiles } from './loading.js';
 import { fillSweepForm, sweepIntent } from './sweep-form.js';
 import { makeControlPanel } from './control-panel.js';
+import { makeLink, readLink, SHARE_DATA_LIMIT } from './share.js';
 
 const $ = (id) => document.getElementById(id);
 const rpc = new Rpc();
@@ -79,7 +80,22 @@ function handle(res, ms, kinds) {
   if (has('window', 'rule', 'zero', 'pade', 'sweep', 'loop')) fitDirty = true;
   if (fitDirty && live.idle) { fitDirty = false; drawFit(); }
   invalidate('summary', 'plots', 'table');
+  shareSoon();
   busy();
+}
+
+// the share link follows the view (made once the input rests: it deflates the state)
+let shareTimer = 0;
+function shareSoon() {
+  clearTimeout(shareTimer);
+  shareTimer = setTimeout(async () => {
+    if (!store.view) return;
+    const l = await makeLink({ state: store.view.state, units: store.system, sample: store.sample || null, data: store.dataText, name: store.source && (store.source.name || store.source.bdf || store.source.op4) });
+    const a = $('share-link');
+    a.href = l.href;
+    $('share-note').textContent = l.embedded ? '' : `your data set is over ${SHARE_DATA_LIMIT / 1024} KB deflated: the link names ${l.name}, which the reader opens to see this view`;
+    document.body.dataset.share = 'ready';
+  }, 300);
 }
 
 function onRefused(message, kinds) {
@@ -154,6 +170,9 @@ async function open(source, sample) {
     store.ms = performance.now() - t0;
     store.workerMs = NaN;
     store.sample = sample;
+    // a user's data set travels in share links as the flutter-aero/1 text the core writes
+    store.dataText = sample ? null : await rpc.call('toJson');
+    shareSoon();
     $('sample').value = sample;
     showError('');
   } catch (e) {
@@ -253,6 +272,10 @@ function wire() {
   for (const p of ['locus', 'vg', 'vf', 'fit']) {
     $(`export-png-${p}`).addEventListener('click', () => document.querySelector(`#p-${p} canvas`).toBlob((b) => download(`${base()}-${p}.png`, b), 'image/png'));
   }
+  $('share-copy').addEventListener('click', async () => {
+    try { await navigator.clipboard.writeText($('share-link').href); $('share-note').textContent = 'copied'; } catch { $('share-note').textContent = 'select the link and copy it (the browser refused the clipboard)'; }
+  });
+  $('units').addEventListener('change', shareSoon);
   makePlots($);
   makeSummary($, strips);
   tableApi = makeTable($, table);
@@ -275,8 +298,24 @@ async function main() {
   const blank = document.createElement('option');
   blank.value = ''; blank.textContent = '(your file)'; blank.disabled = true;
   sel.append(blank, ...manifest.samples.map((s) => { const o = document.createElement('option'); o.value = s.file; o.textContent = s.title; return o; }));
-  const first = await firstP;
-  try { await open({ kind: 'json', text: await textP, name: first }, first); } catch (e) { showError(e.message); }
+  // a share link opens its own view; a damaged one says so and the default opens
+  const link = await readLink(location.hash).catch((e) => { showError(e.message); return null; });
+  const first = link && link.sample && manifest.samples.some((x) => x.file === link.sample) ? link.sample : await firstP;
+  try {
+    if (link && link.data) await open({ kind: 'json', text: link.data, name: link.name }, '');
+    else await open({ kind: 'json', text: first === (await firstP) ? await textP : await fetchSample(first), name: first }, first);
+  } catch (e) { showError(e.message); }
+  if (link && (link.sample || link.data)) {
+    store.system = link.units;
+    $('units').value = link.units;
+    store.closed = !!link.state.closed_loop;
+    store.gain = link.state.gain ?? NaN;
+    $('loop').checked = store.closed;
+    send({ type: 'state', state: link.state }, 'sweep');
+    await new Promise((r) => { const poll = () => (live.idle ? r() : setTimeout(poll, 5)); poll(); });
+    fillSweepForm($);
+    invalidate('summary', 'table', 'units');
+  } else if (link) showError(`this link's view is of ${link.name}: open that file, then the link again`);
   // the time from navigation to the first flutter point on screen (the load benchmark reads it)
   await new Promise((r) => requestAnimationFrame(() => r()));
   document.body.dataset.readyMs = String(performance.now());
