@@ -538,6 +538,29 @@ test('a share link opened in a fresh browser gives the same view and flutter poi
   await page.selectOption('[data-testid=units]', 'SI');
 });
 
+test('axe-core finds no WCAG 2 A or AA violation on the opening view and with the control panel open', async () => {
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-axe-'));
+  // (the page's CSP refuses injected scripts: this context lets axe in)
+  const ctx = await chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true, bypassCSP: true, viewport: { width: 1400, height: 1000 } });
+  try {
+    const p = ctx.pages()[0] || (await ctx.newPage());
+    const audit = async (what) => {
+      await p.waitForFunction(() => document.body.dataset.live === 'idle', null, { timeout: 30000 });
+      await p.addScriptTag({ path: path.join(root, 'node_modules', 'axe-core', 'axe.min.js') });
+      const v = await p.evaluate(async () => (await window.axe.run(document, { runOnly: { type: 'tag', values: ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa'] } })).violations.map((x) => `${x.id} (${x.impact}): ${x.nodes.slice(0, 3).map((n) => n.target.join(' ')).join('; ')}`));
+      assert.deepEqual(v, [], `${what}:\n${v.join('\n')}`);
+    };
+    await p.goto(server.url);
+    await p.waitForSelector('body[data-ready=true]', { timeout: 60000 });
+    await audit('the opening view');
+    const before = await p.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+    await p.selectOption('[data-testid=sample-select]', 'typical-section-flap.json');
+    await p.waitForFunction((b) => document.querySelector('[data-testid=flutter-velocity]').dataset.value !== b, before, { timeout: 20000 });
+    await p.waitForSelector('#control:not([hidden])');
+    await audit('the control panel open');
+  } finally { await ctx.close(); }
+});
+
 test('no console errors and no request outside the page\'s origin', () => {
   assert.deepEqual(consoleErrors, []);
   assert.deepEqual(foreign, []);

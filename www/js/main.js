@@ -202,8 +202,14 @@ function adopt(res, source) {
   useSystems(store.info.display);
   control.fill();
   $('dataset-name').textContent = store.info.name || '(unnamed)';
-  $('dataset-desc').textContent = store.info.description || '';
-  $('dataset-desc').title = store.info.description || '';
+  // the description's first sentence; the rest (provenance, license) opens on request
+  const desc = store.info.description || '';
+  const cut = desc.search(/[.!?](\s|$)/);
+  const first = cut >= 0 ? desc.slice(0, cut + 1) : desc;
+  $('dataset-desc').textContent = first;
+  $('dataset-rest').textContent = desc.slice(first.length).trim();
+  $('dataset-more').hidden = !$('dataset-rest').textContent;
+  $('dataset-more').open = false;
   fillSweepForm($);
   buildStrips();
   strips.setCounts(store.view.window_points, store.info.min_window_points);
