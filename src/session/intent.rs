@@ -219,9 +219,9 @@ impl Session {
                 }
                 let mut s = self.settings.clone();
                 s.sweep = if carry && kind != s.sweep.kind {
-                    let mut c = s.sweep.with_kind(kind, self.model.density.unwrap_or(s.sweep.density));
-                    c.points = sweep.points;
-                    c
+                    // the range carried over as --sweep does; the rest as the page gives it
+                    let c = s.sweep.with_kind(kind, self.model.density.unwrap_or(s.sweep.density));
+                    Sweep { kind, from: c.from, to: c.to, points: sweep.points, density: sweep.density, velocity: sweep.velocity }
                 } else {
                     Sweep { kind, from: sweep.from, to: sweep.to, points: sweep.points, density: sweep.density, velocity: sweep.velocity }
                 };

@@ -214,7 +214,8 @@ test('a sample switch loads that sample and its flutter point', async () => {
   assert.ok(rel(await value('flutter-frequency'), want.frequency) < 1e-6);
   assert.ok(rel(await value('flutter-dynamic-pressure'), want.dynamic_pressure * 47.88025898033584) < 1e-6);
   await page.selectOption('[data-testid=units]', 'US');
-  assert.match(await page.textContent('[data-testid=flutter-velocity]'), /ft\/s.*kn/);
+  // the page redraws in its next animation frame
+  await page.waitForFunction(() => /ft\/s.*kn/.test(document.querySelector('[data-testid=flutter-velocity]').textContent), null, { timeout: 5000 });
   assert.ok(rel(await value('flutter-velocity'), want.velocity * 0.3048) < 1e-6, 'display units never change data-value');
   await page.selectOption('[data-testid=units]', 'SI');
   await page.screenshot({ path: path.join(artifacts, 'goland.png'), fullPage: true });
@@ -247,6 +248,7 @@ test('a dynamic-pressure sweep gives the command line\'s flutter dynamic pressur
   await page.fill('[data-testid=sweep-velocity]', '220');
   await page.click('#sweep-form button[type=submit]');
   await page.waitForFunction((b) => document.querySelector('[data-testid=flutter-dynamic-pressure]').dataset.value !== b, before, { timeout: 20000 });
+  await settled();
   const from = await page.inputValue('[data-testid=sweep-from]');
   const to = await page.inputValue('[data-testid=sweep-to]');
   const points = await page.inputValue('[data-testid=sweep-points]');
