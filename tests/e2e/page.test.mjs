@@ -563,6 +563,47 @@ test('axe-core finds no WCAG 2 A or AA violation on the opening view and with th
   } finally { await ctx.close(); }
 });
 
+test('plots zoom about the pointer, pan, reset on double-click, hide a mode from the legend and pin ghosts', async () => {
+  if (await page.inputValue('[data-testid=sample-select]') !== 'bah-plane.json') await selectSample('bah-plane.json');
+  await settled();
+  const axes = () => page.evaluate(() => { const d = document.querySelector('#p-vg').dataset; return [+d.x0, +d.x1, +d.y0, +d.y1, d.zoomed]; });
+  const frame = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const a0 = await axes();
+  await page.locator('#p-vg canvas').scrollIntoViewIfNeeded();
+  const box = await page.locator('#p-vg canvas').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.wheel(0, -300);
+  await frame();
+  const a1 = await axes();
+  assert.equal(a1[4], 'true');
+  assert.ok(a1[1] - a1[0] < 0.9 * (a0[1] - a0[0]), `zoomed in: ${a0} -> ${a1}`);
+  // a drag pans by the pointer's move
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 - 60, box.y + box.height / 2, { steps: 4 });
+  await page.mouse.up();
+  await frame();
+  const a2 = await axes();
+  assert.ok(a2[0] > a1[0] && Math.abs((a2[1] - a2[0]) - (a1[1] - a1[0])) < 1e-9 * (a1[1] - a1[0]), `panned: ${a1} -> ${a2}`);
+  await page.dblclick('#p-vg canvas');
+  await frame();
+  assert.deepEqual(await axes(), a0, 'double-click resets');
+  // the legend hides a mode and shows it again
+  const item = page.locator('#p-vg .legend-item').first();
+  await item.click();
+  assert.equal(await item.getAttribute('aria-pressed'), 'false');
+  await item.click();
+  assert.equal(await item.getAttribute('aria-pressed'), 'true');
+  // pin, move a window: the pinned curves stay as ghosts beside the new ones
+  await page.click('[data-testid=pin]');
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.fill('[data-testid=window-kmax-3]', '0.5');
+  await page.dispatchEvent('[data-testid=window-kmax-3]', 'change');
+  await flutterChange(before);
+  assert.ok(await page.evaluate(() => !!window.flutterlab.pinned && window.flutterlab.pinned.vg.length > 0));
+  await page.click('[data-testid=unpin]');
+  assert.equal(await page.evaluate(() => window.flutterlab.pinned), null);
+});
+
 test('no console errors and no request outside the page\'s origin', () => {
   assert.deepEqual(consoleErrors, []);
   assert.deepEqual(foreign, []);

@@ -7,7 +7,7 @@ import { Rpc, Live, Table } from './client.js';
 import { Strips } from './strips.js';
 import { useSystems } from './units.js';
 import { showError } from './errors.js';
-import { makePlots, setFitCurves } from './plots.js';
+import { makePlots, setFitCurves, pin } from './plots.js';
 import { makeSummary } from './summary.js';
 import { makeTable, tableKeys, rationalKeys, windowKeys, refKey, liveKey } from './table.js';
 import { fetchSample, sourceOfFiles } from './loading.js';
@@ -282,6 +282,8 @@ function wire() {
     try { await navigator.clipboard.writeText($('share-link').href); $('share-note').textContent = 'copied'; } catch { $('share-note').textContent = 'select the link and copy it (the browser refused the clipboard)'; }
   });
   $('units').addEventListener('change', shareSoon);
+  $('pin').addEventListener('click', () => { pin(false); invalidate('plots'); });
+  $('unpin').addEventListener('click', () => { pin(true); invalidate('plots'); });
   makePlots($);
   makeSummary($, strips);
   tableApi = makeTable($, table);

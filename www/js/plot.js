@@ -36,6 +36,36 @@ export class Plot {
     this.marks = [];
     this.hover = null;
     this.dirty = true;
+    // the user's view (wheel zoom about the pointer, drag to pan; double-click resets): null
+    // is the automatic frame
+    this.view = null;
+    this.hidden = new Set();
+    this.legend = document.createElement('div');
+    this.legend.className = 'plot-legend';
+    container.append(this.legend);
+    this.canvas.tabIndex = 0;
+    this.canvas.setAttribute('role', 'img');
+    this.canvas.setAttribute('aria-label', `${this.opts.ylabel} against ${this.opts.xlabel || 'the swept parameter'}; wheel or + and − zoom, drag pans, double-click or 0 resets`);
+    this.canvas.addEventListener('wheel', (e) => { e.preventDefault(); this.zoomAt(e, Math.exp(Math.sign(e.deltaY) * 0.18)); }, { passive: false });
+    this.canvas.addEventListener('dblclick', () => this.reset());
+    this.canvas.addEventListener('keydown', (e) => {
+      const k = { '+': 1 / 1.25, '=': 1 / 1.25, '-': 1.25, '0': 0 }[e.key];
+      if (k === undefined) return;
+      e.preventDefault();
+      if (k === 0) this.reset(); else this.zoomAt(null, k);
+    });
+    let pan = null;
+    this.canvas.addEventListener('pointerdown', (e) => { if (!this.frame) return; pan = { x: e.clientX, y: e.clientY, f: { ...this.frame } }; this.canvas.setPointerCapture(e.pointerId); });
+    this.canvas.addEventListener('pointermove', (e) => {
+      if (!pan || !(e.buttons & 1)) return;
+      const { f } = pan;
+      const sx = (f.x1 - f.x0) / (f.w - f.pad.l - f.pad.r), sy = (f.y1 - f.y0) / (f.h - f.pad.t - f.pad.b);
+      const dx = (e.clientX - pan.x) * sx, dy = (e.clientY - pan.y) * sy;
+      if (Math.abs(e.clientX - pan.x) + Math.abs(e.clientY - pan.y) < 3) return;
+      this.view = [f.x0 - dx, f.x1 - dx, f.y0 + dy, f.y1 + dy];
+      this.request();
+    });
+    this.canvas.addEventListener('pointerup', () => { pan = null; });
     this.canvas.addEventListener('pointermove', (e) => this.onMove(e));
     this.canvas.addEventListener('pointerleave', () => { this.hover = null; this.tip.hidden = true; this.request(); });
     // sizes come from the observer, so drawing never forces a layout
@@ -46,20 +76,72 @@ export class Plot {
     }).observe(container);
   }
 
-  /** series: [{name, color, x, y, mode: 'line' | 'points', dash, width, labels}], marks: [{x, y, label, color}] */
+  /** series: [{name, color, x, y, mode: 'line' | 'points', dash, width, labels, key, ghost}],
+   *  marks: [{x, y, label, color}]; a series with a `key` gets a legend toggle (series sharing
+   *  a key toggle together), `frame: false` keeps a series out of the automatic frame. */
   setData(series, marks = []) {
-    this.series = series;
+    this.all = series;
+    this.series = series.filter((s) => !(s.key && this.hidden.has(s.key)));
     this.marks = marks;
     this.dirty = true;
+    this.syncLegend();
+  }
+
+  syncLegend() {
+    const keys = [];
+    for (const s of this.all || []) if (s.key && !s.ghost && !keys.some((k) => k.key === s.key)) keys.push(s);
+    const sig = keys.map((k) => `${k.key}:${this.hidden.has(k.key)}`).join('|');
+    if (sig === this.legendSig) return;
+    this.legendSig = sig;
+    this.legend.replaceChildren(...keys.map((s) => {
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.className = 'legend-item';
+      b.setAttribute('aria-pressed', String(!this.hidden.has(s.key)));
+      const sw = document.createElement('span');
+      sw.className = 'sw';
+      sw.style.background = s.color;
+      b.append(sw, document.createTextNode(s.legend || s.name));
+      b.title = 'show or hide this mode';
+      b.addEventListener('click', () => {
+        if (this.hidden.has(s.key)) this.hidden.delete(s.key); else this.hidden.add(s.key);
+        this.setData(this.all, this.marks);
+        this.request();
+      });
+      return b;
+    }));
+  }
+
+  /** Zoom by `factor` about the pointer of event `e` (or the frame's centre). */
+  zoomAt(e, factor) {
+    if (!this.frame) return;
+    const f = this.frame;
+    let cx = (f.x0 + f.x1) / 2, cy = (f.y0 + f.y1) / 2;
+    if (e) {
+      const r = this.canvas.getBoundingClientRect();
+      const u = (e.clientX - r.left - f.pad.l) / (f.w - f.pad.l - f.pad.r);
+      const v = (f.h - f.pad.b - (e.clientY - r.top)) / (f.h - f.pad.t - f.pad.b);
+      cx = f.x0 + u * (f.x1 - f.x0);
+      cy = f.y0 + v * (f.y1 - f.y0);
+    }
+    this.view = [cx + (f.x0 - cx) * factor, cx + (f.x1 - cx) * factor, cy + (f.y0 - cy) * factor, cy + (f.y1 - cy) * factor];
+    this.request();
+  }
+
+  /** Back to the automatic frame. */
+  reset() {
+    this.view = null;
+    this.request();
   }
 
   bounds() {
+    if (this.view) return this.view;
     let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
     const add = (x, y) => {
       if (!Number.isFinite(x) || !Number.isFinite(y)) return;
       if (x < x0) x0 = x; if (x > x1) x1 = x; if (y < y0) y0 = y; if (y > y1) y1 = y;
     };
-    for (const s of this.series) for (let i = 0; i < s.x.length; i++) add(s.x[i], s.y[i]);
+    for (const s of this.series) if (s.frame !== false) for (let i = 0; i < s.x.length; i++) add(s.x[i], s.y[i]);
     for (const m of this.marks) add(m.x, m.y);
     if (this.opts.ylim) [y0, y1] = this.opts.ylim(y0, y1);
     if (!Number.isFinite(x0)) { x0 = 0; x1 = 1; y0 = 0; y1 = 1; }
@@ -83,6 +165,8 @@ export class Plot {
     const [x0, x1, y0, y1] = this.bounds();
     const pad = { l: 62, r: 12, t: 22, b: 38 };
     this.frame = { w, h, dpr, x0, x1, y0, y1, pad };
+    // the axes' current ranges, for tests and readers
+    Object.assign(this.root.dataset, { x0: String(x0), x1: String(x1), y0: String(y0), y1: String(y1), zoomed: String(!!this.view) });
     const fx = (x) => pad.l + ((x - x0) / (x1 - x0)) * (w - pad.l - pad.r);
     const fy = (y) => h - pad.b - ((y - y0) / (y1 - y0)) * (h - pad.t - pad.b);
     this.fx = fx; this.fy = fy;
@@ -137,6 +221,7 @@ export class Plot {
     c.clip();
     for (const s of this.series) {
       c.strokeStyle = s.color; c.fillStyle = s.color;
+      c.globalAlpha = s.ghost ? 0.3 : 1;
       c.lineWidth = s.width || 1.5;
       c.setLineDash(s.dash || []);
       if (s.mode !== 'points') {

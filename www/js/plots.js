@@ -37,7 +37,12 @@ function branchSeries(an, dashed) {
     for (let j = 0; j < n; j++) if (Number.isFinite(b.g[j])) osc.push(j);
     const color = COLORS[b.mode % COLORS.length];
     const name = `${dashed ? 'p-k ' : ''}${modeLabel(b.mode)}`;
-    const base = { color, name, dash: dashed ? [5, 4] : null, width: dashed ? 1.2 : 1.8 };
+    // the first frame holds the structural roots: rigid-body roots, and roots far above every
+    // natural frequency (actuator and law poles), are reached by zooming out
+    const wmax = Math.max(...store.info.natural_frequencies, 1e-6);
+    const rigid = store.info.modes[b.mode] && store.info.modes[b.mode].kind === 'rigid';
+    const far = b.im.every((y, j) => Math.hypot(y, b.re[j]) > 3 * wmax);
+    const base = { color, name, dash: dashed ? [5, 4] : null, width: dashed ? 1.2 : 1.8, key: `mode-${b.mode}`, legend: modeLabel(b.mode), frame: !(rigid || far) };
     if (osc.length) {
       const x = Float64Array.from(osc, (j) => param[j]);
       vg.push({ ...base, x, y: Float64Array.from(osc, (j) => b.g[j]) });
@@ -46,6 +51,14 @@ function branchSeries(an, dashed) {
     if (!dashed && n) loc.push({ ...base, x: b.re, y: b.im, mode: 'both', radius: 1.8, param });
   }
   return { vg, vf, loc };
+}
+
+let lastLive = null;
+
+/** Pin the live curves as ghosts (or, with `off`, drop the ghosts). */
+export function pin(off) {
+  const ghost = (list) => list.map((x) => ({ ...x, ghost: true, key: null, frame: false, name: `pinned ${x.name}` }));
+  store.pinned = off || !lastLive ? null : { vg: ghost(lastLive.vg), vf: ghost(lastLive.vf), loc: ghost(lastLive.loc) };
 }
 
 function drawPlots() {
@@ -59,9 +72,12 @@ function drawPlots() {
   plots.vg.opts.xlabel = xl; plots.vf.opts.xlabel = xl;
   const px = (f) => (isQ() ? paramDisplay(f.dynamic_pressure) : paramDisplay(f.velocity));
   const marks = (f, y, label, color) => (f ? [{ x: px(f), y, label, color }] : []);
-  plots.vg.setData([...ref.vg, ...live.vg], [...marks(fp, 0, 'non-Padé', '#000'), ...marks(rp, 0, 'p-k', '#777')]);
-  plots.vf.setData([...ref.vf, ...live.vf], [...marks(fp, fp ? fp.frequency / TWO_PI : 0, 'flutter', '#000')]);
-  plots.locus.setData(live.loc, fp ? [{ x: 0, y: fp.frequency, label: 'flutter', color: '#000' }] : []);
+  // pinned curves stay as faded ghosts
+  const g = store.pinned || { vg: [], vf: [], loc: [] };
+  plots.vg.setData([...g.vg, ...ref.vg, ...live.vg], [...marks(fp, 0, 'non-Padé', '#000'), ...marks(rp, 0, 'p-k', '#777')]);
+  plots.vf.setData([...g.vf, ...ref.vf, ...live.vf], [...marks(fp, fp ? fp.frequency / TWO_PI : 0, 'flutter', '#000')]);
+  plots.locus.setData([...g.loc, ...live.loc], fp ? [{ x: 0, y: fp.frequency, label: 'flutter', color: '#000' }] : []);
+  lastLive = live;
   for (const p of ['vg', 'vf', 'locus']) plots[p].draw();
 }
 
