@@ -37,6 +37,47 @@ pub fn max_file_bytes() -> f64 {
     crate::limits::MAX_FILE_BYTES as f64
 }
 
+fn lab_section(params: &JsValue) -> Result<crate::examples::typical::TypicalSection, JsError> {
+    let v: serde_json::Value = serde_wasm_bindgen::from_value(params.clone()).map_err(|e| JsError::new(&format!("lab: {e}")))?;
+    let mut t = crate::examples::typical::TypicalSection::default();
+    for (name, _) in crate::examples::lab::PARAMETERS {
+        if let Some(x) = v.get(name) {
+            let x = x.as_f64().ok_or_else(|| JsError::new(&format!("lab: {name} is not a number")))?;
+            t.set_param(name, x).map_err(err)?;
+        }
+    }
+    Ok(t)
+}
+
+/// The lab's typical section as `flutter-aero/1` text: the same generator as `flutterlab
+/// generate typical-section` with the options of [`crate::examples::lab::PARAMETERS`].
+#[wasm_bindgen(js_name = labModel)]
+pub fn lab_model(params: JsValue) -> Result<String, JsError> {
+    Ok(lab_section(&params)?.model().map_err(err)?.to_json_string())
+}
+
+/// The lab's exact flutter point: `{u, omega, k}` (U_F, omega_F, k_F) of the zero-damping solve.
+#[wasm_bindgen(js_name = labExact)]
+pub fn lab_exact(params: JsValue) -> Result<JsValue, JsError> {
+    let (u, w, k) = lab_section(&params)?.exact_flutter().map_err(err)?;
+    to_js(&serde_json::json!({"u": u, "omega": w, "k": k}))
+}
+
+/// The lab's parameter study: `{value, exact_u, exact_w, nonpade_u, nonpade_w}` as columns,
+/// U_F / (b omega_theta) and omega_F / omega_theta, NaN where there is no flutter.
+#[wasm_bindgen(js_name = labStudy)]
+pub fn lab_study(params: JsValue, name: &str, from: f64, to: f64, n: u32) -> Result<JsValue, JsError> {
+    let pts = crate::examples::lab::study(&lab_section(&params)?, name, from, to, n as usize).map_err(err)?;
+    let o = Object::new();
+    let col = |f: &dyn Fn(&crate::examples::lab::StudyPoint) -> f64| -> JsValue { Float64Array::from(&pts.iter().map(f).collect::<Vec<_>>()[..]).into() };
+    set(&o, "value", &col(&|p| p.value));
+    set(&o, "exact_u", &col(&|p| p.exact.map_or(f64::NAN, |x| x.0)));
+    set(&o, "exact_w", &col(&|p| p.exact.map_or(f64::NAN, |x| x.1)));
+    set(&o, "nonpade_u", &col(&|p| p.nonpade.map_or(f64::NAN, |x| x.0)));
+    set(&o, "nonpade_w", &col(&|p| p.nonpade.map_or(f64::NAN, |x| x.1)));
+    Ok(o.into())
+}
+
 /// The crate version.
 #[wasm_bindgen]
 pub fn version() -> String {

@@ -3,6 +3,7 @@
 //! Their flutter behaviour is known independently, so they serve as checks and as samples.
 
 pub mod goland;
+pub mod lab;
 pub mod typical;
 
 use num_complex::Complex64 as C64;

@@ -540,7 +540,7 @@ test('a share link opened in a fresh browser gives the same view and flutter poi
   await page.selectOption('[data-testid=units]', 'SI');
 });
 
-test('axe-core finds no WCAG 2 A or AA violation on the opening view and with the control panel open', async () => {
+test('axe-core finds no WCAG 2 A or AA violation on the opening view, with the control panel open and with the lab open', async () => {
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-axe-'));
   // (the page's CSP refuses injected scripts: this context lets axe in)
   const ctx = await chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true, bypassCSP: true, viewport: { width: 1400, height: 1000 } });
@@ -560,6 +560,9 @@ test('axe-core finds no WCAG 2 A or AA violation on the opening view and with th
     await p.waitForFunction((b) => document.querySelector('[data-testid=flutter-velocity]').dataset.value !== b, before, { timeout: 20000 });
     await p.waitForSelector('#control:not([hidden])');
     await audit('the control panel open');
+    await p.click('[data-testid=lab-open]');
+    await p.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').textContent !== '', null, { timeout: 20000 });
+    await audit('the lab open');
   } finally { await ctx.close(); }
 });
 
@@ -602,6 +605,40 @@ test('plots zoom about the pointer, pan, reset on double-click, hide a mode from
   assert.ok(await page.evaluate(() => !!window.flutterlab.pinned && window.flutterlab.pinned.vg.length > 0));
   await page.click('[data-testid=unpin]');
   assert.equal(await page.evaluate(() => window.flutterlab.pinned), null);
+});
+
+test('the lab makes the command line\'s typical section, its point follows a parameter, and the study meets the exact solve', async () => {
+  await page.click('[data-testid=lab-open]');
+  await page.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').dataset.u !== '', null, { timeout: 20000 });
+  await settled();
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.fill('[data-testid=lab-mu]', '40');
+  await page.dispatchEvent('[data-testid=lab-mu]', 'change');
+  await flutterChange(before);
+  await page.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').dataset.u !== '', null, { timeout: 20000 });
+  const file = path.join(tmp, 'lab-mu40.json');
+  const g = spawnSync(bin, ['generate', 'typical-section', '--mu', '40', '-o', file], { encoding: 'utf8' });
+  assert.equal(g.status, 0, g.stderr);
+  const want = onset(cli(['analyze', file, '--json']));
+  const v = await value('flutter-velocity');
+  assert.ok(rel(v, want.velocity) < 1e-6, `lab V ${v} vs generate + analyze ${want.velocity}`);
+  // the non-Padé point with automatic windows meets the exact zero-damping solve (the method's
+  // accuracy on Theodorsen's forces; the seed's claim for tight windows)
+  const exact = parseFloat(await page.getAttribute('[data-testid=lab-exact]', 'data-u'));
+  assert.ok(rel(v, exact) < 5e-3, `non-Padé ${v} vs exact ${exact}`);
+  // the study over mu = 20 ... 60 passes through the current point
+  await page.fill('#lab-from', '20');
+  await page.fill('#lab-to', '60');
+  await page.click('[data-testid=lab-study]');
+  await page.waitForFunction(() => document.querySelector('#p-study').dataset.points === '41', null, { timeout: 60000 });
+  const st = JSON.parse(await page.getAttribute('#p-study', 'data-study'));
+  const i = st.value.findIndex((x) => Math.abs(x - 40) < 1e-9);
+  assert.ok(i >= 0, 'mu = 40 is a study point');
+  assert.ok(rel(st.nonpade_u[i], v / (1 * 100)) < 1e-6, `study ${st.nonpade_u[i]} vs the page's ${v / 100}`);
+  assert.ok(rel(st.exact_u[i], exact / 100) < 1e-9);
+  // the exact curve rises with mu (U_F / (b omega_theta) grows about as the root of the mass ratio)
+  assert.ok(st.exact_u[40] > st.exact_u[0]);
+  await page.screenshot({ path: path.join(artifacts, 'lab.png'), fullPage: true });
 });
 
 test('no console errors and no request outside the page\'s origin', () => {

@@ -14,6 +14,7 @@ import { fetchSample, sourceOfFiles } from './loading.js';
 import { fillSweepForm, sweepIntent } from './sweep-form.js';
 import { makeControlPanel } from './control-panel.js';
 import { makeLink, readLink, SHARE_DATA_LIMIT } from './share.js';
+import { makeLab } from './lab.js';
 
 const $ = (id) => document.getElementById(id);
 const rpc = new Rpc();
@@ -284,6 +285,7 @@ function wire() {
   $('units').addEventListener('change', shareSoon);
   $('pin').addEventListener('click', () => { pin(false); invalidate('plots'); });
   $('unpin').addEventListener('click', () => { pin(true); invalidate('plots'); });
+  makeLab($, rpc, (text) => open({ kind: 'json', text, name: 'typical-section (lab)' }, ''));
   makePlots($);
   makeSummary($, strips);
   tableApi = makeTable($, table);

@@ -1,7 +1,7 @@
 // The numbers, in a module worker: one wasm session per worker. The page posts {id, op, args}
 // and receives {id, ok: true, value} or {id, ok: false, error}. Every rule lives in Rust; this
 // file only passes intents in and results out.
-import init, { Session, lastPanic, version, maxFileBytes } from '../pkg/flutterlab.js';
+import init, { Session, lastPanic, version, maxFileBytes, labModel, labExact, labStudy } from '../pkg/flutterlab.js';
 
 const ready = init({ module_or_path: new URL('../pkg/flutterlab_bg.wasm', import.meta.url) });
 let session = null;
@@ -38,6 +38,10 @@ const ops = {
   sensitivity: (state) => { const s = need(); if (state) s.apply({ type: 'state', state }); return s.sensitivity(); },
   report: (what) => (what === 'csv' ? need().reportCsv() : need().reportJson()),
   toJson: () => need().toJson(),
+  // the typical-section lab: its data (the generator's text), exact point and study
+  labModel: (p) => labModel(p),
+  labExact: (p) => labExact(p),
+  labStudy: (p, name, from, to, n) => labStudy(p, name, from, to, n),
 };
 
 self.onmessage = async (e) => {
