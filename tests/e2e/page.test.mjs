@@ -469,7 +469,12 @@ test('the sensitivity beside each strip is the command line\'s, and the exports 
     }
   }
   // windows, then the report for them: byte for byte what analyze --windows W --json prints
-  const save = async (id) => { const [d] = await Promise.all([page.waitForEvent('download'), page.click(`[data-testid=${id}]`)]); const p = path.join(tmp, d.suggestedFilename()); await d.saveAs(p); return p; };
+  const save = async (id) => {
+    const [d] = await Promise.all([page.waitForEvent('download', { timeout: 15000 }), page.click(`[data-testid=${id}]`)]).catch((e) => { throw new Error(`${id}: ${e.message}; console: ${consoleErrors.slice(-3).join(' | ')}`); });
+    const p = path.join(tmp, d.suggestedFilename());
+    await d.saveAs(p);
+    return p;
+  };
   const wfile = await save('export-windows');
   const report = fs.readFileSync(await save('export-json'), 'utf8');
   const r = spawnSync(bin, ['analyze', 'www/data/bah-plane.json', '--windows', wfile, '--json'], { encoding: 'utf8', cwd: root });
@@ -486,11 +491,30 @@ test('the sensitivity beside each strip is the command line\'s, and the exports 
   const mine = rows.filter((c) => Number(c[0]) === fb && c[5] !== '').map((c) => [Number(c[2]), Number(c[5])]);
   const cross = mine.findIndex(([, g], j) => j > 0 && mine[j - 1][1] < 0 && g >= 0);
   assert.ok(cross > 0 && mine[cross - 1][0] <= a.flutter_point.velocity && mine[cross][0] >= a.flutter_point.velocity, 'the flutter branch crosses g = 0 at the flutter velocity');
-  // a PNG of each plot
+  // a PNG and an SVG of each plot: the SVG holds one line per drawn series, its axes as drawn.
+  // (Chromium stops a page's downloads after ten; the blobs are read where they are made.)
+  await page.evaluate(() => {
+    window.__restore = [URL.createObjectURL, HTMLAnchorElement.prototype.click];
+    const make = URL.createObjectURL;
+    URL.createObjectURL = (b) => { window.__blob = b; return make(b); };
+    HTMLAnchorElement.prototype.click = function click() { window.__name = this.download; };
+  });
+  const blob = async (id) => {
+    await page.evaluate(() => { window.__blob = null; });
+    await page.click(`[data-testid=${id}]`);
+    await page.waitForFunction(() => !!window.__blob, null, { timeout: 10000 });
+    return Buffer.from(await page.evaluate(async () => [...new Uint8Array(await window.__blob.arrayBuffer())]));
+  };
   for (const p of ['locus', 'vg', 'vf', 'fit']) {
-    const png = fs.readFileSync(await save(`export-png-${p}`));
+    const png = await blob(`export-png-${p}`);
     assert.deepEqual([...png.subarray(1, 4)], [0x50, 0x4e, 0x47], `${p}: a PNG`);
+    const svg = (await blob(`export-svg-${p}`)).toString('utf8');
+    assert.match(svg, /^<svg xmlns="http:\/\/www.w3.org\/2000\/svg"/);
+    assert.ok((svg.match(/<polyline /g) || []).length >= 1, `${p}: its curves`);
+    const canvas = await page.$eval(`#p-${p} canvas`, (c) => [c.style.width, c.style.height]);
+    assert.match(svg, new RegExp(`width="${parseFloat(canvas[0])}" height="${parseFloat(canvas[1])}"`), `${p}: the canvas's size`);
   }
+  await page.evaluate(() => { [URL.createObjectURL, HTMLAnchorElement.prototype.click] = window.__restore; });
 });
 
 test('a share link opened in a fresh browser gives the same view and flutter point', async () => {

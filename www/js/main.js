@@ -7,7 +7,7 @@ import { Rpc, Live, Table } from './client.js';
 import { Strips } from './strips.js';
 import { useSystems } from './units.js';
 import { showError } from './errors.js';
-import { makePlots, setFitCurves, pin } from './plots.js';
+import { makePlots, setFitCurves, pin, plotSVG } from './plots.js';
 import { makeSummary } from './summary.js';
 import { makeTable, tableKeys, rationalKeys, windowKeys, refKey, liveKey } from './table.js';
 import { fetchSample, sourceOfFiles } from './loading.js';
@@ -278,6 +278,7 @@ function wire() {
   $('export-windows').addEventListener('click', () => download(`${base()}-windows.json`, new Blob([`${JSON.stringify(store.view.state.windows)}\n`], { type: 'application/json' })));
   for (const p of ['locus', 'vg', 'vf', 'fit']) {
     $(`export-png-${p}`).addEventListener('click', () => document.querySelector(`#p-${p} canvas`).toBlob((b) => download(`${base()}-${p}.png`, b), 'image/png'));
+    $(`export-svg-${p}`).addEventListener('click', () => download(`${base()}-${p}.svg`, new Blob([plotSVG(p)], { type: 'image/svg+xml' })));
   }
   $('share-copy').addEventListener('click', async () => {
     try { await navigator.clipboard.writeText($('share-link').href); $('share-note').textContent = 'copied'; } catch { $('share-note').textContent = 'select the link and copy it (the browser refused the clipboard)'; }

@@ -128,6 +128,41 @@ export class Plot {
     this.request();
   }
 
+  /** The plot as it stands (the same frame, ticks and series) as an SVG document. */
+  toSVG() {
+    if (!this.frame) this.layout();
+    const { w, h, x0, x1, y0, y1, pad } = this.frame;
+    const esc = (t) => String(t).replace(/[&<>"]/g, (ch) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[ch]));
+    const n = (v) => +v.toFixed(2);
+    const out = [`<svg xmlns="http://www.w3.org/2000/svg" width="${w}" height="${h}" viewBox="0 0 ${w} ${h}" font-family="sans-serif" font-size="11">`,
+      `<rect x="${pad.l}" y="${pad.t}" width="${w - pad.l - pad.r}" height="${h - pad.t - pad.b}" fill="#fff" stroke="#999"/>`];
+    for (const t of ticks(x0, x1, Math.max(3, Math.floor((w - pad.l) / 80)))) {
+      const X = n(this.fx(t));
+      out.push(`<line x1="${X}" y1="${pad.t}" x2="${X}" y2="${h - pad.b}" stroke="#e3e3e3"/><text x="${X}" y="${h - pad.b + 14}" text-anchor="middle">${esc(tickText(t))}</text>`);
+    }
+    for (const t of ticks(y0, y1, 5)) {
+      const Y = n(this.fy(t));
+      out.push(`<line x1="${pad.l}" y1="${Y}" x2="${w - pad.r}" y2="${Y}" stroke="#e3e3e3"/><text x="${pad.l - 5}" y="${Y + 4}" text-anchor="end">${esc(tickText(t))}</text>`);
+    }
+    out.push(`<text x="${pad.l + (w - pad.l - pad.r) / 2}" y="${h - 6}" text-anchor="middle">${esc(this.opts.xlabel)}</text>`);
+    out.push(`<text transform="translate(12 ${pad.t + (h - pad.t - pad.b) / 2}) rotate(-90)" text-anchor="middle">${esc(this.opts.ylabel)}</text>`);
+    out.push(`<clipPath id="frame"><rect x="${pad.l}" y="${pad.t}" width="${w - pad.l - pad.r}" height="${h - pad.t - pad.b}"/></clipPath><g clip-path="url(#frame)">`);
+    for (const s of this.series) {
+      const op = s.ghost ? ' opacity="0.3"' : '';
+      const pts = [];
+      for (let i = 0; i < s.x.length; i++) {
+        const X = this.fx(s.x[i]), Y = this.fy(s.y[i]);
+        if (Number.isFinite(X) && Number.isFinite(Y)) pts.push([n(X), n(Y)]);
+      }
+      if (s.mode !== 'points' && pts.length > 1) out.push(`<polyline data-series="${esc(s.name)}" fill="none" stroke="${s.color}" stroke-width="${s.width || 1.5}"${s.dash ? ` stroke-dasharray="${s.dash.join(' ')}"` : ''}${op} points="${pts.map((p) => p.join(',')).join(' ')}"/>`);
+      if (s.mode === 'points' || s.mode === 'both') for (const [X, Y] of pts) out.push(`<circle cx="${X}" cy="${Y}" r="${s.radius || 2}" fill="${s.color}"${op}/>`);
+    }
+    out.push('</g>');
+    for (const m of this.marks) out.push(`<circle cx="${n(this.fx(m.x))}" cy="${n(this.fy(m.y))}" r="5" fill="none" stroke="${m.color}" stroke-width="1.5"/><text x="${n(this.fx(m.x)) + 7}" y="${n(this.fy(m.y)) - 7}">${esc(m.label || '')}</text>`);
+    out.push('</svg>');
+    return `${out.join('\n')}\n`;
+  }
+
   /** Back to the automatic frame. */
   reset() {
     this.view = null;

@@ -97,3 +97,6 @@ export function setFitCurves(c, errEl) {
 }
 
 export { velSI, presSI };
+
+/** A plot's SVG document (the export). */
+export const plotSVG = (name) => plots[name].toSVG();
