@@ -663,6 +663,25 @@ test('the lab makes the command line\'s typical section, its point follows a par
   // the exact curve rises with mu (U_F / (b omega_theta) grows about as the root of the mass ratio)
   assert.ok(st.exact_u[40] > st.exact_u[0]);
   await page.screenshot({ path: path.join(artifacts, 'lab.png'), fullPage: true });
+  // the share link carries the lab's parameters with its data set
+  await page.evaluate(() => { delete document.body.dataset.share; });
+  await page.fill('[data-testid=lab-sigma]', '0.5');
+  await page.dispatchEvent('[data-testid=lab-sigma]', 'change');
+  // (the link is made 300 ms after the last change, which is the lab's parameters)
+  await page.waitForFunction(() => window.flutterlab.labParams && window.flutterlab.labParams.sigma === 0.5 && document.body.dataset.share === 'ready' && document.body.dataset.live === 'idle', null, { timeout: 20000 });
+  const href = await page.getAttribute('[data-testid=share-link]', 'href');
+  const v2 = await value('flutter-velocity');
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-lab-share-'));
+  const fresh = await chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true });
+  try {
+    const p2 = fresh.pages()[0] || (await fresh.newPage());
+    await p2.goto(href);
+    await p2.waitForSelector('body[data-ready=true]', { timeout: 60000 });
+    assert.equal(await p2.inputValue('[data-testid=lab-mu]'), '40');
+    assert.equal(await p2.inputValue('[data-testid=lab-sigma]'), '0.5');
+    assert.equal(await p2.isVisible('[data-testid=lab-mu]'), true, 'the lab is open');
+    assert.ok(rel(parseFloat(await p2.getAttribute('[data-testid=flutter-velocity]', 'data-value')), v2) < 1e-9);
+  } finally { await fresh.close(); }
 });
 
 test('no console errors and no request outside the page\'s origin', () => {

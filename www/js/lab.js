@@ -18,7 +18,7 @@ const PARAMS = [
   ['density', 'density', 0.05, 3, 1.225, 'air density ρ (kg/m³)'],
 ];
 
-export function makeLab($, rpc, openText) {
+export function makeLab($, rpc, openText, onParams) {
   const grid = $('lab-grid');
   const inputs = {};
   for (const [key, id, lo, hi, def, what] of PARAMS) {
@@ -52,6 +52,7 @@ export function makeLab($, rpc, openText) {
       const p = params();
       const text = await rpc.call('labModel', p);
       await openText(text);
+      onParams(p);
       const ex = await rpc.call('labExact', p);
       const out = $('lab-exact');
       out.dataset.u = String(ex.u); out.dataset.omega = String(ex.omega);
@@ -84,10 +85,18 @@ export function makeLab($, rpc, openText) {
       $('p-study').dataset.study = JSON.stringify({ name, value: [...s.value], exact_u: [...s.exact_u], nonpade_u: [...s.nonpade_u] });
     } catch (e) { $('lab-exact').textContent = e.message; }
   });
+  const show = (open) => { $('lab-body').hidden = !open; $('lab-open').setAttribute('aria-expanded', String(open)); };
   $('lab-open').addEventListener('click', () => {
     const body = $('lab-body');
     body.hidden = !body.hidden;
     $('lab-open').setAttribute('aria-expanded', String(!body.hidden));
     if (!body.hidden) apply();
   });
+  return {
+    /** Show these parameters (a share link's) without making the data again. */
+    setParams(p) {
+      for (const [k, v] of Object.entries(p)) if (inputs[k]) { inputs[k].value = String(v); inputs[k].previousElementSibling.value = String(v); }
+      show(true);
+    },
+  };
 }

@@ -20,7 +20,7 @@ const $ = (id) => document.getElementById(id);
 const rpc = new Rpc();
 // the format's file limit, from the worker's first answer
 let helloP = null;
-let strips, padeStrip, tableApi, control;
+let strips, padeStrip, tableApi, control, lab;
 // rows a drag cancelled, computed again once the drag settles
 const resume = new Set();
 let settleTimer = 0;
@@ -91,7 +91,7 @@ function shareSoon() {
   clearTimeout(shareTimer);
   shareTimer = setTimeout(async () => {
     if (!store.view) return;
-    const l = await makeLink({ state: store.view.state, units: store.system, sample: store.sample || null, data: store.dataText, name: store.source && (store.source.name || store.source.bdf || store.source.op4) });
+    const l = await makeLink({ state: store.view.state, units: store.system, sample: store.sample || null, data: store.dataText, name: store.source && (store.source.name || store.source.bdf || store.source.op4), lab: store.labParams });
     const a = $('share-link');
     a.href = l.href;
     $('share-note').textContent = l.embedded ? '' : `your data set is over ${SHARE_DATA_LIMIT / 1024} KB deflated: the link names ${l.name}, which the reader opens to see this view`;
@@ -193,6 +193,8 @@ function adopt(res, source) {
   store.ms = NaN;
   store.error = '';
   store.source = source;
+  // the lab's parameters hold while its own data set is open
+  if (!(source.name === 'typical-section (lab)')) store.labParams = null;
   store.pk = null;
   store.table = new Map();
   store.tableVersion = (store.tableVersion || 0) + 1;
@@ -286,7 +288,7 @@ function wire() {
   $('units').addEventListener('change', shareSoon);
   $('pin').addEventListener('click', () => { pin(false); invalidate('plots'); });
   $('unpin').addEventListener('click', () => { pin(true); invalidate('plots'); });
-  makeLab($, rpc, (text) => open({ kind: 'json', text, name: 'typical-section (lab)' }, ''));
+  lab = makeLab($, rpc, (text) => open({ kind: 'json', text, name: 'typical-section (lab)' }, ''), (p) => { store.labParams = p; shareSoon(); });
   makePlots($);
   makeSummary($, strips);
   tableApi = makeTable($, table);
@@ -316,6 +318,7 @@ async function main() {
     if (link && link.data) await open({ kind: 'json', text: link.data, name: link.name }, '');
     else await open({ kind: 'json', text: first === (await firstP) ? await textP : await fetchSample(first), name: first }, first);
   } catch (e) { showError(e.message); }
+  if (link && link.lab) { store.labParams = link.lab; lab.setParams(link.lab); }
   if (link && (link.sample || link.data)) {
     store.system = link.units;
     $('units').value = link.units;

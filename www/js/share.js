@@ -1,8 +1,9 @@
 // Share links: the exact view in the page's address (after #view=), deflated and base64url
 // coded: the sample (or the user's own data set, embedded when it deflates to at most
 // SHARE_DATA_LIMIT bytes, else the name of the file to open), the session's whole State from
-// Rust (Mach, sweep, windows, zero-C0 flags, the Padé range, loop, gain, control section) and
-// the display units. Nothing is sent anywhere: the link is made and read in the browser.
+// Rust (Mach, sweep, windows, zero-C0 flags, the Padé range, loop, gain, control section), the
+// display units and the lab's parameters when its data set is open. Nothing is sent anywhere:
+// the link is made and read in the browser.
 
 /** The most a user's data set may take in a link once deflated (bytes). */
 export const SHARE_DATA_LIMIT = 64 * 1024;
@@ -27,6 +28,7 @@ function unb64url(s) {
 /** The link of a view: {sample} or {data (the model's JSON text), name}, state, units. */
 export async function makeLink(view) {
   const body = { v: 1, state: view.state, units: view.units };
+  if (view.lab) body.lab = view.lab;
   if (view.sample) body.sample = view.sample;
   else {
     const packed = await deflate(view.data);
@@ -50,5 +52,5 @@ export async function readLink(hash) {
   }
   if (body.v !== 1 || !body.state) throw new Error('the share link is not one this page can read');
   const data = body.data ? await inflate(unb64url(body.data)) : null;
-  return { sample: body.sample || null, data, name: body.name || null, state: body.state, units: body.units || 'SI' };
+  return { sample: body.sample || null, data, name: body.name || null, state: body.state, units: body.units || 'SI', lab: body.lab || null };
 }
