@@ -247,6 +247,19 @@ fn batch(files: &[String], ok: impl Fn(&str) -> Result<String>, failed: impl Fn(
     Ok(out)
 }
 
+/// The options of `analyze` that take a value; `sensitivity` takes all but the last three (the
+/// rational fits' options, which its non-Padé analysis has no use for).
+const ANALYZE_OPTIONS: &[&str] = &["--mach", "--method", "--windows", "--sweep", "--density", "--velocity", "--from", "--to", "--points", "--spline", "--zero-c0", "--gain", "--threads", "--lags", "--pade-range", "--pade-exact"];
+
+/// `--threads N`: the worker threads of the sweep engine for this process.
+fn set_threads(a: &Args) -> Result<()> {
+    if let Some(t) = a.vals.get("--threads") {
+        let n: usize = t.parse().ok().filter(|&n| n >= 1).ok_or_else(|| Error::Settings(format!("--threads {t:?}: expected a whole number of at least 1")))?;
+        crate::flutter::set_default_threads(n);
+    }
+    Ok(())
+}
+
 /// Build analysis settings from command-line options.
 fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
     let mut s = Settings::defaults(model);
@@ -346,11 +359,8 @@ pub fn run(args: &[String]) -> Result<String> {
         "--help" | "-h" | "help" => Ok(USAGE.to_string()),
         "--version" | "-V" => Ok(format!("flutterlab {}\n", env!("CARGO_PKG_VERSION"))),
         "analyze" => {
-            let a = parse_args(&args[1..], &["--mach", "--method", "--windows", "--sweep", "--density", "--velocity", "--from", "--to", "--points", "--spline", "--lags", "--pade-range", "--pade-exact", "--zero-c0", "--gain", "--threads"], &["--json", "--jsonl", "--roots", "--closed-loop"])?;
-            if let Some(t) = a.vals.get("--threads") {
-                let n: usize = t.parse().ok().filter(|&n| n >= 1).ok_or_else(|| Error::Settings(format!("--threads {t:?}: expected a whole number of at least 1")))?;
-                crate::flutter::set_default_threads(n);
-            }
+            let a = parse_args(&args[1..], ANALYZE_OPTIONS, &["--json", "--jsonl", "--roots", "--closed-loop"])?;
+            set_threads(&a)?;
             let roots = a.flags.iter().any(|f| f == "--roots");
             let json = a.flags.iter().any(|f| f == "--json");
             let jsonl = a.flags.iter().any(|f| f == "--jsonl");
@@ -407,11 +417,8 @@ pub fn run(args: &[String]) -> Result<String> {
             }
         }
         "sensitivity" => {
-            let a = parse_args(&args[1..], &["--mach", "--method", "--windows", "--sweep", "--density", "--velocity", "--from", "--to", "--points", "--spline", "--zero-c0", "--gain", "--threads"], &["--json", "--closed-loop"])?;
-            if let Some(t) = a.vals.get("--threads") {
-                let n: usize = t.parse().ok().filter(|&n| n >= 1).ok_or_else(|| Error::Settings(format!("--threads {t:?}: expected a whole number of at least 1")))?;
-                crate::flutter::set_default_threads(n);
-            }
+            let a = parse_args(&args[1..], &ANALYZE_OPTIONS[..ANALYZE_OPTIONS.len() - 3], &["--json", "--closed-loop"])?;
+            set_threads(&a)?;
             let [path] = a.pos.as_slice() else {
                 return Err(Error::Settings("sensitivity needs one DATA.json file".into()));
             };

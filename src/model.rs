@@ -221,6 +221,12 @@ impl Model {
                 }),
         }
     }
+    /// The frequency scale of the roots' rules (real root, bands): the highest natural
+    /// frequency, at least 1e-6 rad/s.
+    pub fn omega_scale(&self) -> f64 {
+        self.natural_frequencies().into_iter().fold(1e-6, f64::max)
+    }
+
     /// Natural frequencies (rad/s) of the structural modes from the diagonal of K and M
     /// (exact for modal data); rigid modes give 0.
     pub fn natural_frequencies(&self) -> Vec<f64> {

@@ -55,7 +55,7 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
 /// [`crate::flutter::real_root`]), frequency = Im p in rad/s, k = Im p b / V.
 pub fn to_json_with_roots(an: &Analysis, model: &Model) -> Value {
     let mut v = to_json(an, model);
-    let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
+    let wmax = model.omega_scale();
     let roots: Vec<Value> = an
         .branches
         .iter()
@@ -223,7 +223,7 @@ pub struct BranchData {
 
 /// Flatten the branches of an analysis.
 pub fn branch_data(an: &Analysis, model: &Model) -> Vec<BranchData> {
-    let scale = crate::flutter::Structure::new(model).omega_scale;
+    let scale = model.omega_scale();
     an.branches
         .iter()
         .enumerate()

@@ -137,7 +137,7 @@ impl Structure {
     /// From a model.
     pub fn new(model: &Model) -> Structure {
         let omega = model.natural_frequencies();
-        let omega_scale = omega.iter().cloned().fold(1e-6, f64::max);
+        let omega_scale = model.omega_scale();
         let rigid = model.modes.iter().map(|m| m.kind == ModeKind::Rigid).collect();
         Structure { m: model.mass.clone(), b: model.damping.clone(), k: model.stiffness.clone(), bref: model.reference_length, omega_scale, omega, control: None, rigid }
     }

@@ -51,14 +51,19 @@ async function settled() {
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 }
 
+/** A fresh browser (its own profile folder, nothing cached), with extra context options. */
+function freshBrowser(tag, extra = {}) {
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), `flutterlab-${tag}-`));
+  return chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true, viewport: { width: 1400, height: 1000 }, ...extra });
+}
+
 before(async () => {
   if (!fs.existsSync(bin)) spawnSync('cargo', ['build', '--release', '--bin', 'flutterlab'], { cwd: root, stdio: 'inherit' });
   assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is built (npm run build)');
   fs.mkdirSync(artifacts, { recursive: true });
   server = await serve(dist, 0);
   origin = new URL(server.url).origin;
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-chromium-'));
-  context = await chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true, viewport: { width: 1400, height: 1000 } });
+  context = await freshBrowser('chromium');
   page = context.pages()[0] || (await context.newPage());
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
   page.on('pageerror', (e) => consoleErrors.push(`pageerror: ${e.message}`));
@@ -529,8 +534,7 @@ test('a share link opened in a fresh browser gives the same view and flutter poi
     const windows = async (p) => { const w = []; for (let i = 0; i < n; i++) w.push([await p.inputValue(`[data-testid=window-kmin-${i}]`), await p.inputValue(`[data-testid=window-kmax-${i}]`)]); return w; };
     const mine = await windows(page);
     const units = await page.inputValue('[data-testid=units]');
-    const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-share-'));
-    const fresh = await chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true, viewport: { width: 1400, height: 1000 } });
+    const fresh = await freshBrowser('share');
     try {
       const p2 = fresh.pages()[0] || (await fresh.newPage());
       await p2.goto(href);
@@ -565,9 +569,8 @@ test('a share link opened in a fresh browser gives the same view and flutter poi
 });
 
 test('axe-core finds no WCAG 2 A or AA violation on the opening view, with the control panel open and with the lab open', async () => {
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-axe-'));
   // (the page's CSP refuses injected scripts: this context lets axe in)
-  const ctx = await chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true, bypassCSP: true, viewport: { width: 1400, height: 1000 } });
+  const ctx = await freshBrowser('axe', { bypassCSP: true });
   try {
     const p = ctx.pages()[0] || (await ctx.newPage());
     const audit = async (what) => {
@@ -671,8 +674,7 @@ test('the lab makes the command line\'s typical section, its point follows a par
   await page.waitForFunction(() => window.flutterlab.labParams && window.flutterlab.labParams.sigma === 0.5 && document.body.dataset.share === 'ready' && document.body.dataset.live === 'idle', null, { timeout: 20000 });
   const href = await page.getAttribute('[data-testid=share-link]', 'href');
   const v2 = await value('flutter-velocity');
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-lab-share-'));
-  const fresh = await chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true });
+  const fresh = await freshBrowser('lab-share');
   try {
     const p2 = fresh.pages()[0] || (await fresh.newPage());
     await p2.goto(href);
