@@ -9,6 +9,9 @@
 //    live table row); data-testid=update-ms shows the round trip of each intent to the live
 //    worker and back (the apply in wasm, both structured clones, the wait for the worker).
 // 3. The same through the number inputs (k_max between two tabular k), as before.
+// 4. The lab (2-DOF typical section): from an input event of mu to the frame that shows the
+//    new flutter point (the data made again by the generator, opened, analyzed, drawn), and to
+//    the exact solve's line beside it.
 import path from 'node:path';
 import { chromium } from 'playwright-core';
 import { build } from './build.mjs';
@@ -86,10 +89,37 @@ const inputs = await page.evaluate(async ({ mode, steps }) => {
   return times.slice(5);
 }, { mode, steps: 80 });
 
+// 4. the lab
+await page.click('[data-testid=lab-open]');
+await page.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').dataset.u !== '' && document.body.dataset.live === 'idle', null, { timeout: 60000 });
+const lab = await page.evaluate(async () => {
+  // the number input (a slider snaps to its steps)
+  const range = document.querySelector('[data-testid=lab-mu]');
+  const out = { shown: [], ready: [], exact: [] };
+  for (let i = 0; i < 40; i++) {
+    const mu = 20 + (i % 2 ? 0.5 : 0) + i * 0.25;
+    const ex = document.querySelector('[data-testid=lab-exact]');
+    const u0 = ex.dataset.u;
+    const st = window.flutterlab;
+    const seq = st.seq;
+    const t0 = performance.now();
+    range.value = String(mu);
+    range.dispatchEvent(new Event('input'));
+    // the first frame that drew a result made after the input, for this mu
+    await new Promise((r) => { const poll = () => (st.labParams && st.labParams.mu === mu && st.drawn && st.drawn.seq > seq ? r() : setTimeout(poll, 1)); poll(); });
+    out.shown.push(st.drawn.at - t0);
+    out.ready.push(st.receivedAt - t0);
+    await new Promise((r) => { const poll = () => (ex.dataset.u !== u0 ? r() : setTimeout(poll, 0)); poll(); });
+    out.exact.push(performance.now() - t0);
+  }
+  return { shown: out.shown.slice(5), ready: out.ready.slice(5), exact: out.exact.slice(5) };
+});
+
 console.log(`\nflutterlab browser benchmark (Chromium ${browser.version()}): BAH plane, ${n} modes, ${points} sweep points`);
 console.log(`page load to the first flutter point, ${loads.length} fresh contexts: median ${median(loads).toFixed(0)} ms (min ${Math.min(...loads).toFixed(0)}, max ${Math.max(...loads).toFixed(0)}); goal <= 400 ms`);
 console.log(`live update, mouse drag on window-strip-${mode}, ${drag.length} updates: median ${median(drag).toFixed(2)} ms, p10 ${pct(drag, 0.1).toFixed(2)} ms, p90 ${pct(drag, 0.9).toFixed(2)} ms, median ${median(fulls)} of ${points} sweep points solved in full; goal <= 4 ms (round trip; ${median(inWorker).toFixed(2)} ms of it is the apply in the worker)`);
 console.log(`live update, k_max of row ${mode} through its input, ${inputs.length} updates: median ${median(inputs).toFixed(2)} ms, p10 ${pct(inputs, 0.1).toFixed(2)} ms, p90 ${pct(inputs, 0.9).toFixed(2)} ms`);
+console.log(`lab (2-DOF typical section), ${lab.shown.length} changes of mu: input to the new data set's result in the page median ${median(lab.ready).toFixed(2)} ms (p90 ${pct(lab.ready, 0.9).toFixed(2)}), to the frame that draws it median ${median(lab.shown).toFixed(2)} ms (p90 ${pct(lab.shown, 0.9).toFixed(2)}; the frame waits for the display's next refresh), to the exact solve's line median ${median(lab.exact).toFixed(2)} ms; one frame is 16.7 ms`);
 await ctx.close();
 await browser.close();
 s.server.close();

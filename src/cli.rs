@@ -21,8 +21,9 @@ usage:
       [--from X --to Y] [--points N] [--spline linear|cubic] [--lags B1,B2,...]
       [--pade-range KMIN,KMAX] [--pade-exact on|off]
       [--closed-loop [--gain G]] [--json | --jsonl] [--roots] [--threads N]
-  flutterlab sensitivity DATA.json [analyze options] [--json]
-      the change of the flutter point (%) when each row's k_min or k_max moves one tabular k
+  flutterlab sensitivity DATA.json [analyze options] [--map ROW] [--json]
+      the change of the flutter point (%) when each row's k_min or k_max moves one tabular k;
+      --map ROW: the flutter point over every window [k_min, k_max] of that row on the grid
   flutterlab import nastran --bdf DECK.bdf --op4 QHH.op4 [--f06 RUN.f06] -o OUT.json
       [--name NAME] [--description TEXT] [--refc C --rhoref RHO --mach M --k K1,K2,...]
       [--units SI|US] [--length-unit m|ft|in]
@@ -417,13 +418,24 @@ pub fn run(args: &[String]) -> Result<String> {
             }
         }
         "sensitivity" => {
-            let a = parse_args(&args[1..], &ANALYZE_OPTIONS[..ANALYZE_OPTIONS.len() - 3], &["--json", "--closed-loop"])?;
+            let mut opts = ANALYZE_OPTIONS[..ANALYZE_OPTIONS.len() - 3].to_vec();
+            opts.push("--map");
+            let a = parse_args(&args[1..], &opts, &["--json", "--closed-loop"])?;
             set_threads(&a)?;
             let [path] = a.pos.as_slice() else {
                 return Err(Error::Settings("sensitivity needs one DATA.json file".into()));
             };
             let model = Model::from_json_str(&read_file(path)?, Some(path))?;
             let settings = settings_from(&a, &model).map_err(|e| e.in_file(path))?;
+            if let Some(r) = a.vals.get("--map") {
+                let row: usize = r.parse().map_err(|_| Error::Settings(format!("--map {r:?}: expected a row number (0, 1, ...)")))?;
+                let (base, map) = crate::sensitivity::window_map(&model, &settings, row).map_err(|e| e.in_file(path))?;
+                return Ok(if a.flags.iter().any(|f| f == "--json") {
+                    format!("{}\n", crate::sensitivity::map_to_json(&model, &base, &map))
+                } else {
+                    crate::sensitivity::map_to_table(&model, &base, &map)
+                });
+            }
             let (base, rows) = crate::sensitivity::sensitivity(&model, &settings).map_err(|e| e.in_file(path))?;
             if a.flags.iter().any(|f| f == "--json") {
                 Ok(format!("{}\n", crate::sensitivity::to_json(&model, &base, &rows)))

@@ -88,6 +88,13 @@ pub fn count_in_window(k: &[f64], w: Window) -> usize {
     k.iter().filter(|&&x| in_window(x, w)).count()
 }
 
+/// The tabular indices of the first and last k inside a window (None when it holds none).
+pub fn window_ends(k: &[f64], w: Window) -> Option<(usize, usize)> {
+    let first = k.iter().position(|&x| in_window(x, w))?;
+    let last = k.iter().rposition(|&x| in_window(x, w))?;
+    Some((first, last))
+}
+
 /// Fit the non-Padé parabola to one aero block.
 pub fn nonpade(model: &Model, block: &AeroBlock, options: &NonPadeOptions) -> Result<NonPadeFit> {
     let n = model.n();

@@ -38,6 +38,11 @@ pub const MAX_Q_ENTRIES: usize = 1 << 27;
 /// Most sweep points (a 12-mode sweep of this size takes about a second).
 pub const MAX_SWEEP_POINTS: usize = 10_000;
 
+/// Most tabular k of a block for the window map (`sensitivity --map`, the page's map): the
+/// map runs one analysis per window of at least three k, about k^2 / 2 (1711 at 60 k, a few
+/// seconds for a 10-mode set).
+pub const MAX_MAP_K: usize = 60;
+
 /// Most rows and most columns of one OUTPUT4 matrix (a wide QHH holds every k side by side).
 pub const MAX_OP4_DIM: usize = 1_000_000;
 

@@ -198,6 +198,7 @@ pub fn model_info(model: &Model) -> Value {
         "to_si": crate::units::to_si(model.units == crate::model::Units::US, model.metres_per_length()),
         "display": crate::units::display_systems(),
         "min_window_points": crate::fit::MIN_WINDOW_POINTS,
+        "max_map_k": crate::limits::MAX_MAP_K,
         "control_presets": crate::control::presets(),
     })
 }
@@ -217,6 +218,10 @@ pub struct BranchData {
     pub im: Vec<f64>,
     /// g per point.
     pub g: Vec<f64>,
+    /// Velocity per point (the swept velocity, or the fixed one of a dynamic-pressure sweep).
+    pub velocity: Vec<f64>,
+    /// Dynamic pressure q_D = rho V^2 / 2 per point.
+    pub dynamic_pressure: Vec<f64>,
     /// Dominant mode (row) at the first point.
     pub mode: usize,
 }
@@ -228,12 +233,15 @@ pub fn branch_data(an: &Analysis, model: &Model) -> Vec<BranchData> {
         .iter()
         .enumerate()
         .map(|(b, br)| {
-            let param = (0..br.roots.len()).map(|j| an.param_of(b, j)).collect();
+            let param: Vec<f64> = (0..br.roots.len()).map(|j| an.param_of(b, j)).collect();
+            let cond: Vec<_> = param.iter().map(|&s| an.sweep.condition(s)).collect();
+            let velocity = cond.iter().map(|c| c.velocity).collect();
+            let dynamic_pressure = cond.iter().map(|c| c.dynamic_pressure()).collect();
             let re = br.roots.iter().map(|r| r.p.re).collect();
             let im = br.roots.iter().map(|r| r.p.im).collect();
             let g = br.roots.iter().map(|r| if crate::flutter::real_root(r.p, scale) { f64::NAN } else { damping(r.p) }).collect();
             let mode = br.roots.first().map(|r| crate::flutter::dominant_row(&model.mass, &r.x)).unwrap_or(0);
-            BranchData { start: br.start, param, re, im, g, mode }
+            BranchData { start: br.start, param, re, im, g, velocity, dynamic_pressure, mode }
         })
         .collect()
 }

@@ -93,3 +93,112 @@ pub fn to_table(model: &Model, base: &Analysis, rows: &[RowSensitivity]) -> Stri
     }
     s
 }
+
+/// The flutter point over every window of one row on the tabular grid: `values[a][b]` is V_F
+/// (q_F in a dynamic-pressure sweep) with the row's window `[k[a], k[b]]` and the other windows
+/// kept; None where the window holds fewer than [`fit::MIN_WINDOW_POINTS`] tabular k or the
+/// sweep has no flutter point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowMap {
+    /// The row (mode) whose window moves.
+    pub row: usize,
+    /// The tabular k of the block.
+    pub k: Vec<f64>,
+    /// The tabular indices of the current window's ends.
+    pub current: (usize, usize),
+    /// The flutter point with the current windows.
+    pub base: f64,
+    /// V_F (or q_F) by window start and end index.
+    pub values: Vec<Vec<Option<f64>>>,
+}
+
+/// The windows of the analysis `settings` asks for, the block's k, and the flutter point
+/// (velocity, or dynamic pressure in a dynamic-pressure sweep) with them.
+fn base_of(model: &Model, settings: &Settings) -> Result<(Analysis, Vec<f64>, f64)> {
+    if settings.method != Method::NonPade {
+        return Err(Error::Settings(format!("the window map is that of the non-Padé windows; --method {} has none", settings.method.name())));
+    }
+    let base = flutter::analyze(model, settings)?;
+    let v0 = point_of(&base, settings).ok_or_else(|| Error::Settings("no flutter point in the sweep range: there is nothing to map".into()))?;
+    let k = model.aero[model.block_index(settings.mach)?].k.clone();
+    Ok((base, k, v0))
+}
+
+fn point_of(an: &Analysis, settings: &Settings) -> Option<f64> {
+    an.flutter_point().map(|f| if settings.sweep.kind == SweepKind::DynamicPressure { f.dynamic_pressure } else { f.velocity })
+}
+
+/// One line of the map: the flutter point for every window `[k[a], k[b]]` of `row`, b = 0 ..
+/// k.len() (None below a + MIN_WINDOW_POINTS - 1), with the other rows' windows `windows`.
+pub fn window_map_line(model: &Model, settings: &Settings, windows: &[Window], k: &[f64], row: usize, a: usize) -> Result<Vec<Option<f64>>> {
+    if row >= windows.len() || a >= k.len() {
+        return Err(Error::Settings(format!("window map: row {row} or k index {a} out of range ({} rows, {} k)", windows.len(), k.len())));
+    }
+    (0..k.len())
+        .map(|b| {
+            if b + 1 < a + fit::MIN_WINDOW_POINTS {
+                return Ok(None);
+            }
+            let mut ws = windows.to_vec();
+            ws[row] = (k[a], k[b]);
+            let mut s = settings.clone();
+            s.windows = Windows::Given(ws);
+            Ok(point_of(&flutter::analyze(model, &s)?, settings))
+        })
+        .collect()
+}
+
+/// The whole map of `row` (`flutterlab sensitivity --map ROW`): (k.len() choose 2) analyses
+/// at most, so the rows are bounded by [`crate::limits::MAX_MAP_K`] tabular k.
+pub fn window_map(model: &Model, settings: &Settings, row: usize) -> Result<(Analysis, WindowMap)> {
+    let (base, k, v0) = base_of(model, settings)?;
+    if row >= base.windows.len() {
+        return Err(Error::Settings(format!("--map {row}: the data set has rows 0 to {}", base.windows.len() - 1)));
+    }
+    if k.len() > crate::limits::MAX_MAP_K {
+        return Err(Error::Settings(format!("--map: the block has {} tabular k; the map is drawn for at most {}", k.len(), crate::limits::MAX_MAP_K)));
+    }
+    let nearest = |x: f64| (0..k.len()).min_by(|&a, &b| (k[a] - x).abs().total_cmp(&(k[b] - x).abs())).unwrap_or(0);
+    let w = base.windows[row];
+    let current = fit::window_ends(&k, w).unwrap_or((nearest(w.0), nearest(w.1)));
+    let values = (0..k.len()).map(|a| window_map_line(model, settings, &base.windows, &k, row, a)).collect::<Result<Vec<_>>>()?;
+    Ok((base, WindowMap { row, k, current, base: v0, values }))
+}
+
+/// The map as JSON: `k`, `current` [a, b], `base`, and `values[a][b]` (null where none).
+pub fn map_to_json(model: &Model, base: &Analysis, map: &WindowMap) -> serde_json::Value {
+    serde_json::json!({
+        "mode": map.row,
+        "mode_name": model.modes[map.row].name,
+        "mach": base.mach,
+        "quantity": if base.sweep.kind == SweepKind::DynamicPressure { "dynamic_pressure" } else { "velocity" },
+        "k": map.k,
+        "current": [map.current.0, map.current.1],
+        "base": map.base,
+        "values": map.values,
+    })
+}
+
+/// The map as a readable table: rows k_min, columns k_max, the flutter point's change in %.
+pub fn map_to_table(model: &Model, base: &Analysis, map: &WindowMap) -> String {
+    use std::fmt::Write;
+    let what = if base.sweep.kind == SweepKind::DynamicPressure { "q_F" } else { "V_F" };
+    let mut s = String::new();
+    let _ = writeln!(s, "flutterlab sensitivity --map {} | {} | mode {:?} | Mach {} | {what} = {:.6} with the current windows", map.row, model.name, model.modes[map.row].name, base.mach, map.base);
+    let _ = writeln!(s, "change of {what} in % with this row's window [k_min (rows), k_max (columns)]; * marks the current window, — none");
+    let _ = write!(s, "  {:>9}", "k_min\\max");
+    for k in &map.k {
+        let _ = write!(s, " {k:>9.4}");
+    }
+    let _ = writeln!(s);
+    for (a, line) in map.values.iter().enumerate() {
+        let _ = write!(s, "  {:>9.4}", map.k[a]);
+        for (b, v) in line.iter().enumerate() {
+            let mark = if (a, b) == map.current { "*" } else { " " };
+            let cell = v.map_or_else(|| "—".to_string(), |v| format!("{:+.3}", 100.0 * (v - map.base) / map.base));
+            let _ = write!(s, " {:>8}{mark}", cell);
+        }
+        let _ = writeln!(s);
+    }
+    s
+}

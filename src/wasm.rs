@@ -40,13 +40,36 @@ pub fn max_file_bytes() -> f64 {
 fn lab_section(params: &JsValue) -> Result<crate::examples::typical::TypicalSection, JsError> {
     let v: serde_json::Value = serde_wasm_bindgen::from_value(params.clone()).map_err(|e| JsError::new(&format!("lab: {e}")))?;
     let mut t = crate::examples::typical::TypicalSection::default();
-    for (name, _) in crate::examples::lab::PARAMETERS {
+    if v.get("flap").and_then(|f| f.as_bool()).unwrap_or(false) {
+        t.flap = Some(Default::default());
+    }
+    let flap = if t.flap.is_some() { &crate::examples::lab::FLAP_PARAMETERS[..] } else { &[] };
+    for (name, _) in crate::examples::lab::PARAMETERS.iter().chain(flap) {
         if let Some(x) = v.get(name) {
             let x = x.as_f64().ok_or_else(|| JsError::new(&format!("lab: {name} is not a number")))?;
             t.set_param(name, x).map_err(err)?;
         }
     }
     Ok(t)
+}
+
+/// The generator's defaults for the lab: every parameter of
+/// [`crate::examples::lab::PARAMETERS`] and, under `flap`, those of
+/// [`crate::examples::lab::FLAP_PARAMETERS`].
+#[wasm_bindgen(js_name = labDefaults)]
+pub fn lab_defaults() -> Result<JsValue, JsError> {
+    let mut t = crate::examples::typical::TypicalSection::default();
+    t.flap = Some(Default::default());
+    let mut o = serde_json::Map::new();
+    let mut f = serde_json::Map::new();
+    for (name, _) in crate::examples::lab::PARAMETERS {
+        o.insert(name.into(), t.param(name).map_err(err)?.into());
+    }
+    for (name, _) in crate::examples::lab::FLAP_PARAMETERS {
+        f.insert(name.into(), t.param(name).map_err(err)?.into());
+    }
+    o.insert("flap".into(), f.into());
+    to_js(&serde_json::Value::Object(o))
 }
 
 /// The lab's typical section as `flutter-aero/1` text: the same generator as `flutterlab
@@ -112,6 +135,8 @@ fn analysis_js(an: &crate::flutter::Analysis, model: &Model) -> Result<JsValue, 
         set(&o, "re", &Float64Array::from(&b.re[..]).into());
         set(&o, "im", &Float64Array::from(&b.im[..]).into());
         set(&o, "g", &Float64Array::from(&b.g[..]).into());
+        set(&o, "velocity", &Float64Array::from(&b.velocity[..]).into());
+        set(&o, "dynamic_pressure", &Float64Array::from(&b.dynamic_pressure[..]).into());
         arr.push(&o);
     }
     set(&obj, "branches", &arr.into());
@@ -131,6 +156,14 @@ impl Session {
     pub fn from_json(text: &str, file: &str) -> Result<Session, JsError> {
         let model = Model::from_json_str(text, Some(file)).map_err(err)?;
         Ok(Session { inner: session::Session::new(model).map_err(|e| err(e.in_file(file)))? })
+    }
+
+    /// The lab's typical section (the parameters of [`lab_model`]) opened at once, without
+    /// its text crossing to JS: the same model `labModel` writes.
+    #[wasm_bindgen(js_name = fromLab)]
+    pub fn from_lab(params: JsValue) -> Result<Session, JsError> {
+        let model = lab_section(&params)?.model().map_err(err)?;
+        Ok(Session { inner: session::Session::new(model).map_err(|e| err(e.in_file("typical-section (lab)")))? })
     }
 
     /// Import a Nastran set: `files` maps file names to their text (the deck, its INCLUDE
@@ -200,6 +233,21 @@ impl Session {
         let s = self.inner.settings_for(crate::flutter::Method::NonPade, crate::flutter::Windows::Given(self.inner.windows.clone()));
         let (base, rows) = crate::sensitivity::sensitivity(&self.inner.model, &s).map_err(err)?;
         to_js(&crate::sensitivity::to_json(&self.inner.model, &base, &rows))
+    }
+
+    /// One line of the window map of `row` ([`crate::sensitivity::window_map_line`]): the
+    /// flutter point (velocity, or dynamic pressure in a dynamic-pressure sweep) for every
+    /// window `[k[a], k[b]]` of that row with the live windows of the others, NaN where there
+    /// is none; the page asks line by line, so a new drag stops the map between lines.
+    #[wasm_bindgen(js_name = windowMapLine)]
+    pub fn window_map_line(&mut self, row: u32, a: u32) -> Result<Float64Array, JsError> {
+        let s = self.inner.settings_for(crate::flutter::Method::NonPade, crate::flutter::Windows::Given(self.inner.windows.clone()));
+        let k = &self.inner.model.aero[self.inner.model.block_index(s.mach).map_err(err)?].k;
+        if k.len() > crate::limits::MAX_MAP_K {
+            return Err(JsError::new(&format!("window map: the block has {} tabular k; the map is drawn for at most {}", k.len(), crate::limits::MAX_MAP_K)));
+        }
+        let line = crate::sensitivity::window_map_line(&self.inner.model, &s, &self.inner.windows, k, row as usize, a as usize).map_err(err)?;
+        Ok(Float64Array::from(&line.iter().map(|v| v.unwrap_or(f64::NAN)).collect::<Vec<_>>()[..]))
     }
 
     /// The live result: non-Padé over the current windows.

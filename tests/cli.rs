@@ -312,3 +312,62 @@ fn sensitivity_numbers_are_the_command_lines_moved_windows() {
     assert!(t.status.success());
     assert_eq!(String::from_utf8_lossy(&t.stdout).lines().filter(|l| l.trim_start().starts_with(|c: char| c.is_ascii_digit())).count(), 10);
 }
+
+/// `sensitivity --map ROW`: every cell is the flutter velocity `analyze --windows` gives with
+/// that row's window moved to the cell's k (checked on cells along the current window's row and
+/// column and one far corner), the current window's cell is the base point, and the cells
+/// holding fewer than three k are empty.
+#[test]
+fn window_map_cells_are_the_command_lines_moved_windows() {
+    let data = import_bah();
+    let sens = flutterlab(&["sensitivity", &data, "--mach", "0.2", "--json"]);
+    let s: serde_json::Value = serde_json::from_slice(&sens.stdout).unwrap();
+    let row = s["flutter_point"]["mode"].as_u64().unwrap() as usize;
+    let windows: Vec<(f64, f64)> = s["rows"].as_array().unwrap().iter().map(|r| (r["window"][0].as_f64().unwrap(), r["window"][1].as_f64().unwrap())).collect();
+    let o = flutterlab(&["sensitivity", &data, "--mach", "0.2", "--map", &row.to_string(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let k: Vec<f64> = m["k"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let (ca, cb) = (m["current"][0].as_u64().unwrap() as usize, m["current"][1].as_u64().unwrap() as usize);
+    assert_eq!((k[ca], k[cb]), windows[row], "the current cell is the row's window");
+    let base = m["base"].as_f64().unwrap();
+    assert_eq!(base, s["flutter_point"]["velocity"].as_f64().unwrap());
+    let values = m["values"].as_array().unwrap();
+    assert_eq!(values.len(), k.len());
+    for (a, line) in values.iter().enumerate() {
+        for (b, v) in line.as_array().unwrap().iter().enumerate() {
+            if b + 1 < a + 3 {
+                assert!(v.is_null(), "cell [{a}][{b}] holds fewer than 3 k");
+            }
+        }
+    }
+    let mut cells: Vec<(usize, usize)> = (0..k.len()).filter(|&b| b >= ca + 2).map(|b| (ca, b)).step_by(3).collect();
+    cells.extend((0..=cb.saturating_sub(2)).map(|a| (a, cb)));
+    cells.push((0, k.len() - 1));
+    let mut checked = 0;
+    for (a, b) in cells {
+        let mut w = windows.clone();
+        w[row] = (k[a], k[b]);
+        let wf = tmp(&format!("map-{a}-{b}.json"));
+        std::fs::write(&wf, serde_json::to_string(&w.iter().map(|p| vec![p.0, p.1]).collect::<Vec<_>>()).unwrap()).unwrap();
+        let r = flutterlab(&["analyze", &data, "--mach", "0.2", "--windows", &wf, "--json"]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let an: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+        let want = an["flutter_point"]["velocity"].as_f64();
+        let got = values[a][b].as_f64();
+        match (got, want) {
+            (Some(g), Some(w)) => assert!((g - w).abs() <= 1e-9 * w, "cell [{a}][{b}]: {g} vs {w}"),
+            (None, None) => {}
+            other => panic!("cell [{a}][{b}]: map {:?}, analyze {:?}", other.0, other.1),
+        }
+        checked += 1;
+    }
+    assert!(checked >= 5, "{checked} cells");
+    // the readable map marks the current window once, and a row out of range is one line
+    let t = flutterlab(&["sensitivity", &data, "--mach", "0.2", "--map", &row.to_string()]);
+    assert_eq!(String::from_utf8_lossy(&t.stdout).matches('*').count(), 2, "the legend's * and the current cell");
+    let bad = flutterlab(&["sensitivity", &data, "--map", "10"]);
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(err.contains("--map 10") && err.lines().count() == 1, "{err}");
+}

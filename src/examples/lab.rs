@@ -10,6 +10,10 @@ use crate::flutter::{self, Settings};
 /// The lab's parameters: `[name, the command line's option]`.
 pub const PARAMETERS: [(&str, &str); 8] = [("a", "--a"), ("x_theta", "--x-theta"), ("mu", "--mu"), ("r2", "--r2"), ("sigma", "--sigma"), ("omega_theta", "--omega-theta"), ("b", "--b"), ("density", "--density")];
 
+/// The flap's parameters, when the lab's flap is on (a third structural mode): `[name, the
+/// command line's option]` (with `--flap`).
+pub const FLAP_PARAMETERS: [(&str, &str); 4] = [("c", "--c"), ("x_beta", "--x-beta"), ("r2_beta", "--r2-beta"), ("omega_beta", "--omega-beta")];
+
 impl TypicalSection {
     /// The value of a named parameter (one of [`PARAMETERS`]).
     pub fn param(&self, name: &str) -> Result<f64> {
@@ -35,7 +39,18 @@ impl TypicalSection {
             "omega_theta" => &mut self.omega_theta,
             "b" => &mut self.b,
             "density" => &mut self.density,
-            other => return Err(Error::Settings(format!("typical section: no parameter {other:?} (a, x_theta, mu, r2, sigma, omega_theta, b, density)"))),
+            "c" | "x_beta" | "r2_beta" | "omega_beta" => {
+                let Some(f) = self.flap.as_mut() else {
+                    return Err(Error::Settings(format!("typical section: {name} describes the flap, which is off")));
+                };
+                match name {
+                    "c" => &mut f.c,
+                    "x_beta" => &mut f.x_beta,
+                    "r2_beta" => &mut f.r2_beta,
+                    _ => &mut f.omega_beta,
+                }
+            }
+            other => return Err(Error::Settings(format!("typical section: no parameter {other:?} (a, x_theta, mu, r2, sigma, omega_theta, b, density; with the flap c, x_beta, r2_beta, omega_beta)"))),
         })
     }
 }

@@ -148,6 +148,8 @@ pub struct View {
     pub k: Vec<f64>,
     /// Tabular k inside each row's window.
     pub window_points: Vec<usize>,
+    /// Tabular indices of the first and last k inside each row's window (null for none).
+    pub window_ends: Vec<Option<(usize, usize)>>,
     /// The automatic windows at the current sweep.
     pub auto: Vec<Window>,
     /// The full windows (the block's first and last k).
@@ -156,6 +158,8 @@ pub struct View {
     pub pade_range: Option<Window>,
     /// Whether `pade_range` is the default rule's.
     pub pade_range_auto: bool,
+    /// Tabular k inside the Padé range.
+    pub pade_range_points: usize,
 }
 
 impl Session {
@@ -183,9 +187,11 @@ impl Session {
             state: self.state(),
             block: b,
             window_points: self.windows.iter().map(|w| fit::count_in_window(&k, *w)).collect(),
+            window_ends: self.windows.iter().map(|w| fit::window_ends(&k, *w)).collect(),
             auto: self.auto.clone(),
             full: flutter::full_windows(&self.model, &self.model.aero[b]),
             pade_range: self.pade_range().ok(),
+            pade_range_points: self.pade_range().map(|w| fit::count_in_window(&k, w)).unwrap_or(0),
             pade_range_auto: self.settings.pade_range.is_none(),
             k,
         })

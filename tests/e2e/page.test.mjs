@@ -126,6 +126,7 @@ test('moving the flutter mode\'s window updates the point to the command line\'s
   assert.ok(rel(await value('flutter-frequency'), want.frequency) < 1e-6);
   // a drag on the strip moves the window too, snapping to tabular k
   const strip = page.locator(`[data-testid=window-strip-${mode}]`);
+  await strip.scrollIntoViewIfNeeded();
   const box = await strip.boundingBox();
   const v0 = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
   const hiX = await page.evaluate(([i]) => {
@@ -159,6 +160,7 @@ test('moving the flutter mode\'s window updates the point to the command line\'s
 
 test('dragging the Padé range strip refits Padé and minimum-state on the command line\'s --pade-range', async () => {
   const strip = page.locator('[data-testid=pade-strip] .strip-canvas');
+  await strip.scrollIntoViewIfNeeded();
   const box = await strip.boundingBox();
   const table = JSON.parse(fs.readFileSync(path.join(root, 'www/data/bah-plane.json'), 'utf8')).aero[1].k;
   const hi0 = parseFloat(await page.inputValue('[data-testid=pade-range-kmax-0]'));
@@ -634,6 +636,92 @@ test('plots zoom about the pointer, pan, reset on double-click, hide a mode from
   assert.equal(await page.evaluate(() => window.flutterlab.pinned), null);
 });
 
+test('the window map of the flutter row is the command line\'s --map: keys and the pointer read its cells, a click uses that window', async () => {
+  if (await page.inputValue('[data-testid=sample-select]') !== 'bah-plane.json') await selectSample('bah-plane.json');
+  await page.click('[data-testid=windows-auto]');
+  await settled();
+  // (the map is of the live state once its state is the view's)
+  await page.waitForFunction(() => { const d = document.querySelector('[data-testid=sensitivity-map]').dataset; return d.complete === 'true' && d.state === JSON.stringify(window.flutterlab.view.state); }, null, { timeout: 120000 });
+  const box = page.locator('[data-testid=sensitivity-map]');
+  const row = Number(await box.getAttribute('data-row'));
+  assert.equal(row, onset(cli(['analyze', 'www/data/bah-plane.json', '--json'])).mode, 'the map opens on the flutter mode\'s row');
+  const want = cli(['sensitivity', 'www/data/bah-plane.json', '--map', String(row), '--json']);
+  assert.equal(await box.getAttribute('data-current'), want.current.join(','));
+  assert.ok(rel(parseFloat(await box.getAttribute('data-base')), want.base) < 1e-9);
+  const n = want.k.length;
+  const readout = async () => page.$eval('[data-testid=sensitivity-map-readout]', (e) => ({ ...e.dataset, text: e.textContent }));
+  const check = async (a, b, how) => {
+    const r = await readout();
+    assert.equal(parseFloat(r.kmin), want.k[a], `${how}: k_min of [${a}][${b}]`);
+    assert.equal(parseFloat(r.kmax), want.k[b], `${how}: k_max of [${a}][${b}]`);
+    const v = want.values[a][b];
+    if (v === null) assert.equal(r.value, '', `${how}: [${a}][${b}] has no flutter point or too few k: ${r.text}`);
+    else assert.ok(rel(parseFloat(r.value), v) < 1e-6, `${how}: [${a}][${b}] ${r.value} vs the command line's ${v}`);
+    return r;
+  };
+  // the arrow keys walk from the current window to cells with and without a flutter point
+  await page.focus('[data-testid=sensitivity-map] canvas');
+  let [a, b] = want.current;
+  const go = async (ta, tb) => {
+    while (a !== ta) { await page.keyboard.press(a < ta ? 'ArrowRight' : 'ArrowLeft'); a += a < ta ? 1 : -1; }
+    while (b !== tb) { await page.keyboard.press(b < tb ? 'ArrowUp' : 'ArrowDown'); b += b < tb ? 1 : -1; }
+    await check(a, b, 'keys');
+  };
+  const cells = [];
+  for (let i = 0; i < n; i++) for (let j = i + 2; j < n; j++) cells.push([i, j]);
+  const some = cells.filter(([i, j]) => want.values[i][j] !== null);
+  const none = cells.filter(([i, j]) => want.values[i][j] === null);
+  assert.ok(some.length > 5 && none.length > 0, `${some.length} cells with flutter, ${none.length} without`);
+  for (const [i, j] of [want.current, some[0], some[Math.floor(some.length / 2)], none[0], some[some.length - 1]]) await go(i, j);
+  // the pointer reads the cell under it; a click uses its window
+  const [ta, tb] = some[Math.floor(some.length / 3)];
+  const d = await box.evaluate((e) => ({ cell: +e.dataset.cell, l: +e.dataset.padLeft, b: +e.dataset.padBottom }));
+  await page.locator('[data-testid=sensitivity-map] canvas').scrollIntoViewIfNeeded();
+  const c = await page.locator('[data-testid=sensitivity-map] canvas').boundingBox();
+  const x = c.x + d.l + (ta + 0.5) * d.cell, y = c.y + c.height - d.b - (tb + 0.5) * d.cell;
+  await page.mouse.move(x, y);
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(r)));
+  await check(ta, tb, 'pointer');
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.mouse.click(x, y);
+  if (rel(want.values[ta][tb], parseFloat(before)) > 1e-12) await flutterChange(before);
+  else await settled();
+  assert.ok(rel(await value('flutter-velocity'), want.values[ta][tb]) < 1e-6, 'the clicked window gives the cell\'s flutter point');
+  assert.equal(parseFloat(await page.inputValue(`[data-testid=window-kmin-${row}]`)), want.k[ta]);
+  assert.equal(parseFloat(await page.inputValue(`[data-testid=window-kmax-${row}]`)), want.k[tb]);
+  await page.click('[data-testid=windows-auto]');
+  await settled();
+});
+
+test('the root locus is labelled along its branches by V or by q_D, where the command line\'s roots pass those values, with arrows the way they grow', async () => {
+  if (await page.inputValue('[data-testid=sample-select]') !== 'bah-plane.json') await selectSample('bah-plane.json');
+  await settled();
+  const roots = cli(['analyze', 'www/data/bah-plane.json', '--json', '--roots']).roots;
+  const frame = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  for (const [param, key] of [['q', 'dynamic_pressure'], ['V', 'velocity']]) {
+    await page.selectOption('[data-testid=locus-param]', param);
+    await frame();
+    const marks = JSON.parse(await page.getAttribute('#p-locus', 'data-along'));
+    assert.ok(marks.length >= 4, `${param}: ${marks.length} labels`);
+    const values = [...new Set(marks.map((m) => m.value))].sort((x, y) => x - y);
+    assert.ok(values.length >= 3, `${param}: nice values ${values}`);
+    for (const m of marks) {
+      const br = roots.find((r) => r.branch === m.branch);
+      assert.ok(br, `branch ${m.branch}`);
+      const p = br.points;
+      const j = p.findIndex((pt, i) => i + 1 < p.length && pt[key] <= m.value && m.value <= p[i + 1][key]);
+      assert.ok(j >= 0, `${param} = ${m.value} lies on branch ${m.branch}`);
+      const f = (m.value - p[j][key]) / (p[j + 1][key] - p[j][key]);
+      const [x, y] = [p[j].re + f * (p[j + 1].re - p[j].re), p[j].im + f * (p[j + 1].im - p[j].im)];
+      const scale = Math.hypot(p[j].re, p[j].im, p[j + 1].re, p[j + 1].im);
+      assert.ok(Math.hypot(m.x - x, m.y - y) <= 1e-6 * scale, `${param} = ${m.value} on branch ${m.branch}: (${m.x}, ${m.y}) vs (${x}, ${y})`);
+      // the arrow points from the root at the lower value to the root at the higher one
+      const [ux, uy] = [p[j + 1].re - p[j].re, p[j + 1].im - p[j].im];
+      assert.ok(m.dx * ux + m.dy * uy > 0, `${param} = ${m.value} on branch ${m.branch}: the arrow points the way ${param} grows`);
+    }
+  }
+});
+
 test('the lab makes the command line\'s typical section, its point follows a parameter, and the study meets the exact solve', async () => {
   await page.click('[data-testid=lab-open]');
   await page.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').dataset.u !== '', null, { timeout: 20000 });
@@ -684,6 +772,65 @@ test('the lab makes the command line\'s typical section, its point follows a par
     assert.equal(await p2.isVisible('[data-testid=lab-mu]'), true, 'the lab is open');
     assert.ok(rel(parseFloat(await p2.getAttribute('[data-testid=flutter-velocity]', 'data-value')), v2) < 1e-9);
   } finally { await fresh.close(); }
+});
+
+test('the lab\'s flap adds a third mode through the command line\'s --flap, its parameters move the point, and the study runs over them', async () => {
+  if (await page.getAttribute('[data-testid=lab-open]', 'aria-expanded') !== 'true') {
+    await page.click('[data-testid=lab-open]');
+    await page.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').dataset.u !== '', null, { timeout: 20000 });
+  }
+  await settled();
+  const opt = { a: '--a', x_theta: '--x-theta', mu: '--mu', r2: '--r2', sigma: '--sigma', omega_theta: '--omega-theta', b: '--b', density: '--density', c: '--c', x_beta: '--x-beta', r2_beta: '--r2-beta', omega_beta: '--omega-beta' };
+  const generated = async (tag) => {
+    const p = await page.evaluate(() => window.flutterlab.labParams);
+    const args = ['generate', 'typical-section', ...(p.flap ? ['--flap'] : [])];
+    for (const [k, o] of Object.entries(opt)) if (typeof p[k] === 'number') args.push(o, String(p[k]));
+    const file = path.join(tmp, `lab-${tag}.json`);
+    const g = spawnSync(bin, [...args, '-o', file], { encoding: 'utf8' });
+    assert.equal(g.status, 0, g.stderr);
+    return { p, want: onset(cli(['analyze', file, '--json'])) };
+  };
+  // the flap on: three rows, the command line's three-mode section
+  let before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.check('[data-testid=lab-flap]');
+  await flutterChange(before);
+  await page.waitForFunction(() => window.flutterlab.labParams && window.flutterlab.labParams.flap === true && document.body.dataset.live === 'idle', null, { timeout: 20000 });
+  assert.equal(await page.evaluate(() => window.flutterlab.info.n), 3);
+  let { want } = await generated('flap');
+  assert.ok(rel(await value('flutter-velocity'), want.velocity) < 1e-6, `flap on: ${await value('flutter-velocity')} vs ${want.velocity}`);
+  // a softer hinge spring: the flap's own frequency falls toward pitch and the point moves
+  const v0 = await value('flutter-velocity');
+  before = String(v0);
+  await page.fill('[data-testid=lab-omega-beta]', '120');
+  await page.dispatchEvent('[data-testid=lab-omega-beta]', 'change');
+  await flutterChange(before);
+  await page.waitForFunction(() => window.flutterlab.labParams.omega_beta === 120 && document.body.dataset.live === 'idle', null, { timeout: 20000 });
+  ({ want } = await generated('flap-soft'));
+  const v = await value('flutter-velocity');
+  assert.ok(rel(v, want.velocity) < 1e-6, `omega_beta 120: ${v} vs ${want.velocity}`);
+  assert.ok(rel(v, v0) > 1e-4, `the point moved: ${v0} -> ${v}`);
+  // the non-Padé point meets the three-mode exact zero-damping solve
+  await page.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').dataset.u !== '', null, { timeout: 20000 });
+  const exact = parseFloat(await page.getAttribute('[data-testid=lab-exact]', 'data-u'));
+  assert.ok(rel(v, exact) < 1e-2, `non-Padé ${v} vs exact ${exact}`);
+  // the study runs over a flap parameter and passes through the current point
+  await page.selectOption('#lab-param', 'omega_beta');
+  await page.fill('#lab-from', '80');
+  await page.fill('#lab-to', '160');
+  await page.evaluate(() => { delete document.querySelector('#p-study').dataset.points; });
+  await page.click('[data-testid=lab-study]');
+  await page.waitForFunction(() => document.querySelector('#p-study').dataset.points === '41', null, { timeout: 60000 });
+  const st = JSON.parse(await page.getAttribute('#p-study', 'data-study'));
+  assert.equal(st.name, 'omega_beta');
+  const i = st.value.findIndex((x) => Math.abs(x - 120) < 1e-9);
+  const p = await page.evaluate(() => window.flutterlab.labParams);
+  assert.ok(i >= 0 && rel(st.nonpade_u[i], v / (p.b * p.omega_theta)) < 1e-6, `study ${st.nonpade_u[i]} vs the page's ${v / (p.b * p.omega_theta)}`);
+  assert.ok(rel(st.exact_u[i], exact / (p.b * p.omega_theta)) < 1e-9);
+  // off again: two modes
+  before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.uncheck('[data-testid=lab-flap]');
+  await flutterChange(before);
+  assert.equal(await page.evaluate(() => window.flutterlab.info.n), 2);
 });
 
 test('no console errors and no request outside the page\'s origin', () => {

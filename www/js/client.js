@@ -7,11 +7,15 @@ import { note } from './store.js';
 // once (the worker is ended and a fresh one reopens the data set).
 
 export class Rpc {
-  constructor(lazy = false) { if (!lazy) this.start(); }
+  /** lazy: start the worker on the first start(); module(): a promise of the compiled wasm
+   *  module to boot it with (another worker's), instead of compiling the file again. */
+  constructor(lazy = false, module = null) { this.module = module; if (!lazy) this.start(); }
   start() {
     this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
     this.calls = new Map();
     this.next = 0;
+    // the boot message goes first; the calls made meanwhile follow it in order
+    this.pending = this.module ? this.module().then((m) => this.worker.postMessage({ id: 0, op: 'boot', args: [m] }), () => {}) : null;
     this.worker.onmessage = (e) => {
       const t0 = performance.now();
       queueMicrotask(() => note('message', performance.now() - t0));
@@ -30,16 +34,24 @@ export class Rpc {
     return new Promise((resolve, reject) => {
       const id = ++this.next;
       this.calls.set(id, { resolve, reject });
-      this.worker.postMessage({ id, op, args });
+      const worker = this.worker;
+      const post = () => worker.postMessage({ id, op, args });
+      if (this.pending) this.pending.then(post); else post();
     });
   }
   get busy() { return !!this.calls && this.calls.size > 0; }
   get started() { return !!this.worker; }
   /** End the worker now (whatever it computes is dropped) and start a fresh one. */
   restart() {
-    this.worker.terminate();
-    for (const c of this.calls.values()) c.reject(new Error('cancelled'));
+    this.stop();
     this.start();
+  }
+  /** End the worker now; `start` makes a new one. */
+  stop() {
+    this.worker.terminate();
+    this.worker = null;
+    for (const c of this.calls.values()) c.reject(new Error('cancelled'));
+    this.calls.clear();
   }
 }
 
@@ -91,9 +103,10 @@ export class Live {
 
 export class Table {
   /** onRow(key, {an | error, ms}), onProgress(text) */
-  constructor(onRow, onProgress) {
+  /** module(): the compiled wasm module (the live worker's), see Rpc. */
+  constructor(onRow, onProgress, module = null) {
     // started with the first data set, so that it does not compete with the page's first load
-    this.rpc = new Rpc(true);
+    this.rpc = new Rpc(true, module);
     this.onRow = onRow;
     this.onProgress = onProgress;
     this.queue = [];
@@ -108,6 +121,18 @@ export class Table {
     if (!this.rpc.started) this.rpc.start();
     this.source = source;
     this.opened = this.rpc.call('open', source).catch(() => null);
+  }
+  /** Stop now and forget the data set: the queue is dropped, a row being computed is ended
+   *  with its worker (the next `open` starts a fresh one, booted from the shared module). */
+  halt() {
+    const computing = !!this.current;
+    this.queue = [];
+    this.current = null;
+    this.generation++;
+    this.source = null;
+    this.running = false;
+    if (computing) this.rpc.stop();
+    this.onProgress('');
   }
   /** Compute these rows (keys like `pk` or `pade:2@cl`) at `state`, after the waiting ones. */
   run(keys, state) {
@@ -135,6 +160,14 @@ export class Table {
     this.onProgress('');
     return dropped;
   }
+  /** The worker's call for a key: `sensitivity`, `map:ROW:A` (a line of the window map), or a
+   *  method row `name[@cl]`. */
+  static call(key) {
+    if (key === 'sensitivity') return ['sensitivity'];
+    if (key.startsWith('map:')) { const [, row, a] = key.split(':').map(Number); return ['mapLine', row, a]; }
+    const [name, cl] = key.split('@');
+    return ['method', name, cl === 'cl'];
+  }
   async pump() {
     const gen = this.generation;
     this.running = true;
@@ -143,12 +176,11 @@ export class Table {
       const { key, state } = this.queue.shift();
       this.current = key;
       const total = done + 1 + this.queue.length;
-      this.onProgress(`computing ${key} (${done + 1} of ${total})…`);
+      this.onProgress(`computing ${key.startsWith('map:') ? `the window map, line ${key.split(':')[2]}` : key} (${done + 1} of ${total})…`);
       await this.opened;
       const t0 = performance.now();
-      const [name, cl] = key.split('@');
       try {
-        const an = name === 'sensitivity' ? await this.rpc.call('sensitivity', state) : await this.rpc.call('method', name, cl === 'cl', state);
+        const an = await this.rpc.call(...Table.call(key), state);
         if (gen !== this.generation) return;
         this.onRow(key, { an, ms: performance.now() - t0 });
       } catch (e) {

@@ -1,27 +1,35 @@
 // The typical-section lab: sliders and number inputs for the section's parameters. Each change
 // makes the data again in the live worker with the generator of `flutterlab generate
-// typical-section` and opens it, so everything follows. The study draws U_F / (b omega_theta)
+// typical-section` and opens it there (its text stays in the worker), so everything follows. The study draws U_F / (b omega_theta)
 // and omega_F / omega_theta against one parameter, exact and non-Padé, computed in Rust.
 import { Plot } from './plot.js';
 import { schedule } from './store.js';
 import { fmt } from './units.js';
 
-// slider ranges (a view choice; the generator validates the values)
+// slider ranges (a view choice; the defaults come from the generator, which validates the values)
 const PARAMS = [
-  ['a', 'a', -0.9, 0.9, -0.2, 'elastic axis aft of midchord, in semichords'],
-  ['x_theta', 'x-theta', -0.5, 0.5, 0.1, 'centre of mass aft of the elastic axis, in semichords'],
-  ['mu', 'mu', 2, 200, 20, 'mass ratio m / (π ρ b²)'],
-  ['r2', 'r2', 0.02, 2, 0.24, 'squared radius of gyration about the elastic axis, in semichords²'],
-  ['sigma', 'sigma', 0.05, 2, 0.4, 'plunge to pitch frequency ratio ω_h / ω_θ'],
-  ['omega_theta', 'omega-theta', 10, 1000, 100, 'pitch frequency ω_θ (rad/s)'],
-  ['b', 'b', 0.1, 5, 1, 'semichord b (m)'],
-  ['density', 'density', 0.05, 3, 1.225, 'air density ρ (kg/m³)'],
+  ['a', 'a', -0.9, 0.9, 'elastic axis aft of midchord, in semichords'],
+  ['x_theta', 'x-theta', -0.5, 0.5, 'centre of mass aft of the elastic axis, in semichords'],
+  ['mu', 'mu', 2, 200, 'mass ratio m / (π ρ b²)'],
+  ['r2', 'r2', 0.02, 2, 'squared radius of gyration about the elastic axis, in semichords²'],
+  ['sigma', 'sigma', 0.05, 2, 'plunge to pitch frequency ratio ω_h / ω_θ'],
+  ['omega_theta', 'omega-theta', 10, 1000, 'pitch frequency ω_θ (rad/s)'],
+  ['b', 'b', 0.1, 5, 'semichord b (m)'],
+  ['density', 'density', 0.05, 3, 'air density ρ (kg/m³)'],
+];
+const FLAP = [
+  ['c', 'c', -0.9, 0.95, 'flap hinge aft of midchord, in semichords'],
+  ['x_beta', 'x-beta', -0.05, 0.1, 'flap centre of mass aft of the hinge, in semichords (S_β = m b x_β)'],
+  ['r2_beta', 'r2-beta', 0.0005, 0.05, 'flap radius of gyration squared about the hinge, semichords² (I_β = m b² r_β²)'],
+  ['omega_beta', 'omega-beta', 10, 1000, 'flap hinge-spring frequency ω_β (rad/s)'],
 ];
 
-export function makeLab($, rpc, openText, onParams) {
-  const grid = $('lab-grid');
+export async function makeLab($, rpc, openLab, onParams) {
+  const defaults = await rpc.call('labDefaults');
   const inputs = {};
-  for (const [key, id, lo, hi, def, what] of PARAMS) {
+  const flapInputs = {};
+  const flapBox = $('lab-flap');
+  const addRow = (grid, into, def, [key, id, lo, hi, what]) => {
     const row = document.createElement('label');
     row.className = 'lab-row';
     row.title = what;
@@ -32,16 +40,30 @@ export function makeLab($, rpc, openText, onParams) {
     num.setAttribute('aria-label', `${key} value`);
     row.append(Object.assign(document.createElement('span'), { textContent: key }), range, num);
     grid.append(row);
-    inputs[key] = num;
+    into[key] = num;
     range.addEventListener('input', () => { num.value = range.value; apply(); });
     for (const ev of ['change', 'input']) num.addEventListener(ev, () => { if (Number.isFinite(parseFloat(num.value))) { range.value = num.value; apply(); } });
-  }
+  };
+  for (const p of PARAMS) addRow($('lab-grid'), inputs, defaults[p[0]], p);
+  for (const p of FLAP) addRow($('lab-flap-grid'), flapInputs, defaults.flap[p[0]], p);
   const sel = $('lab-param');
-  sel.replaceChildren(...PARAMS.map(([key]) => Object.assign(document.createElement('option'), { value: key, textContent: key })));
-  sel.addEventListener('change', () => { const p = PARAMS.find((x) => x[0] === sel.value); $('lab-from').value = p[2]; $('lab-to').value = p[3]; });
-  sel.value = 'mu';
-  sel.dispatchEvent(new Event('change'));
-  const params = () => Object.fromEntries(Object.entries(inputs).map(([k, el]) => [k, parseFloat(el.value)]));
+  // the study's parameters: the section's, and the flap's while it is on
+  const studyParams = () => (flapBox.checked ? [...PARAMS, ...FLAP] : PARAMS);
+  const fillStudy = () => {
+    const keep = sel.value || 'mu';
+    sel.replaceChildren(...studyParams().map(([key]) => Object.assign(document.createElement('option'), { value: key, textContent: key })));
+    sel.value = studyParams().some((p) => p[0] === keep) ? keep : 'mu';
+    if (sel.value !== keep || !$('lab-from').value) sel.dispatchEvent(new Event('change'));
+  };
+  sel.addEventListener('change', () => { const p = studyParams().find((x) => x[0] === sel.value); $('lab-from').value = p[2]; $('lab-to').value = p[3]; });
+  fillStudy();
+  const showFlap = () => { for (const id of ['lab-flap-grid', 'lab-flap-note']) $(id).hidden = !flapBox.checked; fillStudy(); };
+  flapBox.addEventListener('change', () => { showFlap(); apply(); });
+  const params = () => {
+    const p = Object.fromEntries(Object.entries(inputs).map(([k, el]) => [k, parseFloat(el.value)]));
+    if (flapBox.checked) { p.flap = true; for (const [k, el] of Object.entries(flapInputs)) p[k] = parseFloat(el.value); }
+    return p;
+  };
 
   // one regeneration in flight; the latest parameters follow it
   let flying = false, again = false;
@@ -50,8 +72,7 @@ export function makeLab($, rpc, openText, onParams) {
     flying = true;
     try {
       const p = params();
-      const text = await rpc.call('labModel', p);
-      await openText(text);
+      await openLab(p);
       onParams(p);
       const ex = await rpc.call('labExact', p);
       const out = $('lab-exact');
@@ -95,7 +116,12 @@ export function makeLab($, rpc, openText, onParams) {
   return {
     /** Show these parameters (a share link's) without making the data again. */
     setParams(p) {
-      for (const [k, v] of Object.entries(p)) if (inputs[k]) { inputs[k].value = String(v); inputs[k].previousElementSibling.value = String(v); }
+      flapBox.checked = !!p.flap;
+      showFlap();
+      for (const [k, v] of Object.entries(p)) {
+        const el = inputs[k] || flapInputs[k];
+        if (el && typeof v === 'number') { el.value = String(v); el.previousElementSibling.value = String(v); }
+      }
       show(true);
     },
   };

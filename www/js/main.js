@@ -15,26 +15,33 @@ import { fillSweepForm, sweepIntent } from './sweep-form.js';
 import { makeControlPanel } from './control-panel.js';
 import { makeLink, readLink, SHARE_DATA_LIMIT } from './share.js';
 import { makeLab } from './lab.js';
+import { makeMap } from './sensitivity-map.js';
 
 const $ = (id) => document.getElementById(id);
 const rpc = new Rpc();
 // the format's file limit, from the worker's first answer
 let helloP = null;
-let strips, padeStrip, tableApi, control, lab;
+let strips, padeStrip, tableApi, control, lab, map;
+// the rows that follow the windows' sensitivity: the four numbers a row, and the map's lines
+const sensKeys = () => ['sensitivity', ...map.keys()];
 // rows a drag cancelled, computed again once the drag settles
 const resume = new Set();
 let settleTimer = 0;
+let tableTimer = 0;
 let fitDirty = false;
 
 const table = new Table(
   (key, row) => {
     if (key === 'sensitivity') { store.sensitivity = row.an || null; strips.setSensitivity(row.an ? row.an.rows : null); return; }
+    if (key.startsWith('map:')) { map.setLine(key, row.an, row.error); return; }
     store.table.set(key, row);
     store.tableVersion = (store.tableVersion || 0) + 1;
     if (key === refKey()) { store.pk = row.an || null; invalidate('summary', 'plots'); }
     invalidate('table');
   },
   (text) => { store.tableStatus = text; $('table-cancel').hidden = !text; invalidate('table'); },
+  // the table's worker boots with the live worker's compiled module
+  () => helloP.then(() => rpc.call('module')),
 );
 
 const live = new Live(rpc, onResult, onRefused);
@@ -57,6 +64,8 @@ function onResult(res, ms, kinds) {
 }
 
 function handle(res, ms, kinds) {
+  store.seq++;
+  store.receivedAt = performance.now();
   store.view = res.view;
   if (res.analysis) { store.result = res.analysis; store.error = ''; } else store.error = res.error;
   store.ms = ms;
@@ -68,7 +77,7 @@ function handle(res, ms, kinds) {
   if (live.idle) strips.setWindows(store.view.state.windows);
   strips.setCounts(store.view.window_points, store.info.min_window_points);
   if (has('sweep', 'loop', 'gain', 'gain-set', 'pade')) buildPadeStrip();
-  if (has('sweep', 'loop')) { store.pk = null; store.table = new Map(); store.tableVersion++; resume.clear(); strips.setSensitivity(null); tableApi.request([...tableKeys(), 'sensitivity']); }
+  if (has('sweep', 'loop')) { store.pk = null; store.table = new Map(); store.tableVersion++; resume.clear(); strips.setSensitivity(null); tableApi.request([...tableKeys(), ...sensKeys()]); }
   if (has('gain', 'gain-set')) {
     store.pk = store.closed ? null : store.pk;
     for (const k of [...store.table.keys()]) if (k.endsWith('@cl') && k !== liveKey()) store.table.delete(k);
@@ -91,6 +100,8 @@ function shareSoon() {
   clearTimeout(shareTimer);
   shareTimer = setTimeout(async () => {
     if (!store.view) return;
+    // a user's data set travels in share links as the flutter-aero/1 text the core writes
+    if (!store.sample && store.dataText == null && store.source) store.dataText = await rpc.call('toJson');
     const l = await makeLink({ state: store.view.state, units: store.system, sample: store.sample || null, data: store.dataText, name: store.source && (store.source.name || store.source.bdf || store.source.op4), lab: store.labParams });
     const a = $('share-link');
     a.href = l.href;
@@ -118,7 +129,7 @@ function settle(keys, ms) {
   settleTimer = setTimeout(() => {
     const all = [...tableKeys(), 'sensitivity'].filter((k) => resume.has(k));
     resume.clear();
-    tableApi.request(all);
+    tableApi.request([...all, ...(all.includes('sensitivity') ? map.keys() : [])]);
   }, ms);
 }
 
@@ -139,6 +150,7 @@ function buildPadeStrip() {
   $('pade-exact').checked = v.state.pade_exact;
   if (!v.pade_range) { padeStrip.root.replaceChildren(); return; }
   padeStrip.build([{ name: v.pade_range_auto ? 'default rule' : 'your range', index: false }], v.k, [v.pade_range], []);
+  padeStrip.setCounts([v.pade_range_points], 0);
   padeStrip.setLog(store.log);
 }
 
@@ -171,8 +183,7 @@ async function open(source, sample) {
     store.ms = performance.now() - t0;
     store.workerMs = NaN;
     store.sample = sample;
-    // a user's data set travels in share links as the flutter-aero/1 text the core writes
-    store.dataText = sample ? null : await rpc.call('toJson');
+    store.dataText = null;
     shareSoon();
     $('sample').value = sample;
     showError('');
@@ -186,6 +197,8 @@ async function open(source, sample) {
 }
 
 function adopt(res, source) {
+  store.seq++;
+  store.receivedAt = performance.now();
   store.info = res.info;
   store.view = res.view;
   store.result = res.analysis;
@@ -219,9 +232,14 @@ function adopt(res, source) {
   buildPadeStrip();
   fillEntries();
   drawFit();
-  table.open(source);
   strips.setSensitivity(null);
-  tableApi.request([...tableKeys(), 'sensitivity']);
+  const f = store.result && store.result.flutter_point;
+  map.reset(store.info.modes.slice(0, store.info.n), store.info.min_window_points, f ? f.mode : 0);
+  // the table's worker follows; while the lab's inputs move it waits until they rest, so the
+  // live worker has the machine
+  clearTimeout(tableTimer);
+  const startTable = () => { table.open(source); tableApi.request([...tableKeys(), ...sensKeys()]); };
+  if (source.kind === 'lab') { table.halt(); tableTimer = setTimeout(startTable, 200); } else startTable();
   invalidate('summary', 'plots', 'table');
 }
 
@@ -288,7 +306,10 @@ function wire() {
   $('units').addEventListener('change', shareSoon);
   $('pin').addEventListener('click', () => { pin(false); invalidate('plots'); });
   $('unpin').addEventListener('click', () => { pin(true); invalidate('plots'); });
-  lab = makeLab($, rpc, (text) => open({ kind: 'json', text, name: 'typical-section (lab)' }, ''), (p) => { store.labParams = p; shareSoon(); });
+  // the lab's controls are made once the worker gives the generator's defaults
+  lab = makeLab($, rpc, (params) => open({ kind: 'lab', params, name: 'typical-section (lab)' }, ''), (p) => { store.labParams = p; shareSoon(); });
+  map = makeMap($, { onUse: (row, kmin, kmax) => send({ type: 'window', row, kmin, kmax }, 'window') });
+  $('sensitivity-map-row').addEventListener('change', () => { tableApi.request(map.keys()); });
   makePlots($);
   makeSummary($, strips);
   tableApi = makeTable($, table);
@@ -318,7 +339,7 @@ async function main() {
     if (link && link.data) await open({ kind: 'json', text: link.data, name: link.name }, '');
     else await open({ kind: 'json', text: first === (await firstP) ? await textP : await fetchSample(first), name: first }, first);
   } catch (e) { showError(e.message); }
-  if (link && link.lab) { store.labParams = link.lab; lab.setParams(link.lab); }
+  if (link && link.lab) { store.labParams = link.lab; (await lab).setParams(link.lab); }
   if (link && (link.sample || link.data)) {
     store.system = link.units;
     $('units').value = link.units;

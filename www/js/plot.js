@@ -157,10 +157,44 @@ export class Plot {
       if (s.mode !== 'points' && pts.length > 1) out.push(`<polyline data-series="${esc(s.name)}" fill="none" stroke="${s.color}" stroke-width="${s.width || 1.5}"${s.dash ? ` stroke-dasharray="${s.dash.join(' ')}"` : ''}${op} points="${pts.map((p) => p.join(',')).join(' ')}"/>`);
       if (s.mode === 'points' || s.mode === 'both') for (const [X, Y] of pts) out.push(`<circle cx="${X}" cy="${Y}" r="${s.radius || 2}" fill="${s.color}"${op}/>`);
     }
+    for (const m of this.alongMarks()) {
+      const X = this.fx(m.x), Y = this.fy(m.y);
+      const ux = this.fx(m.x + m.dx) - X, uy = this.fy(m.y + m.dy) - Y, len = Math.hypot(ux, uy);
+      if (!Number.isFinite(X) || !Number.isFinite(Y) || !(len > 0)) continue;
+      const ex = ux / len, ey = uy / len;
+      out.push(`<polygon fill="${m.color}" points="${n(X + 7 * ex)},${n(Y + 7 * ey)} ${n(X - 4 * ex - 4.5 * ey)},${n(Y - 4 * ey + 4.5 * ex)} ${n(X - 4 * ex + 4.5 * ey)},${n(Y - 4 * ey - 4.5 * ex)}"/>${m.text ? `<text x="${n(X + 6)}" y="${n(Y - 6)}" font-size="10">${esc(m.label)}</text>` : ''}`);
+    }
     out.push('</g>');
     for (const m of this.marks) out.push(`<circle cx="${n(this.fx(m.x))}" cy="${n(this.fy(m.y))}" r="5" fill="none" stroke="${m.color}" stroke-width="1.5"/><text x="${n(this.fx(m.x)) + 7}" y="${n(this.fy(m.y)) - 7}">${esc(m.label || '')}</text>`);
     out.push('</svg>');
     return `${out.join('\n')}\n`;
+  }
+
+  /** The labels along the series that carry `along: {v, at, name, unit}` (a parameter per
+   *  point, nice values of it): where the curve passes each value, interpolated between its
+   *  points, and the curve's direction there with the parameter increasing. In data units. */
+  alongMarks() {
+    const out = [];
+    for (const s of this.series) {
+      const al = s.along;
+      if (!al || s.ghost || !al.at) continue;
+      const v = al.v;
+      for (let i = 0; i + 1 < s.x.length; i++) {
+        const a = v[i], b = v[i + 1];
+        if (!(Number.isFinite(a) && Number.isFinite(b)) || a === b) continue;
+        const up = b > a;
+        for (const t of al.at) {
+          // each value once per branch: the segment whose start is at or below it
+          const inside = up ? a <= t && t < b : b < t && t <= a;
+          if (!inside && !(i + 2 === s.x.length && t === b)) continue;
+          const f = (t - a) / (b - a);
+          const dx = s.x[i + 1] - s.x[i], dy = s.y[i + 1] - s.y[i];
+          const sg = up ? 1 : -1;
+          out.push({ series: s.name, branch: s.branch, text: !!al.text, color: s.color, value: t, label: `${al.name} ${+t.toPrecision(6)}`, x: s.x[i] + f * dx, y: s.y[i] + f * dy, dx: sg * dx, dy: sg * dy });
+        }
+      }
+    }
+    return out;
   }
 
   /** Back to the automatic frame. */
@@ -286,6 +320,23 @@ export class Plot {
         }
       }
     }
+    const along = this.alongMarks();
+    const placed = [];
+    for (const m of along) {
+      const X = this.fx(m.x), Y = this.fy(m.y);
+      // the direction on screen (y grows downwards)
+      const ux = this.fx(m.x + m.dx) - X, uy = this.fy(m.y + m.dy) - Y;
+      const len = Math.hypot(ux, uy);
+      if (!Number.isFinite(X) || !Number.isFinite(Y) || !(len > 0)) continue;
+      const ex = ux / len, ey = uy / len;
+      c.fillStyle = m.color;
+      c.beginPath(); c.moveTo(X + 7 * ex, Y + 7 * ey); c.lineTo(X - 4 * ex - 4.5 * ey, Y - 4 * ey + 4.5 * ex); c.lineTo(X - 4 * ex + 4.5 * ey, Y - 4 * ey - 4.5 * ex); c.closePath(); c.fill();
+      if (m.text && placed.every(([a, b]) => Math.abs(a - X) > 46 || Math.abs(b - Y) > 12)) {
+        placed.push([X, Y]);
+        c.fillStyle = '#333'; c.textAlign = 'left'; c.fillText(m.label, X + 6 - 4 * ey, Y - 6 + 4 * ex);
+      }
+    }
+    Object.assign(this.root.dataset, { along: JSON.stringify(along.map(({ series, branch, value, x, y, dx, dy }) => ({ series, branch, value, x, y, dx, dy }))) });
     for (const m of this.marks) {
       const X = this.fx(m.x), Y = this.fy(m.y);
       c.strokeStyle = m.color || '#000'; c.lineWidth = 2;

@@ -4,7 +4,8 @@
 import { Plot, COLORS } from './plot.js';
 import { store, renderer, schedule } from './store.js';
 import { fmt } from './units.js';
-import { TWO_PI, isQ, paramDisplay, paramUnit, modeLabel, velSI, presSI } from './quantities.js';
+import { TWO_PI, isQ, paramDisplay, paramUnit, modeLabel, velSI, presSI, vDisplay, qDisplay } from './quantities.js';
+import { ticks } from './plot.js';
 
 let plots = null;
 
@@ -12,7 +13,7 @@ export function makePlots($) {
   const pname = () => (isQ() ? 'q' : 'V');
   plots = {
     locus: new Plot($('p-locus'), { schedule, xlabel: 'Re p (1/s)', ylabel: 'Im p (rad/s)', zeroLine: true,
-      readout: (s, i) => `${s.name}\nRe p ${fmt(s.x[i], 5)}, Im p ${fmt(s.y[i], 5)} rad/s\n${pname()} = ${s.param ? fmt(s.param[i], 5) : ''}` }),
+      readout: (s, i) => `${s.name}\nRe p ${fmt(s.x[i], 5)}, Im p ${fmt(s.y[i], 5)} rad/s` + (s.vel ? `\nV = ${fmt(vDisplay(s.vel[i])[0], 6)} ${vDisplay(1)[1]}, q_D = ${fmt(qDisplay(s.pres[i])[0], 6)} ${qDisplay(1)[1]}` : '') }),
     vg: new Plot($('p-vg'), { schedule, xlabel: '', ylabel: 'g', zeroLine: true,
       ylim: (a, b) => [Math.max(a, -0.6), Math.min(b, 0.4)],
       readout: (s, i) => `${s.name}\n${pname()} ${fmt(s.x[i], 6)}, g ${fmt(s.y[i], 4)}` }),
@@ -21,6 +22,8 @@ export function makePlots($) {
     fit: new Plot($('p-fit'), { schedule, xlabel: 'Re Q_ij', ylabel: 'Im Q_ij', height: 300,
       readout: (s, i) => `${s.name}${s.k ? ` k = ${fmt(s.k[i], 4)}` : ''}\n${fmt(s.x[i], 5)} ${s.y[i] >= 0 ? '+' : '−'} ${fmt(Math.abs(s.y[i]), 5)} i` }),
   };
+  // the locus is labelled along each branch by V or by q_D, with arrows the way it grows
+  $('locus-param').addEventListener('change', () => { plots.locus.dirty = true; drawPlots(); });
   renderer('plots', drawPlots);
   renderer('fit', () => plots.fit.draw());
   renderer('units', () => { for (const p of Object.values(plots)) p.dirty = true; drawPlots(); });
@@ -29,7 +32,7 @@ export function makePlots($) {
 
 function branchSeries(an, dashed) {
   const vg = [], vf = [], loc = [];
-  for (const b of an.branches) {
+  for (const [bi, b] of an.branches.entries()) {
     const n = b.im.length;
     const param = new Float64Array(n);
     for (let j = 0; j < n; j++) param[j] = paramDisplay(b.param[j]);
@@ -48,7 +51,7 @@ function branchSeries(an, dashed) {
       vg.push({ ...base, x, y: Float64Array.from(osc, (j) => b.g[j]) });
       vf.push({ ...base, x, y: Float64Array.from(osc, (j) => b.im[j] / TWO_PI) });
     }
-    if (!dashed && n) loc.push({ ...base, x: b.re, y: b.im, mode: 'both', radius: 1.8, param });
+    if (!dashed && n) loc.push({ ...base, x: b.re, y: b.im, mode: 'both', radius: 1.8, param, vel: b.velocity, pres: b.dynamic_pressure, branch: bi });
   }
   return { vg, vf, loc };
 }
@@ -76,6 +79,20 @@ function drawPlots() {
   const g = store.pinned || { vg: [], vf: [], loc: [] };
   plots.vg.setData([...g.vg, ...ref.vg, ...live.vg], [...marks(fp, 0, 'non-Padé', '#000'), ...marks(rp, 0, 'p-k', '#777')]);
   plots.vf.setData([...g.vf, ...ref.vf, ...live.vf], [...marks(fp, fp ? fp.frequency / TWO_PI : 0, 'flutter', '#000')]);
+  // the locus's labels: nice values of V or q_D (display units) along every structural branch
+  const byQ = document.getElementById('locus-param').value === 'q';
+  const conv = byQ ? qDisplay : vDisplay;
+  let lo = Infinity, hi = -Infinity;
+  for (const s of live.loc) {
+    s.along = { v: Float64Array.from(byQ ? s.pres : s.vel, (x) => conv(x)[0]), at: null, name: byQ ? 'q_D' : 'V' };
+    if (s.frame) for (const x of s.along.v) { if (x < lo) lo = x; if (x > hi) hi = x; }
+  }
+  const at = Number.isFinite(lo) && hi > lo ? ticks(lo, hi, 5).filter((t) => t > lo && t <= hi) : [];
+  // the values are written along the flutter branch (or the first structural one); the other
+  // branches carry the arrows, and the readout gives V and q_D at every point
+  const named = fp ? fp.branch : (live.loc.find((s) => s.frame) || {}).branch;
+  for (const s of live.loc) { s.along.at = at; s.along.unit = conv(1)[1]; s.along.text = s.branch === named; }
+  plots.locus.opts.xlabel = `Re p (1/s); labels and arrows: ${byQ ? 'q_D' : 'V'} (${conv(1)[1]}) increasing`;
   plots.locus.setData([...g.loc, ...live.loc], fp ? [{ x: 0, y: fp.frequency, label: 'flutter', color: '#000' }] : []);
   lastLive = live;
   for (const p of ['vg', 'vf', 'locus']) plots[p].draw();

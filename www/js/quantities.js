@@ -23,6 +23,10 @@ export const wText = (w) => `${fmt(w, 6)} rad/s (${fmt(w / TWO_PI, 6)} Hz)`;
 export const paramDisplay = (x) => (isQ() ? display(presSI(x), 'pressure', store.system)[0] : display(velSI(x), 'velocity', store.system)[0]);
 export const paramUnit = () => (isQ() ? display(1, 'pressure', store.system)[1] : display(1, 'velocity', store.system)[1]);
 
+/** A velocity or a dynamic pressure (stored units) in display units, and the unit. */
+export const vDisplay = (v) => display(velSI(v), 'velocity', store.system);
+export const qDisplay = (q) => display(presSI(q), 'pressure', store.system);
+
 export function modeLabel(m) {
   const mo = store.info.modes[m];
   return mo ? `${m}: ${mo.name}` : `row ${m}`;

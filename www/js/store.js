@@ -20,6 +20,9 @@ export const store = {
   ms: NaN, // round trip of the last live update
   stats: null,
   source: null, // what was opened (for the table's worker)
+  seq: 0, // counts the results received
+  drawn: null, // {seq, at}: the last result drawn, and when
+  receivedAt: NaN, // when the last result arrived
 };
 
 const order = [];
@@ -58,6 +61,8 @@ function flush() {
   const more = [...extra.values()];
   extra.clear();
   for (const fn of more) fn();
+  // which result this frame shows, and when it was drawn (the benchmarks read it)
+  if (now.has('plots')) store.drawn = { seq: store.seq, at: performance.now() };
 }
 
 /** The longest run of each part of the page's work (window.flutterlab.slowest: for tests). */

@@ -57,6 +57,14 @@ export class Strips {
 
   /** modes: [{name}], ks: tabular k, windows: [[lo, hi]], zero: [bool] */
   build(modes, ks, windows, zero) {
+    // the same rows on the same grid (the lab's next section): the strips stay, their windows move
+    const sig = JSON.stringify([modes.map((m) => [m.name, m.index]), ks]);
+    if (this.prefix === 'window' && sig === this.sig && this.rows.length === modes.length) {
+      this.setWindows(windows);
+      this.rows.forEach((row, i) => { if (row.zero) row.zero.checked = !!zero[i]; });
+      return;
+    }
+    this.sig = sig;
     this.ks = ks;
     this.root.replaceChildren();
     this.rows = modes.map((m, i) => {

@@ -1,9 +1,20 @@
 // The numbers, in a module worker: one wasm session per worker. The page posts {id, op, args}
 // and receives {id, ok: true, value} or {id, ok: false, error}. Every rule lives in Rust; this
 // file only passes intents in and results out.
-import init, { Session, lastPanic, version, maxFileBytes, labModel, labExact, labStudy } from '../pkg/flutterlab.js';
+import init, { Session, lastPanic, version, maxFileBytes, labDefaults, labModel, labExact, labStudy } from '../pkg/flutterlab.js';
 
-const ready = init({ module_or_path: new URL('../pkg/flutterlab_bg.wasm', import.meta.url) });
+// the compiled module: the first worker compiles it from the file (while the page fetches its
+// data) and hands it to the page, which boots every later worker with it, so that a worker
+// ended by a cancel comes back in a few milliseconds instead of compiling again
+let ready = null;
+async function boot(module) {
+  if (!module) {
+    const url = new URL('../pkg/flutterlab_bg.wasm', import.meta.url);
+    try { module = await WebAssembly.compileStreaming(fetch(url)); } catch { module = await WebAssembly.compile(await (await fetch(url)).arrayBuffer()); }
+  }
+  await init({ module_or_path: module });
+  return module;
+}
 let session = null;
 
 function describe(e) {
@@ -20,25 +31,39 @@ function open(make) {
   const opened = { info: s.info(), view: s.view(), analysis: s.analyze(), stats: s.engineStats() };
   if (session) session.free();
   session = s;
+  applied = '';
   return opened;
 }
 
 const need = () => { if (!session) throw new Error('no data set is open'); return session; };
 
+// the table's worker computes each row at the live worker's state: it is applied when it
+// differs from the last one applied here
+let applied = '';
+function at(state) {
+  const s = need();
+  const key = state ? JSON.stringify(state) : '';
+  if (state && key !== applied) { s.apply({ type: 'state', state }); applied = key; }
+  return s;
+}
+
 const ops = {
   hello: () => ({ version: version(), maxFileBytes: maxFileBytes() }),
-  open: (src) => open(() => (src.kind === 'json' ? Session.fromJson(src.text, src.name) : Session.fromNastran(src.map, src.bdf, src.op4, src.f06))),
+  open: (src) => open(() => (src.kind === 'json' ? Session.fromJson(src.text, src.name) : src.kind === 'lab' ? Session.fromLab(src.params) : Session.fromNastran(src.map, src.bdf, src.op4, src.f06))),
   // the time of the apply in the worker travels with its result (the page shows it beside the
   // round trip)
-  apply: (intent) => { const t0 = performance.now(); const r = need().apply(intent); r.worker_ms = performance.now() - t0; return r; },
+  apply: (intent) => { applied = ''; const t0 = performance.now(); const r = need().apply(intent); r.worker_ms = performance.now() - t0; return r; },
   // a table row at a given state (the live worker's): the state is applied first when it differs
-  method: (name, closed, state) => { const s = need(); if (state) s.apply({ type: 'state', state }); return s.analyzeMethod(name, closed); },
+  method: (name, closed, state) => at(state).analyzeMethod(name, closed),
   fit: (i, j, points) => need().fitCurves(i, j, points),
   // the sensitivity to every window at a given state (the table's worker computes it)
-  sensitivity: (state) => { const s = need(); if (state) s.apply({ type: 'state', state }); return s.sensitivity(); },
+  sensitivity: (state) => at(state).sensitivity(),
+  // one k_min line of the window map of a row
+  mapLine: (row, a, state) => at(state).windowMapLine(row, a),
   report: (what) => (what === 'csv' ? need().reportCsv() : need().reportJson()),
   toJson: () => need().toJson(),
   // the typical-section lab: its data (the generator's text), exact point and study
+  labDefaults: () => labDefaults(),
   labModel: (p) => labModel(p),
   labExact: (p) => labExact(p),
   labStudy: (p, name, from, to, n) => labStudy(p, name, from, to, n),
@@ -46,9 +71,10 @@ const ops = {
 
 self.onmessage = async (e) => {
   const { id, op, args } = e.data;
+  if (!ready) ready = boot(op === 'boot' ? args[0] : null);
   try {
-    await ready;
-    const value = ops[op](...args);
+    const module = await ready;
+    const value = op === 'boot' ? true : op === 'module' ? module : ops[op](...args);
     self.postMessage({ id, ok: true, value });
   } catch (err) {
     self.postMessage({ id, ok: false, error: describe(err) });
