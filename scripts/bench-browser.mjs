@@ -97,7 +97,8 @@ const lab = await page.evaluate(async () => {
   const range = document.querySelector('[data-testid=lab-mu]');
   const out = { shown: [], ready: [], exact: [] };
   for (let i = 0; i < 40; i++) {
-    const mu = 20 + (i % 2 ? 0.5 : 0) + i * 0.25;
+    // (every value differs from the one before, and from the opening 20)
+    const mu = 21 + (i % 2 ? 0.5 : 0) + i * 0.25;
     const ex = document.querySelector('[data-testid=lab-exact]');
     const u0 = ex.dataset.u;
     const st = window.flutterlab;
@@ -109,7 +110,8 @@ const lab = await page.evaluate(async () => {
     await new Promise((r) => { const poll = () => (st.labParams && st.labParams.mu === mu && st.drawn && st.drawn.seq > seq ? r() : setTimeout(poll, 1)); poll(); });
     out.shown.push(st.drawn.at - t0);
     out.ready.push(st.receivedAt - t0);
-    await new Promise((r) => { const poll = () => (ex.dataset.u !== u0 ? r() : setTimeout(poll, 0)); poll(); });
+    const tEnd = performance.now() + 10000;
+    await new Promise((r) => { const poll = () => (ex.dataset.u !== u0 || performance.now() > tEnd ? r() : setTimeout(poll, 0)); poll(); });
     out.exact.push(performance.now() - t0);
   }
   return { shown: out.shown.slice(5), ready: out.ready.slice(5), exact: out.exact.slice(5) };

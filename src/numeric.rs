@@ -6,6 +6,16 @@ use crate::error::{Error, Result};
 use nalgebra::DVector;
 use num_complex::Complex64 as C64;
 
+
+/// |z| as the square root of |z|^2: unlike `norm` (hypot) it does not guard against overflow
+/// of the square, which no number the crate holds can reach (every input is at most
+/// [`crate::limits::MAX_MAGNITUDE`] = 1e100 in size), and it is several times faster in the
+/// sweep's inner loops.
+#[inline]
+pub fn cabs(z: C64) -> f64 {
+    (z.re * z.re + z.im * z.im).sqrt()
+}
+
 /// Brent's method for a root of f on [a, b] with f(a) f(b) <= 0, to |b - a| <= tol |x|.
 pub fn brent<F: FnMut(f64) -> Result<f64>>(mut f: F, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, rtol: f64) -> Result<f64> {
     if fa == 0.0 {
@@ -232,8 +242,8 @@ impl Newton {
             if !(p.re.is_finite() && p.im.is_finite()) {
                 return None;
             }
-            let d = step.norm();
-            let size = p.norm().max(1e-300);
+            let d = cabs(step);
+            let size = cabs(p).max(1e-300);
             // the next step's size: quadratic convergence after a Newton step, linear at the
             // observed rate after a chord step
             let rate = d / last_step;

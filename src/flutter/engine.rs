@@ -32,7 +32,7 @@
 //! the two at every sweep point and over random window perturbations, to 1e-9).
 
 use super::*;
-use crate::numeric::Newton;
+use crate::numeric::{cabs, Newton};
 
 /// Relative tolerance of the continued roots' Newton iteration (see [`Newton::root`]).
 pub const CONTINUE_TOL: f64 = 1e-12;
@@ -249,11 +249,14 @@ fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], refs: &[
         let (p, x, _) = newton.root(quad, *pred, &r.x, CONTINUE_TOL, CONTINUE_STEPS)?;
         // nearer the prediction than a quarter of the way to any root it could be taken for:
         // the other predictions, and the roots below the band that are not carried
-        let others = preds.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| (q - pred).norm()).fold(pred.im + band, f64::min);
-        if (p - pred).norm() > CONTINUE_REACH * others || mac(&x, &r.x) < CONTINUE_MAC {
+        let others = preds.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| cabs(q - pred)).fold(pred.im + band, f64::min);
+        if cabs(p - pred) > CONTINUE_REACH * others || mac(&x, &r.x) < CONTINUE_MAC {
             return None;
         }
-        if (p.im - r.p.im).abs() > 0.5 * band || out.iter().any(|o| (o.p - p).norm() <= 1e-7 * (p.norm() + 1e-3 * scale)) {
+        if (p.im - r.p.im).abs() > 0.5 * band || {
+            let near = 1e-7 * (cabs(p) + 1e-3 * scale);
+            out.iter().any(|o| cabs(o.p - p) <= near)
+        } {
             return None;
         }
         out.push(Root { p, x });
@@ -272,7 +275,7 @@ fn pairing(prev: &[Root], next: &[Root]) -> Option<Vec<usize>> {
     for r in prev {
         let (mut d0, mut i0, mut d1) = (f64::INFINITY, usize::MAX, f64::INFINITY);
         for (i, q) in next.iter().enumerate() {
-            let d = (q.p - r.p).norm();
+            let d = cabs(q.p - r.p);
             if d < d0 {
                 (d1, d0, i0) = (d0, d, i);
             } else if d < d1 {

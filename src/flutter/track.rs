@@ -30,14 +30,14 @@ pub struct Branch {
 }
 
 pub(crate) fn match_score(prev: &Root, pred: C64, new: &Root, scale: f64) -> f64 {
-    let d = (new.p - pred).norm() / (0.1 * prev.p.norm() + 0.02 * scale);
+    let d = crate::numeric::cabs(new.p - pred) / (0.1 * crate::numeric::cabs(prev.p) + 0.02 * scale);
     mac(&prev.x, &new.x) - 0.25 * d.min(8.0)
 }
 
 /// [`match_score`], or None when the distance alone puts the score at or below -1 (MAC <= 1),
 /// where [`track`] never pairs; the eigenvectors are then not correlated.
 fn match_score_near(prev: &Root, pred: C64, new: &Root, scale: f64) -> Option<f64> {
-    let d = (new.p - pred).norm() / (0.1 * prev.p.norm() + 0.02 * scale);
+    let d = crate::numeric::cabs(new.p - pred) / (0.1 * crate::numeric::cabs(prev.p) + 0.02 * scale);
     if d >= 8.0 {
         return None;
     }

@@ -4,7 +4,8 @@ import { note } from './store.js';
 // one batch (a row's newer window replaces its older one, a newer gain the older), so every
 // result answers the latest intents and none is computed for a stale one. `Table` computes
 // the comparison rows in a second worker, one at a time, with progress; `cancel` stops it at
-// once (the worker is ended and a fresh one reopens the data set).
+// once (the worker is ended; a fresh one, booted from the live worker's compiled module,
+// reopens the data set when rows are asked for again).
 
 export class Rpc {
   /** lazy: start the worker on the first start(); module(): a promise of the compiled wasm
@@ -15,7 +16,8 @@ export class Rpc {
     this.calls = new Map();
     this.next = 0;
     // the boot message goes first; the calls made meanwhile follow it in order
-    this.pending = this.module ? this.module().then((m) => this.worker.postMessage({ id: 0, op: 'boot', args: [m] }), () => {}) : null;
+    const w = this.worker;
+    this.pending = this.module ? this.module().then((m) => w.postMessage({ id: 0, op: 'boot', args: [m] }), () => {}) : null;
     this.worker.onmessage = (e) => {
       const t0 = performance.now();
       queueMicrotask(() => note('message', performance.now() - t0));
@@ -32,6 +34,8 @@ export class Rpc {
   }
   call(op, ...args) {
     return new Promise((resolve, reject) => {
+      // a stopped worker answers nothing
+      if (!this.worker) { reject(new Error('cancelled')); return; }
       const id = ++this.next;
       this.calls.set(id, { resolve, reject });
       const worker = this.worker;
@@ -141,6 +145,10 @@ export class Table {
       if (i >= 0) this.queue.splice(i, 1);
       this.queue.push({ key: k, state });
     }
+    if (!this.rpc.started && this.source) {
+      this.rpc.start();
+      this.opened = this.rpc.call('open', this.source).catch(() => null);
+    }
     if (!this.running) this.pump();
   }
   /** Stop: the waiting rows are dropped, a row being computed is ended with its worker.
@@ -151,11 +159,12 @@ export class Table {
     this.queue = [];
     this.current = null;
     this.generation++;
-    // only a row being computed ends the worker (one that is opening the data set goes on)
+    // only a row being computed ends the worker (one that is opening the data set goes on);
+    // a fresh one opens the data set when rows are asked for again, so that it does not
+    // compete with the drag that cancelled it
     if (computing) {
-      this.rpc.restart();
+      this.rpc.stop();
       this.running = false;
-      if (this.source) this.opened = this.rpc.call('open', this.source).catch(() => null);
     }
     this.onProgress('');
     return dropped;
@@ -178,6 +187,7 @@ export class Table {
       const total = done + 1 + this.queue.length;
       this.onProgress(`computing ${key.startsWith('map:') ? `the window map, line ${key.split(':')[2]}` : key} (${done + 1} of ${total})…`);
       await this.opened;
+      if (gen !== this.generation) return;
       const t0 = performance.now();
       try {
         const an = await this.rpc.call(...Table.call(key), state);
