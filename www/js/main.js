@@ -27,7 +27,7 @@ const sensKeys = () => ['sensitivity', ...map.keys()];
 // rows a drag cancelled, computed again once the drag settles
 const resume = new Set();
 let settleTimer = 0;
-let tableTimer = 0;
+let tableTok = 0;
 let fitDirty = false;
 
 const table = new Table(
@@ -235,11 +235,14 @@ function adopt(res, source) {
   strips.setSensitivity(null);
   const f = store.result && store.result.flutter_point;
   map.reset(store.info.modes.slice(0, store.info.n), store.info.min_window_points, f ? f.mode : 0);
-  // the table's worker follows; while the lab's inputs move it waits until they rest, so the
-  // live worker has the machine
-  clearTimeout(tableTimer);
-  const startTable = () => { table.open(source); tableApi.request([...tableKeys(), ...sensKeys()]); };
-  if (source.kind === 'lab') { table.halt(); tableTimer = setTimeout(startTable, 200); } else startTable();
+  // the table's worker follows: while the lab's inputs move it waits until they rest, so the
+  // live worker has the machine;
+  // otherwise it starts once the next frame has drawn this result (it shares two cores with the
+  // live worker and the page's thread); a later data set replaces a start not yet made
+  const tok = ++tableTok;
+  const startTable = () => { if (tok === tableTok) { table.open(source); tableApi.request([...tableKeys(), ...sensKeys()]); } };
+  table.halt();
+  if (source.kind === 'lab') setTimeout(startTable, 200); else requestAnimationFrame(() => setTimeout(startTable, 0));
   invalidate('summary', 'plots', 'table');
 }
 
