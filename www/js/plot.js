@@ -308,16 +308,18 @@ export class Plot {
       if (s.mode === 'points' || s.mode === 'both') {
         const r = s.radius || 2.5;
         const placed = [];
+        // every marker of the series in one path and one fill (a fill per marker costs the
+        // rasterizer a draw call each, and it shares the machine with the live worker)
+        c.beginPath();
         for (let i = 0; i < s.x.length; i++) {
           const X = this.fx(s.x[i]), Y = this.fy(s.y[i]);
           if (!Number.isFinite(X) || !Number.isFinite(Y)) continue;
-          c.beginPath(); c.arc(X, Y, r, 0, 2 * Math.PI); c.fill();
+          c.moveTo(X + r, Y); c.arc(X, Y, r, 0, 2 * Math.PI);
           // labels only where they do not overlap an earlier one (hover shows every k)
-          if (s.labels && s.labels[i] && placed.every(([a, b]) => Math.abs(a - X) > 28 || Math.abs(b - Y) > 12)) {
-            placed.push([X, Y]);
-            c.fillStyle = '#333'; c.textAlign = 'left'; c.fillText(s.labels[i], X + 4, Y - 4); c.fillStyle = s.color;
-          }
+          if (s.labels && s.labels[i] && placed.every(([a, b]) => Math.abs(a - X) > 28 || Math.abs(b - Y) > 12)) placed.push([X, Y, s.labels[i]]);
         }
+        c.fill();
+        if (placed.length) { c.fillStyle = '#333'; c.textAlign = 'left'; for (const [X, Y, t] of placed) c.fillText(t, X + 4, Y - 4); c.fillStyle = s.color; }
       }
     }
     const along = this.alongMarks();

@@ -24,10 +24,14 @@ export class Strips {
    *  fit needs; `refused` marks the rows whose shown window differs from the core's (a window
    *  the core refused). */
   setCounts(points, min, refused = false) {
+    const minChanged = min !== this.min;
     this.min = min;
     this.rows.forEach((row, i) => {
+      const r = refused && (row.lo !== row.core?.[0] || row.hi !== row.core?.[1]);
+      // only a row whose count or state changed is drawn again (a drag moves one row)
+      if (!minChanged && row.points === points[i] && row.refused === r) return;
       row.points = points[i];
-      row.refused = refused && (row.lo !== row.core?.[0] || row.hi !== row.core?.[1]);
+      row.refused = r;
       this.syncCount(i);
       this.drawRow(i);
     });
@@ -202,6 +206,7 @@ export class Strips {
 
   /** The flutter reduced frequency, drawn as a red line on every strip (null: none). */
   setMark(k) {
+    if (k === this.kMark) return;
     this.kMark = k;
     this.rows.forEach((_, i) => this.drawRow(i));
   }
