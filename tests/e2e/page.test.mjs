@@ -791,6 +791,9 @@ test('the lab\'s flap adds a third mode through the command line\'s --flap, its 
     return { p, want: onset(cli(['analyze', file, '--json'])) };
   };
   // the flap on: three rows, the command line's three-mode section
+  // (the comparison rows arriving from the table's worker reflow the summary above the lab: wait
+  // for them, so that the click lands where the box is)
+  await page.waitForFunction(() => !document.querySelector('#table-status').textContent && document.querySelector('[data-testid=pk-velocity]').textContent !== 'computing…', null, { timeout: 60000 });
   let before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
   await page.check('[data-testid=lab-flap]');
   await flutterChange(before);
@@ -826,6 +829,24 @@ test('the lab\'s flap adds a third mode through the command line\'s --flap, its 
   const p = await page.evaluate(() => window.flutterlab.labParams);
   assert.ok(i >= 0 && rel(st.nonpade_u[i], v / (p.b * p.omega_theta)) < 1e-6, `study ${st.nonpade_u[i]} vs the page's ${v / (p.b * p.omega_theta)}`);
   assert.ok(rel(st.exact_u[i], exact / (p.b * p.omega_theta)) < 1e-9);
+  // the share link carries the flap: a fresh browser reopens the three modes and the point
+  await page.waitForFunction(() => document.body.dataset.share === 'ready' && document.body.dataset.live === 'idle', null, { timeout: 20000 });
+  await page.evaluate(() => { delete document.body.dataset.share; });
+  await page.fill('[data-testid=lab-x-beta]', String(p.x_beta));
+  await page.dispatchEvent('[data-testid=lab-x-beta]', 'change');
+  await page.waitForFunction(() => document.body.dataset.share === 'ready' && document.body.dataset.live === 'idle', null, { timeout: 20000 });
+  const href = await page.getAttribute('[data-testid=share-link]', 'href');
+  const ctx = await freshBrowser('flap-link');
+  try {
+    const q = ctx.pages()[0] || (await ctx.newPage());
+    await q.goto(href);
+    await q.waitForSelector('body[data-ready=true]', { timeout: 60000 });
+    await q.waitForFunction(() => document.body.dataset.live === 'idle', null, { timeout: 20000 });
+    assert.ok(rel(parseFloat(await q.getAttribute('[data-testid=flutter-velocity]', 'data-value')), v) < 1e-9, 'the link gives the same flutter point');
+    assert.equal(await q.isChecked('[data-testid=lab-flap]'), true);
+    assert.equal(parseFloat(await q.inputValue('[data-testid=lab-omega-beta]')), 120);
+    assert.equal(await q.evaluate(() => window.flutterlab.info.n), 3);
+  } finally { await ctx.close(); }
   // off again: two modes
   before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
   await page.uncheck('[data-testid=lab-flap]');

@@ -173,7 +173,9 @@ function fillEntries() {
 /** Open a source in the live worker; on success everything follows it, on error what was open
  *  stays. `sample` is the sample's file name (or '' for the user's own). */
 async function open(source, sample) {
-  $('load-status').hidden = false;
+  // the status (with its cancel button) shows only for an open that takes a while: shown at
+  // once it would move the page under the pointer at every lab change
+  const status = setTimeout(() => { $('load-status').hidden = false; }, 250);
   $('load-text').textContent = `opening ${source.name || source.bdf || source.op4}…`;
   document.body.dataset.live = 'busy';
   try {
@@ -191,6 +193,7 @@ async function open(source, sample) {
     if (e.message !== 'cancelled') showError(e.message);
     $('sample').value = store.info ? store.sample || '' : '';
   } finally {
+    clearTimeout(status);
     $('load-status').hidden = true;
     busy();
   }
