@@ -26,31 +26,15 @@ pub struct RowSensitivity {
 /// The sensitivity of the non-Padé flutter point to every row's window, around the windows of
 /// `settings` (auto, seed, full or given): the base analysis and one result per row.
 pub fn sensitivity(model: &Model, settings: &Settings) -> Result<(Analysis, Vec<RowSensitivity>)> {
-    if settings.method != Method::NonPade {
-        return Err(Error::Settings(format!("sensitivity is that of the non-Padé windows; --method {} has none", settings.method.name())));
-    }
-    let base = flutter::analyze(model, settings)?;
-    let key = |an: &Analysis| an.flutter_point().map(|f| if settings.sweep.kind == SweepKind::DynamicPressure { f.dynamic_pressure } else { f.velocity });
-    let Some(v0) = key(&base) else {
-        return Err(Error::Settings("no flutter point in the sweep range: there is nothing to be sensitive".into()));
-    };
-    let block = &model.aero[model.block_index(settings.mach)?];
-    let k = &block.k;
-    let windows = base.windows.clone();
-    let nearest = |x: f64| (0..k.len()).min_by(|&a, &b| (k[a] - x).abs().total_cmp(&(k[b] - x).abs())).unwrap_or(0);
-    let mut out = Vec::with_capacity(windows.len());
-    for (row, w) in windows.iter().enumerate() {
-        let (ia, ib) = (nearest(w.0), nearest(w.1));
+    let (base, k, v0) = base_of(model, settings, "sensitivity", "there is nothing to be sensitive")?;
+    let mut out = Vec::with_capacity(base.windows.len());
+    for (row, w) in base.windows.iter().enumerate() {
+        let (ia, ib) = (nearest(&k, w.0), nearest(&k, w.1));
         let moved = |a: isize, b: isize| -> Result<Option<f64>> {
             if a < 0 || b as usize >= k.len() || (b - a + 1) < fit::MIN_WINDOW_POINTS as isize {
                 return Ok(None);
             }
-            let mut ws: Vec<Window> = windows.clone();
-            ws[row] = (k[a as usize], k[b as usize]);
-            let mut s = settings.clone();
-            s.windows = Windows::Given(ws);
-            let an = flutter::analyze(model, &s)?;
-            Ok(key(&an).map(|v| 100.0 * (v - v0) / v0))
+            Ok(point_with(model, settings, &base.windows, row, (k[a as usize], k[b as usize]))?.map(|v| 100.0 * (v - v0) / v0))
         };
         let (a, b) = (ia as isize, ib as isize);
         out.push(RowSensitivity { kmin_down: moved(a - 1, b)?, kmin_up: moved(a + 1, b)?, kmax_down: moved(a, b - 1)?, kmax_up: moved(a, b + 1)? });
@@ -112,14 +96,15 @@ pub struct WindowMap {
     pub values: Vec<Vec<Option<f64>>>,
 }
 
-/// The windows of the analysis `settings` asks for, the block's k, and the flutter point
-/// (velocity, or dynamic pressure in a dynamic-pressure sweep) with them.
-fn base_of(model: &Model, settings: &Settings) -> Result<(Analysis, Vec<f64>, f64)> {
+/// The analysis `settings` asks for (non-Padé only: `what` names the caller in the error), the
+/// block's k, and its flutter point (velocity, or dynamic pressure in a dynamic-pressure
+/// sweep); `none` ends the error when the sweep has no flutter point.
+fn base_of(model: &Model, settings: &Settings, what: &str, none: &str) -> Result<(Analysis, Vec<f64>, f64)> {
     if settings.method != Method::NonPade {
-        return Err(Error::Settings(format!("the window map is that of the non-Padé windows; --method {} has none", settings.method.name())));
+        return Err(Error::Settings(format!("{what} is that of the non-Padé windows; --method {} has none", settings.method.name())));
     }
     let base = flutter::analyze(model, settings)?;
-    let v0 = point_of(&base, settings).ok_or_else(|| Error::Settings("no flutter point in the sweep range: there is nothing to map".into()))?;
+    let v0 = point_of(&base, settings).ok_or_else(|| Error::Settings(format!("no flutter point in the sweep range: {none}")))?;
     let k = model.aero[model.block_index(settings.mach)?].k.clone();
     Ok((base, k, v0))
 }
@@ -128,39 +113,42 @@ fn point_of(an: &Analysis, settings: &Settings) -> Option<f64> {
     an.flutter_point().map(|f| if settings.sweep.kind == SweepKind::DynamicPressure { f.dynamic_pressure } else { f.velocity })
 }
 
+/// The flutter point with `windows`, row `row`'s replaced by `w`.
+fn point_with(model: &Model, settings: &Settings, windows: &[Window], row: usize, w: Window) -> Result<Option<f64>> {
+    let mut ws = windows.to_vec();
+    ws[row] = w;
+    let mut s = settings.clone();
+    s.windows = Windows::Given(ws);
+    Ok(point_of(&flutter::analyze(model, &s)?, settings))
+}
+
+/// The index of the tabular k nearest x.
+fn nearest(k: &[f64], x: f64) -> usize {
+    (0..k.len()).min_by(|&a, &b| (k[a] - x).abs().total_cmp(&(k[b] - x).abs())).unwrap_or(0)
+}
+
 /// One line of the map: the flutter point for every window `[k[a], k[b]]` of `row`, b = 0 ..
-/// k.len() (None below a + MIN_WINDOW_POINTS - 1), with the other rows' windows `windows`.
+/// k.len() (None below a + MIN_WINDOW_POINTS - 1), with the other rows' windows `windows`;
+/// blocks of at most [`crate::limits::MAX_MAP_K`] tabular k.
 pub fn window_map_line(model: &Model, settings: &Settings, windows: &[Window], k: &[f64], row: usize, a: usize) -> Result<Vec<Option<f64>>> {
+    if k.len() > crate::limits::MAX_MAP_K {
+        return Err(Error::Settings(format!("window map: the block has {} tabular k; the map is drawn for at most {}", k.len(), crate::limits::MAX_MAP_K)));
+    }
     if row >= windows.len() || a >= k.len() {
         return Err(Error::Settings(format!("window map: row {row} or k index {a} out of range ({} rows, {} k)", windows.len(), k.len())));
     }
-    (0..k.len())
-        .map(|b| {
-            if b + 1 < a + fit::MIN_WINDOW_POINTS {
-                return Ok(None);
-            }
-            let mut ws = windows.to_vec();
-            ws[row] = (k[a], k[b]);
-            let mut s = settings.clone();
-            s.windows = Windows::Given(ws);
-            Ok(point_of(&flutter::analyze(model, &s)?, settings))
-        })
-        .collect()
+    (0..k.len()).map(|b| if b + 1 < a + fit::MIN_WINDOW_POINTS { Ok(None) } else { point_with(model, settings, windows, row, (k[a], k[b])) }).collect()
 }
 
 /// The whole map of `row` (`flutterlab sensitivity --map ROW`): (k.len() choose 2) analyses
 /// at most, so the rows are bounded by [`crate::limits::MAX_MAP_K`] tabular k.
 pub fn window_map(model: &Model, settings: &Settings, row: usize) -> Result<(Analysis, WindowMap)> {
-    let (base, k, v0) = base_of(model, settings)?;
+    let (base, k, v0) = base_of(model, settings, "the window map", "there is nothing to map")?;
     if row >= base.windows.len() {
         return Err(Error::Settings(format!("--map {row}: the data set has rows 0 to {}", base.windows.len() - 1)));
     }
-    if k.len() > crate::limits::MAX_MAP_K {
-        return Err(Error::Settings(format!("--map: the block has {} tabular k; the map is drawn for at most {}", k.len(), crate::limits::MAX_MAP_K)));
-    }
-    let nearest = |x: f64| (0..k.len()).min_by(|&a, &b| (k[a] - x).abs().total_cmp(&(k[b] - x).abs())).unwrap_or(0);
     let w = base.windows[row];
-    let current = fit::window_ends(&k, w).unwrap_or((nearest(w.0), nearest(w.1)));
+    let current = fit::window_ends(&k, w).unwrap_or((nearest(&k, w.0), nearest(&k, w.1)));
     let values = (0..k.len()).map(|a| window_map_line(model, settings, &base.windows, &k, row, a)).collect::<Result<Vec<_>>>()?;
     Ok((base, WindowMap { row, k, current, base: v0, values }))
 }

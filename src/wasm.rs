@@ -72,13 +72,6 @@ pub fn lab_defaults() -> Result<JsValue, JsError> {
     to_js(&serde_json::Value::Object(o))
 }
 
-/// The lab's typical section as `flutter-aero/1` text: the same generator as `flutterlab
-/// generate typical-section` with the options of [`crate::examples::lab::PARAMETERS`].
-#[wasm_bindgen(js_name = labModel)]
-pub fn lab_model(params: JsValue) -> Result<String, JsError> {
-    Ok(lab_section(&params)?.model().map_err(err)?.to_json_string())
-}
-
 /// The lab's exact flutter point: `{u, omega, k}` (U_F, omega_F, k_F) of the zero-damping solve.
 #[wasm_bindgen(js_name = labExact)]
 pub fn lab_exact(params: JsValue) -> Result<JsValue, JsError> {
@@ -158,8 +151,9 @@ impl Session {
         Ok(Session { inner: session::Session::new(model).map_err(|e| err(e.in_file(file)))? })
     }
 
-    /// The lab's typical section (the parameters of [`lab_model`]) opened at once, without
-    /// its text crossing to JS: the same model `labModel` writes.
+    /// The lab's typical section opened at once: the generator of `flutterlab generate
+    /// typical-section` with the options of [`crate::examples::lab::PARAMETERS`] (and, with
+    /// `flap: true`, of [`crate::examples::lab::FLAP_PARAMETERS`]).
     #[wasm_bindgen(js_name = fromLab)]
     pub fn from_lab(params: JsValue) -> Result<Session, JsError> {
         let model = lab_section(&params)?.model().map_err(err)?;
@@ -207,8 +201,7 @@ impl Session {
             Ok(an) => set(&out, "analysis", &analysis_js(&an, &self.inner.model)?),
             Err(e) => set(&out, "error", &JsValue::from_str(&e.to_string())),
         }
-        let st = self.inner.engine_stats();
-        set(&out, "stats", &to_js(&serde_json::json!({ "full": st.full, "continued": st.continued, "from_frame": st.from_frame }))?);
+        set(&out, "stats", &self.engine_stats()?);
         Ok(out.into())
     }
 
@@ -230,7 +223,7 @@ impl Session {
     /// The sensitivity of the live flutter point to each row's window
     /// ([`crate::sensitivity::to_json`]; `flutterlab sensitivity --windows W.json --json`).
     pub fn sensitivity(&mut self) -> Result<JsValue, JsError> {
-        let s = self.inner.settings_for(crate::flutter::Method::NonPade, crate::flutter::Windows::Given(self.inner.windows.clone()));
+        let s = self.inner.live_settings();
         let (base, rows) = crate::sensitivity::sensitivity(&self.inner.model, &s).map_err(err)?;
         to_js(&crate::sensitivity::to_json(&self.inner.model, &base, &rows))
     }
@@ -241,11 +234,8 @@ impl Session {
     /// is none; the page asks line by line, so a new drag stops the map between lines.
     #[wasm_bindgen(js_name = windowMapLine)]
     pub fn window_map_line(&mut self, row: u32, a: u32) -> Result<Float64Array, JsError> {
-        let s = self.inner.settings_for(crate::flutter::Method::NonPade, crate::flutter::Windows::Given(self.inner.windows.clone()));
+        let s = self.inner.live_settings();
         let k = &self.inner.model.aero[self.inner.model.block_index(s.mach).map_err(err)?].k;
-        if k.len() > crate::limits::MAX_MAP_K {
-            return Err(JsError::new(&format!("window map: the block has {} tabular k; the map is drawn for at most {}", k.len(), crate::limits::MAX_MAP_K)));
-        }
         let line = crate::sensitivity::window_map_line(&self.inner.model, &s, &self.inner.windows, k, row as usize, a as usize).map_err(err)?;
         Ok(Float64Array::from(&line.iter().map(|v| v.unwrap_or(f64::NAN)).collect::<Vec<_>>()[..]))
     }

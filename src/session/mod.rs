@@ -240,6 +240,11 @@ impl Session {
         s
     }
 
+    /// The live settings: non-Padé over the current windows.
+    pub fn live_settings(&self) -> Settings {
+        self.settings_for(Method::NonPade, Windows::Given(self.windows.clone()))
+    }
+
     /// The live result: non-Padé over the current windows, from the cached fit.
     pub fn analyze(&mut self) -> Result<Analysis> {
         // the automatic-window analysis is this result while the windows are its own
@@ -251,7 +256,7 @@ impl Session {
         self.fit_mut()?;
         let b = self.block_index()?;
         let block = &self.model.aero[b];
-        let settings = self.settings_for(Method::NonPade, Windows::Given(self.windows.clone()));
+        let settings = self.live_settings();
         settings.sweep.check()?;
         let sys = self.sys.as_ref().expect("system present");
         if settings.closed_loop {

@@ -57,6 +57,19 @@ function freshBrowser(tag, extra = {}) {
   return chromium.launchPersistentContext(profile, { executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: CHROMIUM_ARGS, headless: true, viewport: { width: 1400, height: 1000 }, ...extra });
 }
 
+/** Open a link in a fresh browser (tagged `tag`) and wait until the page is ready and the live
+ *  worker idle; returns {ctx, page} (close ctx when done). */
+async function openFresh(tag, href) {
+  const ctx = await freshBrowser(tag);
+  try {
+    const p = ctx.pages()[0] || (await ctx.newPage());
+    await p.goto(href);
+    await p.waitForSelector('body[data-ready=true]', { timeout: 60000 });
+    await p.waitForFunction(() => document.body.dataset.live === 'idle', null, { timeout: 20000 });
+    return { ctx, page: p };
+  } catch (e) { await ctx.close(); throw e; }
+}
+
 before(async () => {
   if (!fs.existsSync(bin)) spawnSync('cargo', ['build', '--release', '--bin', 'flutterlab'], { cwd: root, stdio: 'inherit' });
   assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is built (npm run build)');
@@ -536,12 +549,8 @@ test('a share link opened in a fresh browser gives the same view and flutter poi
     const windows = async (p) => { const w = []; for (let i = 0; i < n; i++) w.push([await p.inputValue(`[data-testid=window-kmin-${i}]`), await p.inputValue(`[data-testid=window-kmax-${i}]`)]); return w; };
     const mine = await windows(page);
     const units = await page.inputValue('[data-testid=units]');
-    const fresh = await freshBrowser('share');
+    const { ctx: fresh, page: p2 } = await openFresh('share', href);
     try {
-      const p2 = fresh.pages()[0] || (await fresh.newPage());
-      await p2.goto(href);
-      await p2.waitForSelector('body[data-ready=true]', { timeout: 60000 });
-      await p2.waitForFunction(() => document.body.dataset.live === 'idle', null, { timeout: 20000 });
       const v2 = parseFloat(await p2.getAttribute('[data-testid=flutter-velocity]', 'data-value'));
       assert.ok(rel(v2, v) < 1e-9, `${what}: V ${v2} vs ${v}`);
       assert.deepEqual(await windows(p2), mine, `${what}: the windows`);
@@ -762,11 +771,8 @@ test('the lab makes the command line\'s typical section, its point follows a par
   await page.waitForFunction(() => window.flutterlab.labParams && window.flutterlab.labParams.sigma === 0.5 && document.body.dataset.share === 'ready' && document.body.dataset.live === 'idle', null, { timeout: 20000 });
   const href = await page.getAttribute('[data-testid=share-link]', 'href');
   const v2 = await value('flutter-velocity');
-  const fresh = await freshBrowser('lab-share');
+  const { ctx: fresh, page: p2 } = await openFresh('lab-share', href);
   try {
-    const p2 = fresh.pages()[0] || (await fresh.newPage());
-    await p2.goto(href);
-    await p2.waitForSelector('body[data-ready=true]', { timeout: 60000 });
     assert.equal(await p2.inputValue('[data-testid=lab-mu]'), '40');
     assert.equal(await p2.inputValue('[data-testid=lab-sigma]'), '0.5');
     assert.equal(await p2.isVisible('[data-testid=lab-mu]'), true, 'the lab is open');
@@ -836,12 +842,8 @@ test('the lab\'s flap adds a third mode through the command line\'s --flap, its 
   await page.dispatchEvent('[data-testid=lab-x-beta]', 'change');
   await page.waitForFunction(() => document.body.dataset.share === 'ready' && document.body.dataset.live === 'idle', null, { timeout: 20000 });
   const href = await page.getAttribute('[data-testid=share-link]', 'href');
-  const ctx = await freshBrowser('flap-link');
+  const { ctx, page: q } = await openFresh('flap-link', href);
   try {
-    const q = ctx.pages()[0] || (await ctx.newPage());
-    await q.goto(href);
-    await q.waitForSelector('body[data-ready=true]', { timeout: 60000 });
-    await q.waitForFunction(() => document.body.dataset.live === 'idle', null, { timeout: 20000 });
     assert.ok(rel(parseFloat(await q.getAttribute('[data-testid=flutter-velocity]', 'data-value')), v) < 1e-9, 'the link gives the same flutter point');
     assert.equal(await q.isChecked('[data-testid=lab-flap]'), true);
     assert.equal(parseFloat(await q.inputValue('[data-testid=lab-omega-beta]')), 120);

@@ -122,21 +122,18 @@ export class Table {
   /** A new data set: the queue is dropped and the worker opens it. */
   open(source) {
     this.cancel();
-    if (!this.rpc.started) this.rpc.start();
     this.source = source;
-    this.opened = this.rpc.call('open', source).catch(() => null);
+    this.reopen();
   }
-  /** Stop now and forget the data set: the queue is dropped, a row being computed is ended
-   *  with its worker (the next `open` starts a fresh one, booted from the shared module). */
+  /** The worker (a fresh one when it was ended) opens the data set. */
+  reopen() {
+    if (!this.rpc.started) this.rpc.start();
+    this.opened = this.rpc.call('open', this.source).catch(() => null);
+  }
+  /** Stop now and forget the data set (`cancel`, and no worker reopens it until `open`). */
   halt() {
-    const computing = !!this.current;
-    this.queue = [];
-    this.current = null;
-    this.generation++;
+    this.cancel();
     this.source = null;
-    this.running = false;
-    if (computing) this.rpc.stop();
-    this.onProgress('');
   }
   /** Compute these rows (keys like `pk` or `pade:2@cl`) at `state`, after the waiting ones. */
   run(keys, state) {
@@ -145,10 +142,7 @@ export class Table {
       if (i >= 0) this.queue.splice(i, 1);
       this.queue.push({ key: k, state });
     }
-    if (!this.rpc.started && this.source) {
-      this.rpc.start();
-      this.opened = this.rpc.call('open', this.source).catch(() => null);
-    }
+    if (!this.rpc.started && this.source) this.reopen();
     if (!this.running) this.pump();
   }
   /** Stop: the waiting rows are dropped, a row being computed is ended with its worker.

@@ -63,7 +63,7 @@ export class Strips {
   build(modes, ks, windows, zero) {
     // the same rows on the same grid (the lab's next section): the strips stay, their windows move
     const sig = JSON.stringify([modes.map((m) => [m.name, m.index]), ks]);
-    if (this.prefix === 'window' && sig === this.sig && this.rows.length === modes.length) {
+    if (sig === this.sig && this.rows.length === modes.length) {
       this.setWindows(windows);
       this.rows.forEach((row, i) => { if (row.zero) row.zero.checked = !!zero[i]; });
       return;

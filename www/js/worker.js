@@ -1,7 +1,7 @@
 // The numbers, in a module worker: one wasm session per worker. The page posts {id, op, args}
 // and receives {id, ok: true, value} or {id, ok: false, error}. Every rule lives in Rust; this
 // file only passes intents in and results out.
-import init, { Session, lastPanic, version, maxFileBytes, labDefaults, labModel, labExact, labStudy } from '../pkg/flutterlab.js';
+import init, { Session, lastPanic, version, maxFileBytes, labDefaults, labExact, labStudy } from '../pkg/flutterlab.js';
 
 // the compiled module: the first worker compiles it from the file (while the page fetches its
 // data) and hands it to the page, which boots every later worker with it, so that a worker
@@ -62,9 +62,9 @@ const ops = {
   mapLine: (row, a, state) => at(state).windowMapLine(row, a),
   report: (what) => (what === 'csv' ? need().reportCsv() : need().reportJson()),
   toJson: () => need().toJson(),
-  // the typical-section lab: its data (the generator's text), exact point and study
+  // the typical-section lab: the generator's defaults, the exact point and the study (its data
+  // set opens through `open` with {kind: 'lab', params})
   labDefaults: () => labDefaults(),
-  labModel: (p) => labModel(p),
   labExact: (p) => labExact(p),
   labStudy: (p, name, from, to, n) => labStudy(p, name, from, to, n),
 };
