@@ -183,6 +183,7 @@ impl Session {
     pub fn view(&self) -> Result<View> {
         let b = self.block_index()?;
         let k = self.model.aero[b].k.clone();
+        let pade_range = self.pade_range().ok();
         Ok(View {
             state: self.state(),
             block: b,
@@ -190,8 +191,8 @@ impl Session {
             window_ends: self.windows.iter().map(|w| fit::window_ends(&k, *w)).collect(),
             auto: self.auto.clone(),
             full: flutter::full_windows(&self.model, &self.model.aero[b]),
-            pade_range: self.pade_range().ok(),
-            pade_range_points: self.pade_range().map(|w| fit::count_in_window(&k, w)).unwrap_or(0),
+            pade_range_points: pade_range.map_or(0, |w| fit::count_in_window(&k, w)),
+            pade_range,
             pade_range_auto: self.settings.pade_range.is_none(),
             k,
         })
