@@ -178,7 +178,8 @@ export class Table {
       this.rpc.stop();
       this.running = false;
     }
-    this.onProgress('');
+    // (a drag cancels at every move: the page hears of it only when something was stopped)
+    if (dropped.length || this.running) this.onProgress('');
     return dropped;
   }
   /** The worker's call for a key: `sensitivity`, `map:ROW:A` (a line of the window map), or a

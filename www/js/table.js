@@ -44,19 +44,27 @@ export function makeTable($, tableClient) {
 
 let lastVersion = -1;
 let lastKeys = '';
+let lastLive = null;
 
 function render($) {
   const body = $('method-table').querySelector('tbody');
-  if (store.result) store.table.set(liveKey(), { an: store.result, ms: store.ms });
-  $('table-status').textContent = store.tableStatus;
-  // only the live row changed (a drag): that row alone is rebuilt
+  const had = store.table.get(liveKey());
+  if (store.result && !(had && had.an === store.result && had.ms === store.ms)) store.table.set(liveKey(), { an: store.result, ms: store.ms });
+  // (the DOM is touched only where something changed: a drag marks the table at every move,
+  // and a layout and paint of it would run beside the worker's computation)
+  const status = $('table-status');
+  if (status.textContent !== store.tableStatus) status.textContent = store.tableStatus;
   const keys = tableKeys().join() + store.system;
+  const live = store.table.get(liveKey());
   if (keys === lastKeys && store.tableVersion === lastVersion) {
+    if (live === lastLive) return;
+    // only the live row changed (a drag): that row alone is rebuilt
     const tr = body.querySelector(`tr[data-method="${liveKey()}"]`);
-    if (tr) { tr.replaceWith(row(liveKey())); return; }
+    if (tr) { lastLive = live; tr.replaceWith(row(liveKey())); return; }
   }
   lastKeys = keys;
   lastVersion = store.tableVersion;
+  lastLive = live;
   body.replaceChildren(...tableKeys().map(row));
 }
 
