@@ -12,6 +12,7 @@ import { note } from './store.js';
  *  compiled every call fails with the reason. */
 let compiled = null;
 function wasmModule() {
+  if (!compiled && globalThis.flutterlabBoot) compiled = globalThis.flutterlabBoot.compiled;
   if (!compiled) {
     const url = new URL('../pkg/flutterlab_bg.wasm', import.meta.url);
     // (a browser without compileStreaming, or a host that serves another type, compiles the bytes)
@@ -21,20 +22,29 @@ function wasmModule() {
 }
 
 export class Rpc {
-  /** lazy: start the worker on the first start(). */
-  constructor(lazy = false) { if (!lazy) this.start(); }
+  /** lazy: start the worker on the first start(). adopt: the first start takes the worker that
+   *  boot.js started (the live worker), when there is one. */
+  constructor(lazy = false, { adopt = false } = {}) { this.adopt = adopt; if (!lazy) this.start(); }
   start() {
-    this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    const early = this.adopt && globalThis.flutterlabBoot ? globalThis.flutterlabBoot.adopt() : null;
     this.calls = new Map();
     this.next = 0;
-    // the boot message (the compiled module) goes first; the calls made meanwhile follow it in
-    // order
-    const w = this.worker;
-    this.pending = wasmModule().then((m) => w.postMessage({ id: 0, op: 'boot', args: [m] }));
+    if (early) {
+      // booted by boot.js (its early open's answer, id -1, goes back to it)
+      this.worker = early.worker;
+      this.pending = early.booted;
+    } else {
+      this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+      // the boot message (the compiled module) goes first; the calls made meanwhile follow it in
+      // order
+      const w = this.worker;
+      this.pending = wasmModule().then((m) => w.postMessage({ id: 0, op: 'boot', args: [m] }));
+    }
     this.pending.catch(() => {}); // (each call reports it)
     this.worker.onmessage = (e) => {
       const t0 = performance.now();
       queueMicrotask(() => note('message', performance.now() - t0));
+      if (e.data.id === -1 && early) { early.deliver(e.data); return; }
       const c = this.calls.get(e.data.id);
       if (!c) return;
       this.calls.delete(e.data.id);

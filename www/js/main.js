@@ -18,7 +18,7 @@ import { makeLab } from './lab.js';
 import { makeMap } from './sensitivity-map.js';
 
 const $ = (id) => document.getElementById(id);
-const rpc = new Rpc();
+const rpc = new Rpc(false, { adopt: true });
 // the format's file limit, from the worker's first answer
 let helloP = null;
 let strips, padeStrip, tableApi, control, lab, map;
@@ -362,11 +362,18 @@ async function main() {
   const manifestP = fetch('data/samples.json').then((r) => r.json());
   const wanted = new URLSearchParams(location.search).get('sample');
   const firstP = manifestP.then((m) => (m.samples.some((s) => s.file === wanted) ? wanted : m.default));
-  const textP = firstP.then(fetchSample);
+  // boot.js has usually fetched the opening sample and posted its open already, before this
+  // module arrived
+  const early = globalThis.flutterlabBoot ? globalThis.flutterlabBoot.takeOpen() : null;
+  const textP = firstP.then((name) => (early && name === early.name ? early.text : fetchSample(name)));
   textP.catch(() => {});
   // without a share link the opening sample goes to the worker as soon as it arrives (the worker
   // answers in order: after its boot and the first calls, before anything the page asks later)
-  const firstOpen = location.hash.length > 1 ? null : Promise.all([textP, firstP]).then(([text, name]) => { const at = performance.now(); return rpc.call('open', { kind: 'json', text, name }).then((res) => ({ res, at })); });
+  const firstOpen = location.hash.length > 1 ? null : Promise.all([textP, firstP]).then(([text, name]) => {
+    if (early && name === early.name) return early.open;
+    const at = performance.now();
+    return rpc.call('open', { kind: 'json', text, name }).then((res) => ({ res, at }));
+  });
   if (firstOpen) firstOpen.catch(() => {});
   wire();
   const [hello, manifest] = await Promise.all([helloP, manifestP]);
