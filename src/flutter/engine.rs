@@ -188,11 +188,14 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
     let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
     // the list at j - 1 was continued from the previous frame (index-aligned with it)
     let mut framed = false;
+    let mut framed_before = false;
     for (j, &s) in params.iter().enumerate() {
         let c = sweep.condition(s);
         let quad = System::nonpade_quadratic(st, fit, &c);
         let mut got = None;
+        let was_framed2 = framed_before;
         let was_framed = std::mem::replace(&mut framed, false);
+        framed_before = was_framed;
         // without a previous frame the segment starts with a full solve; in a drag one point
         // per frame is (the audit point), the others are continued
         let full_here = if frame.is_empty() { j == 0 } else { audit == Some(j) };
@@ -201,8 +204,38 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
                 // the previous frame's root here, moved by what this frame changed at the
                 // previous point (the lists are kept in one order along the sweep)
                 let shift = j > 0 && was_framed && carried[j - 1].len() == fr.len() && frame[j - 1].len() == fr.len();
-                let preds: Vec<C64> = fr.iter().enumerate().map(|(i, r)| if shift { r.p + carried[j - 1][i].p - frame[j - 1][i].p } else { r.p }).collect();
-                got = continue_roots(newton, &quad, &preds, fr, st.omega_scale);
+                let shift2 = shift && j > 1 && was_framed2 && carried[j - 2].len() == fr.len() && frame[j - 2].len() == fr.len();
+                let preds: Vec<C64> = fr
+                    .iter()
+                    .enumerate()
+                    .map(|(i, r)| {
+                        if shift2 {
+                            r.p + (carried[j - 1][i].p - frame[j - 1][i].p) * 2.0 - (carried[j - 2][i].p - frame[j - 2][i].p)
+                        } else if shift {
+                            r.p + carried[j - 1][i].p - frame[j - 1][i].p
+                        } else {
+                            r.p
+                        }
+                    })
+                    .collect();
+                // the eigenvectors moved the same way, carried over in this point's phase
+                let starts: Option<Vec<DVector<C64>>> = shift.then(|| {
+                    fr.iter()
+                        .enumerate()
+                        .map(|(i, r)| {
+                            // (the difference at a neighbour, in this point's phase)
+                            let moved = |k: usize| {
+                                let (a, b) = (&frame[k][i].x, &carried[k][i].x);
+                                let c = a.dotc(&r.x);
+                                (b - a) * if c.norm() > 0.0 { c / c.norm() } else { C64::new(1.0, 0.0) }
+                            };
+                            let x = if shift2 { &r.x + moved(j - 1) * C64::new(2.0, 0.0) - moved(j - 2) } else { &r.x + moved(j - 1) };
+                            let nx = x.norm();
+                            if nx > 0.0 { x / C64::new(nx, 0.0) } else { r.x.clone() }
+                        })
+                        .collect()
+                });
+                got = continue_roots(newton, &quad, &preds, starts.as_deref(), fr, st.omega_scale);
                 if got.is_some() {
                     stats.from_frame += 1;
                     framed = true;
@@ -211,7 +244,7 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
             if got.is_none() && j > 0 {
                 let prev = &carried[j - 1];
                 let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None });
-                got = continue_roots(newton, &quad, &preds, prev, st.omega_scale);
+                got = continue_roots(newton, &quad, &preds, None, prev, st.omega_scale);
                 if got.is_some() {
                     stats.continued += 1;
                 }
@@ -242,11 +275,11 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
 
 /// Continue every reference root from its prediction; None when any check fails (see the
 /// module's list).
-fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], refs: &[Root], scale: f64) -> Option<Vec<Root>> {
+fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: Option<&[DVector<C64>]>, refs: &[Root], scale: f64) -> Option<Vec<Root>> {
     let band = LOWER_BAND * scale;
     let mut out: Vec<Root> = Vec::with_capacity(refs.len());
     for (i, (pred, r)) in preds.iter().zip(refs).enumerate() {
-        let (p, x, _) = newton.root(quad, *pred, &r.x, CONTINUE_TOL, CONTINUE_STEPS)?;
+        let (p, x, _) = newton.root(quad, *pred, starts.map_or(&r.x, |s| &s[i]), CONTINUE_TOL, CONTINUE_STEPS)?;
         // nearer the prediction than a quarter of the way to any root it could be taken for:
         // the other predictions, and the roots below the band that are not carried
         let others = preds.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| cabs(q - pred)).fold(pred.im + band, f64::min);
