@@ -9,11 +9,9 @@ pub(crate) fn quadratic(st: &Structure, fit: &NonPadeFit, c: &Condition) -> Quad
     let h = 0.5 * c.density;
     let b = st.bref;
     let v = c.velocity;
-    Quadratic {
-        m: cplx(&st.m) - square(&fit.c2, n) * C64::new(h * b * b, 0.0),
-        b: cplx(&st.b) - square(&fit.c1, n) * C64::new(h * b * v, 0.0),
-        k: cplx(&st.k) - square(&fit.c0, n) * C64::new(h * v * v, 0.0),
-    }
+    // each matrix in one pass (the sweep builds one quadratic per point and frame)
+    let term = |s: &DMatrix<f64>, c: &DMatrix<C64>, f: f64| DMatrix::from_fn(n, n, |i, j| C64::new(s[(i, j)], 0.0) - c[(i, j)] * f);
+    Quadratic { m: term(&st.m, &fit.c2, h * b * b), b: term(&st.b, &fit.c1, h * b * v), k: term(&st.k, &fit.c0, h * v * v) }
 }
 
 impl FlutterSystem for NonPadeFit {
