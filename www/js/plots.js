@@ -24,32 +24,37 @@ export function makePlots($) {
   };
   // the locus is labelled along each branch by V or by q_D, with arrows the way it grows
   $('locus-param').addEventListener('change', () => { plots.locus.dirty = true; drawPlots(); });
-  renderer('plots', drawPlots);
-  renderer('fit', () => plots.fit.draw());
-  renderer('units', () => { for (const p of Object.values(plots)) p.dirty = true; drawPlots(); });
+  renderer('plots', drawPlots, $('plots'));
+  renderer('fit', () => plots.fit.draw(), $('plots'));
+  renderer('units', () => { for (const p of Object.values(plots)) p.dirty = true; drawPlots(); }, $('plots'));
   return plots;
 }
 
 function branchSeries(an, dashed) {
   const vg = [], vf = [], loc = [];
+  // the first frame holds the structural roots: rigid-body roots, and roots far above every
+  // natural frequency (actuator and law poles), are reached by zooming out
+  let wmax = 1e-6;
+  for (const w of store.info.natural_frequencies) if (w > wmax) wmax = w;
   for (const [bi, b] of an.branches.entries()) {
     const n = b.im.length;
     const param = new Float64Array(n);
-    for (let j = 0; j < n; j++) param[j] = paramDisplay(b.param[j]);
-    const osc = [];
-    for (let j = 0; j < n; j++) if (Number.isFinite(b.g[j])) osc.push(j);
+    let osc = 0, far = true;
+    for (let j = 0; j < n; j++) {
+      param[j] = paramDisplay(b.param[j]);
+      if (Number.isFinite(b.g[j])) osc++;
+      if (far && !(Math.hypot(b.im[j], b.re[j]) > 3 * wmax)) far = false;
+    }
     const color = COLORS[b.mode % COLORS.length];
     const name = `${dashed ? 'p-k ' : ''}${modeLabel(b.mode)}`;
-    // the first frame holds the structural roots: rigid-body roots, and roots far above every
-    // natural frequency (actuator and law poles), are reached by zooming out
-    const wmax = Math.max(...store.info.natural_frequencies, 1e-6);
     const rigid = store.info.modes[b.mode] && store.info.modes[b.mode].kind === 'rigid';
-    const far = b.im.every((y, j) => Math.hypot(y, b.re[j]) > 3 * wmax);
     const base = { color, name, dash: dashed ? [5, 4] : null, width: dashed ? 1.2 : 1.8, key: `mode-${b.mode}`, legend: modeLabel(b.mode), frame: !(rigid || far) };
-    if (osc.length) {
-      const x = Float64Array.from(osc, (j) => param[j]);
-      vg.push({ ...base, x, y: Float64Array.from(osc, (j) => b.g[j]) });
-      vf.push({ ...base, x, y: Float64Array.from(osc, (j) => b.im[j] / TWO_PI) });
+    if (osc) {
+      // (columns of the oscillatory points: a real root's g is NaN)
+      const x = new Float64Array(osc), yg = new Float64Array(osc), yf = new Float64Array(osc);
+      for (let j = 0, k = 0; j < n; j++) if (Number.isFinite(b.g[j])) { x[k] = param[j]; yg[k] = b.g[j]; yf[k] = b.im[j] / TWO_PI; k++; }
+      vg.push({ ...base, x, y: yg });
+      vf.push({ ...base, x, y: yf });
     }
     if (!dashed && n) loc.push({ ...base, x: b.re, y: b.im, mode: 'both', radius: 1.8, param, vel: b.velocity, pres: b.dynamic_pressure, branch: bi });
   }

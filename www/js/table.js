@@ -38,7 +38,7 @@ export function makeTable($, tableClient) {
     invalidate('table');
     tableClient.run(want, store.view.state);
   };
-  renderer('table', () => render($));
+  renderer('table', () => render($), $('compare'));
   return { request };
 }
 
