@@ -2,7 +2,7 @@
 // every intent with the new analysis; the table's computes the comparison rows and is
 // cancelled by a drag). This file wires the controls to intents and the results to the store;
 // everything is drawn in the store's one redraw per animation frame.
-import { store, invalidate, slowest, note } from './store.js';
+import { store, invalidate, slowest, note, setWaiting } from './store.js';
 import { Rpc, Live, Table } from './client.js';
 import { Strips } from './strips.js';
 import { useSystems } from './units.js';
@@ -50,6 +50,7 @@ window.flutterlab = store; // for tests and the console: the store (info, view, 
 store.slowest = slowest;
 
 function busy() { document.body.dataset.live = live.idle ? 'idle' : 'busy'; }
+setWaiting(() => !live.idle);
 
 /** Send an intent to the live worker; `kind` says what follows its result. */
 function send(intent, kind) {

@@ -29,13 +29,20 @@ export const store = {
 const order = [];
 const dirty = new Set();
 let frame = 0;
-// a part out of view is drawn one frame after its last change, so that what the screen shows
-// comes first (at the page's load the plots and the table lie below the first screen; while a
-// strip is dragged the plots out of view wait for the drag to pause). Whether a part is in view
+// a part out of view is drawn in a frame after its last change, once no intent is waiting for
+// its result, so that what the screen shows comes first (at the page's load the plots and the
+// table lie below the first screen) and a drag's results are not delayed by drawing what
+// cannot be seen (the plots out of view wait for the drag to pause). Whether a part is in view
 // is read at the start of the pass, once for every part that said where it draws (the layout it
 // needs is the frame's own); a part that did not say counts as in view.
 const placeOf = new Map();
 const late = new Set();
+let waiting = () => false;
+
+/** `fn()` tells whether an intent is waiting for its result (the live worker is busy). */
+export function setWaiting(fn) {
+  waiting = fn;
+}
 
 /** Register the renderer of a part (called in the order of registration); `el`, when given,
  *  is where the part is drawn: out of view, it is drawn one frame later. */
@@ -74,15 +81,16 @@ function flush() {
   frame = 0;
   const now = new Set(dirty);
   dirty.clear();
-  // (the parts put off by the last frame are drawn now, in view or not, unless changed again)
-  const due = new Set(late);
-  late.clear();
+  // (the parts put off are drawn now, in view or not, unless changed again or a result is
+  // awaited)
+  const wait = waiting();
   let shown = false;
   const hidden = outOfView(order.map(([p]) => p).filter((p) => now.has(p) || now.has('all')));
   for (const [part, fn] of order) {
     const changed = now.has(part) || now.has('all');
-    if (!(changed || due.has(part))) continue;
+    if (!(changed || (!wait && late.has(part)))) continue;
     if (changed && hidden.has(part)) { late.add(part); continue; }
+    late.delete(part);
     const t0 = performance.now();
     fn();
     note(part, performance.now() - t0);
