@@ -148,6 +148,17 @@ fn benches(c: &mut Criterion) {
             ses.analyze().unwrap()
         })
     });
+    // a mouse drag as the page sends it: k_max walks across the tabular k one per frame, up to
+    // k = 7 and back
+    let k = ses.model.aero[ses.block_index().unwrap()].k.clone();
+    let walk: Vec<f64> = (3..12).chain((3..12).rev()).map(|h| k[h.min(k.len() - 1)]).collect();
+    g.bench_function("bah_mouse_drag_walk_50_points", |b| {
+        b.iter(|| {
+            i += 1;
+            ses.set_window(row, (lo, walk[i % walk.len()])).unwrap();
+            ses.analyze().unwrap()
+        })
+    });
     g.finish();
 }
 
