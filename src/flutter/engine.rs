@@ -12,8 +12,10 @@
 //! 2. **Reach**: each root lands nearer its prediction than [`CONTINUE_REACH`] of the distance
 //!    from the prediction to any root it could be taken for: the other carried roots'
 //!    predictions, and the band's lower edge below which roots are not carried. Predictions are
-//!    linear extrapolations over the last two points (roots paired by proximity), or the
-//!    previous frame's root at the same point in a drag.
+//!    linear extrapolations over the last two points (roots paired by proximity), or in a drag
+//!    the previous frame's root at the same point moved by what this frame changed at the two
+//!    previous points (quadratic extrapolation of that change; p, and the eigenvector in this
+//!    point's phase, which starts Newton's iteration).
 //! 3. **Eigenvector**: each root's eigenvector correlates with the one it continues (MAC at
 //!    least [`CONTINUE_MAC`]).
 //! 4. **Distinct roots**: no two carried roots converge onto one (within 1e-7 of their size).
