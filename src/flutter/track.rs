@@ -60,7 +60,7 @@ pub fn track(points: &[Vec<Root>], scale: f64) -> Vec<Branch> {
 /// [`track`] taking the roots by value (they move into the branches, nothing is copied).
 ///
 /// At each point the roots are paired greedily: every pair of an active branch and a root
-/// within reach is scored ([`match_score`]), the pairs are taken best first, and the roots left
+/// within reach is scored (`match_score`: eigenvector correlation less a quarter of the normalized distance), the pairs are taken best first, and the roots left
 /// start branches. The sweep engine lists the roots in one order along the sweep, so the pairs
 /// are usually "each branch with the root at its last root's place": when each of those scores
 /// above every score any other pair sharing its branch or its root could reach (a MAC is at most
