@@ -120,6 +120,19 @@ test('the default load shows the command line\'s flutter point for the BAH plane
   await page.screenshot({ path: path.join(artifacts, 'main-view.png'), fullPage: true });
 });
 
+test('a ?sample= link opens that sample, not the one the page preloads and starts early', async () => {
+  const { ctx, page: p } = await openFresh('sample-param', `${server.url}?sample=goland.json`);
+  try {
+    assert.equal(await p.inputValue('[data-testid=sample-select]'), 'goland.json');
+    assert.match(await p.textContent('#dataset-name'), /goland/i);
+    const want = onset(cli(['analyze', 'www/data/goland.json', '--json']));
+    // the page shows SI; the wing's data (and the command line) are in ft/s
+    const toSI = await p.evaluate(() => window.flutterlab.info.to_si.velocity);
+    const v = parseFloat(await p.getAttribute('[data-testid=flutter-velocity]', 'data-value'));
+    assert.ok(rel(v / toSI, want.velocity) < 1e-6, `V ${v / toSI} vs ${want.velocity}`);
+  } finally { await ctx.close(); }
+});
+
 test('moving the flutter mode\'s window updates the point to the command line\'s value', async () => {
   const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
   const mode = onset(cli(['analyze', 'www/data/bah-plane.json', '--json'])).mode;
