@@ -36,19 +36,30 @@ pub struct Branch {
     pub roots: Vec<Root>,
 }
 
+/// The distance of a new root from the prediction `pred` of a branch whose last root is
+/// `prev`, relative to the root's size and the frequency scale (the score's second term).
+fn match_distance(prev: &Root, pred: C64, new: &Root, scale: f64) -> f64 {
+    crate::numeric::cabs(new.p - pred) / (0.1 * crate::numeric::cabs(prev.p) + 0.02 * scale)
+}
+
 pub(crate) fn match_score(prev: &Root, pred: C64, new: &Root, scale: f64) -> f64 {
-    let d = crate::numeric::cabs(new.p - pred) / (0.1 * crate::numeric::cabs(prev.p) + 0.02 * scale);
-    mac(&prev.x, &new.x) - 0.25 * d.min(8.0)
+    mac(&prev.x, &new.x) - 0.25 * match_distance(prev, pred, new, scale).min(8.0)
 }
 
 /// [`match_score`], or None when the distance alone puts the score at or below -1 (MAC <= 1),
 /// where [`track`] never pairs; the eigenvectors are then not correlated.
 fn match_score_near(prev: &Root, pred: C64, new: &Root, scale: f64) -> Option<f64> {
-    let d = crate::numeric::cabs(new.p - pred) / (0.1 * crate::numeric::cabs(prev.p) + 0.02 * scale);
+    let d = match_distance(prev, pred, new, scale);
     if d >= 8.0 {
         return None;
     }
     Some(mac(&prev.x, &new.x) - 0.25 * d)
+}
+
+/// A branch's prediction at the next point: linear over its last two roots.
+fn prediction(b: &Branch) -> C64 {
+    let last = &b.roots[b.roots.len() - 1];
+    if b.roots.len() >= 2 { last.p * 2.0 - b.roots[b.roots.len() - 2].p } else { last.p }
 }
 
 /// Track roots through the sweep by greedy assignment on eigenvector correlation and
@@ -87,17 +98,13 @@ pub fn track_owned(points: Vec<Vec<Root>>, scale: f64) -> Vec<Branch> {
             }
             continue;
         }
-        let pred_of = |b: &Branch| {
-            let last = &b.roots[b.roots.len() - 1];
-            if b.roots.len() >= 2 { last.p * 2.0 - b.roots[b.roots.len() - 2].p } else { last.p }
-        };
         pairs.clear();
-        if !in_place(&branches, &active, &at, &roots, scale, &pred_of, &mut pairs) {
+        if !in_place(&branches, &active, &at, &roots, scale, &mut pairs) {
             pairs.clear();
             for (ai, &b) in active.iter().enumerate() {
                 let br = &branches[b];
                 let Some(last) = br.roots.last() else { continue };
-                let pred = pred_of(br);
+                let pred = prediction(br);
                 for (j, r) in roots.iter().enumerate() {
                     if let Some(score) = match_score_near(last, pred, r, scale) {
                         pairs.push((score, ai, j));
@@ -137,26 +144,22 @@ pub fn track_owned(points: Vec<Vec<Root>>, scale: f64) -> Vec<Branch> {
 /// The pairs "each active branch with the root at its last root's place" with their scores,
 /// when the greedy pairing is sure to choose exactly them (see [`track_owned`]); false (and
 /// `pairs` is to be ignored) otherwise.
-#[allow(clippy::too_many_arguments)]
-fn in_place(branches: &[Branch], active: &[usize], at: &[usize], roots: &[Root], scale: f64, pred_of: &dyn Fn(&Branch) -> C64, pairs: &mut Vec<(f64, usize, usize)>) -> bool {
+fn in_place(branches: &[Branch], active: &[usize], at: &[usize], roots: &[Root], scale: f64, pairs: &mut Vec<(f64, usize, usize)>) -> bool {
     // (a MAC computed in floating point can pass 1 by a few units in the last place)
     const MAC_MAX: f64 = 1.0 + 1e-9;
     if active.len() > roots.len() {
         return false;
     }
-    let mut taken = vec![false; roots.len()];
-    for &j in at {
-        if j >= roots.len() || std::mem::replace(&mut taken[j], true) {
-            return false;
-        }
-    }
-    let preds: Vec<C64> = active.iter().map(|&b| pred_of(&branches[b])).collect();
-    let lasts: Vec<&Root> = active.iter().map(|&b| &branches[b].roots[branches[b].roots.len() - 1]).collect();
-    let dist = |ai: usize, j: usize| crate::numeric::cabs(roots[j].p - preds[ai]) / (0.1 * crate::numeric::cabs(lasts[ai].p) + 0.02 * scale);
+    // the branch whose last root sat at each place (each place at most once)
     let mut owner = vec![usize::MAX; roots.len()];
     for (ai, &j) in at.iter().enumerate() {
+        if j >= roots.len() || owner[j] != usize::MAX {
+            return false;
+        }
         owner[j] = ai;
     }
+    let preds: Vec<C64> = active.iter().map(|&b| prediction(&branches[b])).collect();
+    let lasts: Vec<&Root> = active.iter().map(|&b| &branches[b].roots[branches[b].roots.len() - 1]).collect();
     let mut own = Vec::with_capacity(active.len());
     for (ai, &j) in at.iter().enumerate() {
         match match_score_near(lasts[ai], preds[ai], &roots[j], scale) {
@@ -169,7 +172,7 @@ fn in_place(branches: &[Branch], active: &[usize], at: &[usize], roots: &[Root],
             if j == at[ai] {
                 continue;
             }
-            let d = dist(ai, j);
+            let d = match_distance(lasts[ai], preds[ai], &roots[j], scale);
             if d >= 8.0 {
                 continue;
             }
