@@ -1,9 +1,9 @@
 // The first thing the page runs (a classic script in the head, before the stylesheet, so that
 // nothing holds it back): the wasm compile, the live worker and, without a share link or a
 // ?sample, the opening sample's open start here, while the page's own modules are still
-// arriving and its controls are being built. client.js adopts the compile and the worker (Rpc
-// with `adopt`), main.js the open (`takeOpen`). A page without this script (or where it
-// failed) starts them itself.
+// arriving and its controls are being built. client.js boots every worker from this one
+// compile and adopts the worker (Rpc with `adopt`), main.js the open (`takeOpen`); where the
+// worker or the open could not be started here, the page starts them itself.
 (() => {
 const base = document.currentScript ? document.currentScript.src : location.href;
 const here = (p) => new URL(p, base);
@@ -11,6 +11,8 @@ const wasm = here('../pkg/flutterlab_bg.wasm');
 // (a browser without compileStreaming, or a host that serves another type, compiles the bytes)
 const compiled = Promise.resolve().then(() => WebAssembly.compileStreaming(fetch(wasm))).catch(async () => WebAssembly.compile(await (await fetch(wasm)).arrayBuffer()));
 compiled.catch(() => {});
+// the page has the compile even when what follows fails (the worker and the open are extras)
+globalThis.flutterlabBoot = { compiled, adopt: () => null, takeOpen: () => null };
 const worker = new Worker(here('./worker.js'), { type: 'module' });
 // the boot message (id 0) goes first; the open (id -1) follows it
 const booted = compiled.then((m) => worker.postMessage({ id: 0, op: 'boot', args: [m] }));
@@ -44,8 +46,7 @@ function deliver(data) {
 }
 worker.onmessage = (e) => { if (e.data.id === -1) deliver(e.data); };
 let adopted = false;
-globalThis.flutterlabBoot = {
-  compiled,
+Object.assign(globalThis.flutterlabBoot, {
   /** The live worker, once: {worker, booted, deliver} (null after the first call). */
   adopt() {
     if (adopted) return null;
@@ -59,5 +60,5 @@ globalThis.flutterlabBoot = {
     open = null;
     return o;
   },
-};
+});
 })();

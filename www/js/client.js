@@ -7,18 +7,11 @@ import { note } from './store.js';
 // once (the worker is ended; a fresh one, booted from the page's compiled module (wasmModule),
 // reopens the data set when rows are asked for again).
 
-/** The wasm module, compiled once by the page (its bytes are preloaded by index.html while the
- *  page parses) while the live worker starts; every worker boots from it. When it cannot be
- *  compiled every call fails with the reason. */
-let compiled = null;
+/** The wasm module, compiled once by the page (js/boot.js, at the top of index.html, while the
+ *  page parses); every worker boots from it. When it cannot be compiled every call fails with
+ *  the reason. */
 function wasmModule() {
-  if (!compiled && globalThis.flutterlabBoot) compiled = globalThis.flutterlabBoot.compiled;
-  if (!compiled) {
-    const url = new URL('../pkg/flutterlab_bg.wasm', import.meta.url);
-    // (a browser without compileStreaming, or a host that serves another type, compiles the bytes)
-    compiled = Promise.resolve().then(() => WebAssembly.compileStreaming(fetch(url))).catch(async () => WebAssembly.compile(await (await fetch(url)).arrayBuffer()));
-  }
-  return compiled;
+  return globalThis.flutterlabBoot ? globalThis.flutterlabBoot.compiled : Promise.reject(new Error('js/boot.js did not run'));
 }
 
 export class Rpc {

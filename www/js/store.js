@@ -45,7 +45,7 @@ export function setWaiting(fn) {
 }
 
 /** Register the renderer of a part (called in the order of registration); `el`, when given,
- *  is where the part is drawn: out of view, it is drawn one frame later. */
+ *  is where the part is drawn: out of view, it is drawn in a later frame (see above). */
 export function renderer(part, fn, el = null) {
   order.push([part, fn]);
   if (el) placeOf.set(part, el);

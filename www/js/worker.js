@@ -3,7 +3,7 @@
 // file only passes intents in and results out.
 import init, { Session, lastPanic, version, maxFileBytes, labDefaults, labExact, labStudy } from '../pkg/flutterlab.js';
 
-// the compiled module: the page compiles it once (client.js, wasmModule) and boots every worker
+// the compiled module: the page compiles it once (js/boot.js) and boots every worker
 // with it (the first message), so that a worker ended by a cancel comes back in a few
 // milliseconds
 let ready = null;
