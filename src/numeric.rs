@@ -1,6 +1,7 @@
 //! Scalar and small nonlinear solvers shared by the analyses and the examples: Brent's method
 //! on a bracket, and Newton's method for one eigenpair of a quadratic eigenproblem.
 
+use crate::eigen::simd::C2;
 use crate::eigen::Quadratic;
 use crate::error::{Error, Result};
 use nalgebra::DVector;
@@ -117,26 +118,57 @@ pub fn newton_root_to(q: &Quadratic, p0: C64, v: &DVector<C64>, tol: Option<f64>
 pub const NEWTON_TOL: f64 = 1e-14;
 
 /// The workspace of Newton's method for one eigenpair of a quadratic `M p^2 + B p + K`: the
-/// bordered Jacobian, its pivots and the vectors, allocated once for a size n and reused by
+/// factors of `P(p)`, their pivots and the vectors, allocated once for a size n and reused by
 /// every call (the sweep engine calls it for every root at every sweep point).
 #[derive(Debug, Clone)]
 pub struct Newton {
     n: usize,
-    // the bordered Jacobian and the right-hand side as real and imaginary parts
+    // the factors of P(p) as real and imaginary parts (column-major), their pivots
     jre: Vec<f64>,
     jim: Vec<f64>,
     piv: Vec<usize>,
+    // right-hand side and solution of a solve
     rre: Vec<f64>,
     rim: Vec<f64>,
-    rhs: Vec<C64>,
+    // u = P(p0)^-1 P'(p0) x0 of the last factorization, for the chord steps
+    ure: Vec<f64>,
+    uim: Vec<f64>,
     x: Vec<C64>,
+    // the quadratic of the last `load` as real and imaginary parts (column-major), and the
+    // largest |re| + |im| of an entry of each matrix
+    q: [Vec<f64>; 6],
+    qmax: [f64; 3],
 }
 
 impl Newton {
     /// A workspace for n x n quadratics.
     pub fn new(n: usize) -> Newton {
-        let m = n + 1;
-        Newton { n, jre: vec![0.0; m * m], jim: vec![0.0; m * m], piv: vec![0; m], rre: vec![0.0; m], rim: vec![0.0; m], rhs: vec![C64::new(0.0, 0.0); m], x: vec![C64::new(0.0, 0.0); n] }
+        let z = || vec![0.0; n * n];
+        Newton { n, jre: z(), jim: z(), piv: vec![0; n], rre: vec![0.0; n], rim: vec![0.0; n], ure: vec![0.0; n], uim: vec![0.0; n], x: vec![C64::new(0.0, 0.0); n], q: [z(), z(), z(), z(), z(), z()], qmax: [0.0; 3] }
+    }
+
+    /// Take the quadratic whose roots the next calls of [`Newton::root_loaded`] refine (the
+    /// sweep engine loads each sweep point's once for all its roots).
+    pub fn load(&mut self, q: &Quadratic) {
+        let n = q.m.nrows();
+        if n != self.n {
+            *self = Newton::new(n);
+        }
+        for (w, a) in [&q.m, &q.b, &q.k].into_iter().enumerate() {
+            let (re, im) = self.q.split_at_mut(2 * w + 1);
+            let (re, im) = (&mut re[2 * w], &mut im[0]);
+            let mut big = 0.0f64;
+            for ((r, i), z) in re.iter_mut().zip(im.iter_mut()).zip(a.as_slice()) {
+                *r = z.re;
+                *i = z.im;
+                let a = z.re.abs() + z.im.abs();
+                // (a comparison: f64::max is a call in wasm)
+                if a > big {
+                    big = a;
+                }
+            }
+            self.qmax[w] = big;
+        }
     }
 
     /// The size n of the quadratics this workspace serves.
@@ -144,26 +176,37 @@ impl Newton {
         self.n
     }
 
-    /// Newton's method on the bordered system from p0 with the normalization `v^H x = 1`. The
-    /// first step factors the Jacobian; later steps are chord steps on that factorization
-    /// (an O(n^2) residual and solve instead of an O(n^3) factorization: near the root the
-    /// Jacobian hardly changes, and the chord's rate is of the order of the first step's
-    /// relative size) as long as each gains a factor of a hundred, else the Jacobian is factored
-    /// again.
+    /// Newton's method on the bordered system `P(p) x = 0, v^H x = 1` from p0, solved through
+    /// the n x n factors of `P(p)` (block elimination of the bordered Jacobian
+    /// `[[P(p), P'(p) x], [v^H, 0]]`: with `u = P(p)^-1 P'(p) x` the Newton step is
+    /// `x <- u / (v^H u)`, `p <- p - 1 / (v^H u)`, the same iterate as the bordered solve at
+    /// the cost of an n x n factorization; `P(p)` is singular only at an eigenvalue, where a
+    /// pivot below `eps |P|` is taken as `eps |P|` and u points along the eigenvector, as in
+    /// inverse iteration). The first step factors; later steps are chord steps on those factors
+    /// (`w = P(p0)^-1 r` for the residual `r = -P(p) x`, then `dp = (v^H w - s) / (v^H u0)`,
+    /// `dx = w - dp u0` with `s = 1 - v^H x`: the bordered chord step, an O(n^2) residual and
+    /// solve instead of an O(n^3) factorization; near the root the Jacobian hardly changes, and
+    /// the chord's rate is of the order of the first step's relative size) as long as each
+    /// gains a factor of a hundred, else `P` is factored again.
     ///
     /// Converged after step k when the step d_k is at most `tol |p|`, or when the next step,
     /// estimated from the observed convergence, is: `|d_k|^3 / |d_(k-1)|^2` after a Newton step
     /// (quadratic convergence: `C |d_k|^2` with `C = |d_k| / |d_(k-1)|^2`; for linear
     /// convergence, as at a double root, it is the step itself over the rate, so the test stays
     /// honest), `|d_k| r / (1 - r)` with `r = |d_k| / |d_(k-1)| < 0.5` after a chord step. Returns the eigenvalue, the unit eigenvector and the number of steps, or None
-    /// when `max_steps` steps do not converge or a step is not finite.
+    /// when `max_steps` steps do not converge, a step is not finite, or `v^H u` vanishes (the
+    /// bordered Jacobian is singular: not a simple eigenvalue, or v orthogonal to it).
     pub fn root(&mut self, q: &Quadratic, p0: C64, v: &DVector<C64>, tol: f64, max_steps: usize) -> Option<(C64, DVector<C64>, usize)> {
+        self.load(q);
+        self.root_loaded(p0, v, tol, max_steps)
+    }
+
+    /// [`Newton::root`] on the quadratic of the last [`Newton::load`].
+    pub fn root_loaded(&mut self, p0: C64, v: &DVector<C64>, tol: f64, max_steps: usize) -> Option<(C64, DVector<C64>, usize)> {
         let n = self.n;
-        if q.m.nrows() != n || v.len() != n {
-            *self = Newton::new(q.m.nrows());
-            return self.root(q, p0, v, tol, max_steps);
+        if v.len() != n {
+            return None;
         }
-        let m1 = n + 1;
         let zero = C64::new(0.0, 0.0);
         let vn = v.dotc(v);
         if !(vn.norm() > 0.0) {
@@ -172,71 +215,106 @@ impl Newton {
         for (xi, vi) in self.x.iter_mut().zip(v.iter()) {
             *xi = *vi / vn;
         }
-        let (qm, qb, qk) = (q.m.as_slice(), q.b.as_slice(), q.k.as_slice());
+        let v = v.as_slice();
+        let [mre, mim, bre, bim, kre, kim] = &self.q;
+        let h = n & !1;
         let mut p = p0;
         let mut last_step = f64::INFINITY;
-        // a chord step reuses the last factorization (the Jacobian at an earlier iterate)
+        // v^H u0 of the last factorization
+        let mut vu0 = zero;
+        // a chord step reuses the last factorization (P at an earlier iterate)
         let mut chord = false;
         for it in 0..max_steps {
-            let p2 = p * p;
-            let (rhs, x) = (&mut self.rhs, &self.x);
-            rhs.iter_mut().for_each(|r| *r = zero);
+            let step;
             if chord {
-                // rhs = -P(p) x, column by column
+                // w = P(p0)^-1 r with r = -P(p) x, column by column, two rows at a time
+                let p2 = p * p;
+                let (rre, rim, x) = (&mut self.rre, &mut self.rim, &self.x);
+                rre.iter_mut().for_each(|r| *r = 0.0);
+                rim.iter_mut().for_each(|r| *r = 0.0);
+                let (rp, ip) = (rre.as_mut_ptr(), rim.as_mut_ptr());
                 for j in 0..n {
-                    let (cm, cb, ck) = (&qm[j * n..j * n + n], &qb[j * n..j * n + n], &qk[j * n..j * n + n]);
                     let (a2, a1, a0) = (x[j] * p2, x[j] * p, x[j]);
-                    for i in 0..n {
-                        rhs[i] -= cm[i] * a2 + cb[i] * a1 + ck[i] * a0;
+                    let (w2, w1, w0) = (C2::splat(a2.re, a2.im), C2::splat(a1.re, a1.im), C2::splat(a0.re, a0.im));
+                    // SAFETY: rows i < n of column j of the n x n buffers, and of the n-vectors
+                    // (every buffer of the workspace has its size for n, set in `new`)
+                    unsafe {
+                        let c = j * n;
+                        let (cmr, cmi, cbr, cbi, ckr, cki) = (mre.as_ptr().add(c), mim.as_ptr().add(c), bre.as_ptr().add(c), bim.as_ptr().add(c), kre.as_ptr().add(c), kim.as_ptr().add(c));
+                        let mut i = 0;
+                        while i < h {
+                            let t = C2::read(cmr.add(i), cmi.add(i)).mul(w2).add(C2::read(cbr.add(i), cbi.add(i)).mul(w1)).add(C2::read(ckr.add(i), cki.add(i)).mul(w0));
+                            C2::read(rp.add(i), ip.add(i)).sub(t).write(rp.add(i), ip.add(i));
+                            i += 2;
+                        }
+                        if i < n {
+                            let t = C64::new(*cmr.add(i), *cmi.add(i)) * a2 + C64::new(*cbr.add(i), *cbi.add(i)) * a1 + C64::new(*ckr.add(i), *cki.add(i)) * a0;
+                            *rp.add(i) -= t.re;
+                            *ip.add(i) -= t.im;
+                        }
                     }
+                }
+                let s = C64::new(1.0, 0.0) - v.iter().zip(x.iter()).map(|(a, b)| a.conj() * b).sum::<C64>();
+                crate::eigen::lu::solve_split(&self.jre, &self.jim, n, &self.piv, &mut self.rre, &mut self.rim);
+                let vw: C64 = v.iter().zip(self.rre.iter().zip(&self.rim)).map(|(a, (r, i))| a.conj() * C64::new(*r, *i)).sum();
+                step = (vw - s) / vu0;
+                for (i, xi) in self.x.iter_mut().enumerate() {
+                    *xi += C64::new(self.rre[i] - step.re * self.ure[i] + step.im * self.uim[i], self.rim[i] - step.re * self.uim[i] - step.im * self.ure[i]);
                 }
             } else {
-                let tp = p * 2.0;
-                let (jre, jim) = (&mut self.jre, &mut self.jim);
-                // columns 0..n: P(p) over v^H; column n: P'(p) x; rhs: -P(p) x and 1 - v^H x
+                // P(p) into the factors' buffers and c = P'(p) x = (2 p M + B) x beside it:
+                // u = M p, t = u + B, P = t p + K, P' = t + u
+                let (jre, jim, x) = (&mut self.jre, &mut self.jim, &self.x);
+                let (cre, cim) = (&mut self.ure, &mut self.uim);
+                cre.iter_mut().for_each(|r| *r = 0.0);
+                cim.iter_mut().for_each(|r| *r = 0.0);
+                let pp = C2::splat(p.re, p.im);
+                let (jr, ji, cr, ci) = (jre.as_mut_ptr(), jim.as_mut_ptr(), cre.as_mut_ptr(), cim.as_mut_ptr());
                 for j in 0..n {
-                    let (cm, cb, ck) = (&qm[j * n..j * n + n], &qb[j * n..j * n + n], &qk[j * n..j * n + n]);
                     let xj = x[j];
-                    let (cr, ci) = (&mut jre[j * m1..j * m1 + m1], &mut jim[j * m1..j * m1 + m1]);
-                    for i in 0..n {
-                        let pij = cm[i] * p2 + cb[i] * p + ck[i];
-                        cr[i] = pij.re;
-                        ci[i] = pij.im;
-                        rhs[i] -= pij * xj;
+                    let xx = C2::splat(xj.re, xj.im);
+                    // SAFETY: as in the chord step
+                    unsafe {
+                        let c = j * n;
+                        let (cmr, cmi, cbr, cbi, ckr, cki) = (mre.as_ptr().add(c), mim.as_ptr().add(c), bre.as_ptr().add(c), bim.as_ptr().add(c), kre.as_ptr().add(c), kim.as_ptr().add(c));
+                        let (jr, ji) = (jr.add(c), ji.add(c));
+                        let mut i = 0;
+                        while i < h {
+                            let u = C2::read(cmr.add(i), cmi.add(i)).mul(pp);
+                            let t = u.add(C2::read(cbr.add(i), cbi.add(i)));
+                            t.mul(pp).add(C2::read(ckr.add(i), cki.add(i))).write(jr.add(i), ji.add(i));
+                            C2::read(cr.add(i), ci.add(i)).add(t.add(u).mul(xx)).write(cr.add(i), ci.add(i));
+                            i += 2;
+                        }
+                        if i < n {
+                            let u = C64::new(*cmr.add(i), *cmi.add(i)) * p;
+                            let t = u + C64::new(*cbr.add(i), *cbi.add(i));
+                            let pij = t * p + C64::new(*ckr.add(i), *cki.add(i));
+                            *jr.add(i) = pij.re;
+                            *ji.add(i) = pij.im;
+                            let d = (t + u) * xj;
+                            *cr.add(i) += d.re;
+                            *ci.add(i) += d.im;
+                        }
                     }
-                    let vc = v[j].conj();
-                    cr[n] = vc.re;
-                    ci[n] = vc.im;
                 }
-                // column n: P'(p) x
-                for i in 0..n {
-                    let mut d = zero;
-                    for j in 0..n {
-                        d += (qm[j * n + i] * tp + qb[j * n + i]) * x[j];
-                    }
-                    jre[n * m1 + i] = d.re;
-                    jim[n * m1 + i] = d.im;
-                }
-                jre[n * m1 + n] = 0.0;
-                jim[n * m1 + n] = 0.0;
-                // a zero pivot: the bordered matrix is singular (not a simple eigenvalue)
-                if !crate::eigen::lu::factor_split(jre, jim, m1, &mut self.piv, f64::MIN_POSITIVE) {
+                let ap = cabs(p);
+                let scale = (self.qmax[0] * ap + self.qmax[1]) * ap + self.qmax[2];
+                if !scale.is_finite() {
                     return None;
                 }
+                crate::eigen::lu::factor_split(jre, jim, n, &mut self.piv, (f64::EPSILON * scale).max(f64::MIN_POSITIVE));
+                crate::eigen::lu::solve_split(&self.jre, &self.jim, n, &self.piv, &mut self.ure, &mut self.uim);
+                vu0 = v.iter().zip(self.ure.iter().zip(&self.uim)).map(|(a, (r, i))| a.conj() * C64::new(*r, *i)).sum();
+                if !(vu0.norm() > 0.0 && vu0.re.is_finite() && vu0.im.is_finite()) {
+                    return None;
+                }
+                let inv = C64::new(1.0, 0.0) / vu0;
+                step = -inv;
+                for (i, xi) in self.x.iter_mut().enumerate() {
+                    *xi = C64::new(self.ure[i], self.uim[i]) * inv;
+                }
             }
-            rhs[n] = C64::new(1.0, 0.0) - v.iter().zip(x.iter()).map(|(a, b)| a.conj() * b).sum::<C64>();
-            for i in 0..m1 {
-                self.rre[i] = self.rhs[i].re;
-                self.rim[i] = self.rhs[i].im;
-            }
-            crate::eigen::lu::solve_split(&self.jre, &self.jim, m1, &self.piv, &mut self.rre, &mut self.rim);
-            for i in 0..m1 {
-                self.rhs[i] = C64::new(self.rre[i], self.rim[i]);
-            }
-            for i in 0..n {
-                self.x[i] += self.rhs[i];
-            }
-            let step = self.rhs[n];
             p += step;
             if !(p.re.is_finite() && p.im.is_finite()) {
                 return None;

@@ -6,58 +6,59 @@
 //! the trailing matrix streams through memory; this is what makes the n x n solves of the
 //! sweep engine (Newton steps, inverse iteration) cheap next to a full eigensolve.
 
+use super::simd::C2;
 use num_complex::Complex64 as C64;
 
 /// Factor the n x n column-major matrix held as separate real and imaginary parts in place (L
 /// below the diagonal with a unit diagonal, U on and above it) with row interchanges recorded
-/// in `piv`; the trailing update runs on plain f64 columns, which the compiler vectorizes. A
-/// pivot smaller than `tiny` in the 1-norm of its entry is replaced by `tiny` (the matrix is
-/// singular to working precision; inverse iteration wants exactly that). Returns false when a
-/// pivot was replaced.
+/// in `piv`; the trailing update runs two rows at a time ([`super::simd`]). A pivot smaller
+/// than `tiny` in the 1-norm of its entry is replaced by `tiny` (the matrix is singular to
+/// working precision; inverse iteration wants exactly that). Returns false when a pivot was
+/// replaced.
+///
+/// The loops index the buffers directly, their bounds checked once on entry: these systems are
+/// about 10 x 10, where a bounds check and a slice per column cost as much as the column's
+/// arithmetic.
 pub fn factor_split(re: &mut [f64], im: &mut [f64], n: usize, piv: &mut [usize], tiny: f64) -> bool {
-    debug_assert!(re.len() >= n * n && im.len() >= n * n && piv.len() >= n);
+    assert!(re.len() >= n * n && im.len() >= n * n && piv.len() >= n);
+    let (pr, pi) = (re.as_mut_ptr(), im.as_mut_ptr());
     let mut regular = true;
-    for k in 0..n {
-        let col = k * n;
-        let mut best = k;
-        let mut bv = re[col + k].abs() + im[col + k].abs();
-        for r in k + 1..n {
-            let v = re[col + r].abs() + im[col + r].abs();
-            if v > bv {
-                bv = v;
-                best = r;
+    // SAFETY: every index below is c * n + r with c, r < n, inside both buffers (checked above)
+    unsafe {
+        for k in 0..n {
+            let col = k * n;
+            let mut best = k;
+            let mut bv = (*pr.add(col + k)).abs() + (*pi.add(col + k)).abs();
+            for r in k + 1..n {
+                let v = (*pr.add(col + r)).abs() + (*pi.add(col + r)).abs();
+                if v > bv {
+                    bv = v;
+                    best = r;
+                }
             }
-        }
-        piv[k] = best;
-        if best != k {
-            for c in 0..n {
-                re.swap(c * n + k, c * n + best);
-                im.swap(c * n + k, c * n + best);
+            piv[k] = best;
+            if best != k {
+                for c in 0..n {
+                    std::ptr::swap(pr.add(c * n + k), pr.add(c * n + best));
+                    std::ptr::swap(pi.add(c * n + k), pi.add(c * n + best));
+                }
             }
-        }
-        if !(re[col + k].abs() + im[col + k].abs() >= tiny) {
-            re[col + k] = tiny;
-            im[col + k] = 0.0;
-            regular = false;
-        }
-        let inv = C64::new(1.0, 0.0) / C64::new(re[col + k], im[col + k]);
-        for r in k + 1..n {
-            let (a, b) = (re[col + r], im[col + r]);
-            re[col + r] = a * inv.re - b * inv.im;
-            im[col + r] = a * inv.im + b * inv.re;
-        }
-        let (rl, rr) = re.split_at_mut((k + 1) * n);
-        let (il, ir) = im.split_at_mut((k + 1) * n);
-        let (lre, lim) = (&rl[col + k + 1..col + n], &il[col + k + 1..col + n]);
-        for c in 0..n - k - 1 {
-            let cc = c * n;
-            let (tr, ti) = (rr[cc + k], ir[cc + k]);
-            if tr != 0.0 || ti != 0.0 {
-                let dr = &mut rr[cc + k + 1..cc + n];
-                let di = &mut ir[cc + k + 1..cc + n];
-                for (((dr, di), lr), li) in dr.iter_mut().zip(di.iter_mut()).zip(lre).zip(lim) {
-                    *dr -= lr * tr - li * ti;
-                    *di -= lr * ti + li * tr;
+            if !(bv >= tiny) {
+                *pr.add(col + k) = tiny;
+                *pi.add(col + k) = 0.0;
+                regular = false;
+            }
+            let inv = C64::new(1.0, 0.0) / C64::new(*pr.add(col + k), *pi.add(col + k));
+            for r in k + 1..n {
+                let (a, b) = (*pr.add(col + r), *pi.add(col + r));
+                *pr.add(col + r) = a * inv.re - b * inv.im;
+                *pi.add(col + r) = a * inv.im + b * inv.re;
+            }
+            for c in k + 1..n {
+                let cc = c * n;
+                let (tr, ti) = (*pr.add(cc + k), *pi.add(cc + k));
+                if tr != 0.0 || ti != 0.0 {
+                    axpy_raw(pr.add(cc), pi.add(cc), pr.add(col), pi.add(col), k + 1, n, tr, ti);
                 }
             }
         }
@@ -68,33 +69,52 @@ pub fn factor_split(re: &mut [f64], im: &mut [f64], n: usize, piv: &mut [usize],
 /// Solve `A x = b` in place with the factors from [`factor_split`] (b as real and imaginary
 /// parts).
 pub fn solve_split(re: &[f64], im: &[f64], n: usize, piv: &[usize], br: &mut [f64], bi: &mut [f64]) {
+    assert!(re.len() >= n * n && im.len() >= n * n && piv.len() >= n && br.len() >= n && bi.len() >= n);
     for k in 0..n {
         if piv[k] != k {
             br.swap(k, piv[k]);
             bi.swap(k, piv[k]);
         }
     }
-    for k in 0..n {
-        let (tr, ti) = (br[k], bi[k]);
-        if tr != 0.0 || ti != 0.0 {
-            let (lr, li) = (&re[k * n + k + 1..k * n + n], &im[k * n + k + 1..k * n + n]);
-            for (((dr, di), lr), li) in br[k + 1..n].iter_mut().zip(bi[k + 1..n].iter_mut()).zip(lr).zip(li) {
-                *dr -= lr * tr - li * ti;
-                *di -= lr * ti + li * tr;
+    let (pr, pi, xr, xi) = (re.as_ptr(), im.as_ptr(), br.as_mut_ptr(), bi.as_mut_ptr());
+    // SAFETY: indices c * n + r and r with c, r < n, inside the buffers (checked above)
+    unsafe {
+        for k in 0..n {
+            let (tr, ti) = (*xr.add(k), *xi.add(k));
+            if tr != 0.0 || ti != 0.0 {
+                axpy_raw(xr, xi, pr.add(k * n), pi.add(k * n), k + 1, n, tr, ti);
+            }
+        }
+        for k in (0..n).rev() {
+            let q = C64::new(*xr.add(k), *xi.add(k)) / C64::new(*pr.add(k * n + k), *pi.add(k * n + k));
+            *xr.add(k) = q.re;
+            *xi.add(k) = q.im;
+            if q.re != 0.0 || q.im != 0.0 {
+                axpy_raw(xr, xi, pr.add(k * n), pi.add(k * n), 0, k, q.re, q.im);
             }
         }
     }
-    for k in (0..n).rev() {
-        let q = C64::new(br[k], bi[k]) / C64::new(re[k * n + k], im[k * n + k]);
-        br[k] = q.re;
-        bi[k] = q.im;
-        let (tr, ti) = (q.re, q.im);
-        if tr != 0.0 || ti != 0.0 {
-            let (ur, ui) = (&re[k * n..k * n + k], &im[k * n..k * n + k]);
-            for (((dr, di), ur), ui) in br[..k].iter_mut().zip(bi[..k].iter_mut()).zip(ur).zip(ui) {
-                *dr -= ur * tr - ui * ti;
-                *di -= ur * ti + ui * tr;
-            }
+}
+
+/// `d[r] -= l[r] t` for rows `from..to` of a complex column d and a column l, as real and
+/// imaginary parts, two rows at a time ([`super::simd`]), the odd row last.
+///
+/// # Safety
+/// Rows `from..to` of the four columns are valid (d for writes), and d does not overlap l.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn axpy_raw(dr: *mut f64, di: *mut f64, lr: *const f64, li: *const f64, from: usize, to: usize, tr: f64, ti: f64) {
+    let t = C2::splat(tr, ti);
+    let mut r = from;
+    unsafe {
+        while r + 1 < to {
+            C2::read(dr.add(r), di.add(r)).sub(C2::read(lr.add(r), li.add(r)).mul(t)).write(dr.add(r), di.add(r));
+            r += 2;
+        }
+        if r < to {
+            let (a, b) = (*lr.add(r), *li.add(r));
+            *dr.add(r) -= a * tr - b * ti;
+            *di.add(r) -= a * ti + b * tr;
         }
     }
 }

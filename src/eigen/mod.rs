@@ -7,6 +7,7 @@
 
 pub mod lu;
 pub mod schur;
+pub(crate) mod simd;
 
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector};

@@ -280,8 +280,9 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
 fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: Option<&[DVector<C64>]>, refs: &[Root], scale: f64) -> Option<Vec<Root>> {
     let band = LOWER_BAND * scale;
     let mut out: Vec<Root> = Vec::with_capacity(refs.len());
+    newton.load(quad);
     for (i, (pred, r)) in preds.iter().zip(refs).enumerate() {
-        let (p, x, _) = newton.root(quad, *pred, starts.map_or(&r.x, |s| &s[i]), CONTINUE_TOL, CONTINUE_STEPS)?;
+        let (p, x, _) = newton.root_loaded(*pred, starts.map_or(&r.x, |s| &s[i]), CONTINUE_TOL, CONTINUE_STEPS)?;
         // nearer the prediction than a quarter of the way to any root it could be taken for:
         // the other predictions, and the roots below the band that are not carried
         let others = preds.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| cabs(q - pred)).fold(pred.im + band, f64::min);
