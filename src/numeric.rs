@@ -209,7 +209,7 @@ impl Newton {
         }
         let zero = C64::new(0.0, 0.0);
         let vn = v.dotc(v);
-        if !(vn.norm() > 0.0) {
+        if !(cabs(vn) > 0.0) {
             return None;
         }
         for (xi, vi) in self.x.iter_mut().zip(v.iter()) {
@@ -306,7 +306,7 @@ impl Newton {
                 crate::eigen::lu::factor_split(jre, jim, n, &mut self.piv, (f64::EPSILON * scale).max(f64::MIN_POSITIVE));
                 crate::eigen::lu::solve_split(&self.jre, &self.jim, n, &self.piv, &mut self.ure, &mut self.uim);
                 vu0 = v.iter().zip(self.ure.iter().zip(&self.uim)).map(|(a, (r, i))| a.conj() * C64::new(*r, *i)).sum();
-                if !(vu0.norm() > 0.0 && vu0.re.is_finite() && vu0.im.is_finite()) {
+                if !((vu0.re != 0.0 || vu0.im != 0.0) && vu0.re.is_finite() && vu0.im.is_finite()) {
                     return None;
                 }
                 let inv = C64::new(1.0, 0.0) / vu0;
@@ -320,7 +320,8 @@ impl Newton {
                 return None;
             }
             let d = cabs(step);
-            let size = cabs(p).max(1e-300);
+            // (comparisons: f64::max and min are calls in wasm)
+            let size = if cabs(p) > 1e-300 { cabs(p) } else { 1e-300 };
             // the next step's size: quadratic convergence after a Newton step, linear at the
             // observed rate after a chord step
             let rate = d / last_step;

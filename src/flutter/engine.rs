@@ -225,15 +225,32 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
                     fr.iter()
                         .enumerate()
                         .map(|(i, r)| {
-                            // (the difference at a neighbour, in this point's phase)
-                            let moved = |k: usize| {
-                                let (a, b) = (&frame[k][i].x, &carried[k][i].x);
-                                let c = a.dotc(&r.x);
-                                (b - a) * if c.norm() > 0.0 { c / c.norm() } else { C64::new(1.0, 0.0) }
+                            // (the difference at a neighbour and its phase factor to this point;
+                            // summed in place, in the order of the vector expression
+                            // r.x + 2 moved(j - 1) - moved(j - 2))
+                            let phase = |k: usize| {
+                                let c = frame[k][i].x.dotc(&r.x);
+                                if cabs(c) > 0.0 { c / cabs(c) } else { C64::new(1.0, 0.0) }
                             };
-                            let x = if shift2 { &r.x + moved(j - 1) * C64::new(2.0, 0.0) - moved(j - 2) } else { &r.x + moved(j - 1) };
+                            let mut x = r.x.clone();
+                            let (a1, b1, f1) = (&frame[j - 1][i].x, &carried[j - 1][i].x, phase(j - 1));
+                            if shift2 {
+                                let (a2, b2, f2) = (&frame[j - 2][i].x, &carried[j - 2][i].x, phase(j - 2));
+                                for t in 0..x.len() {
+                                    x[t] = (x[t] + (b1[t] - a1[t]) * f1 * C64::new(2.0, 0.0)) - (b2[t] - a2[t]) * f2;
+                                }
+                            } else {
+                                for t in 0..x.len() {
+                                    x[t] += (b1[t] - a1[t]) * f1;
+                                }
+                            }
                             let nx = x.norm();
-                            if nx > 0.0 { x / C64::new(nx, 0.0) } else { r.x.clone() }
+                            if nx > 0.0 {
+                                x.iter_mut().for_each(|e| *e /= C64::new(nx, 0.0));
+                                x
+                            } else {
+                                r.x.clone()
+                            }
                         })
                         .collect()
                 });
@@ -285,7 +302,7 @@ fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: 
         let (p, x, _) = newton.root_loaded(*pred, starts.map_or(&r.x, |s| &s[i]), CONTINUE_TOL, CONTINUE_STEPS)?;
         // nearer the prediction than a quarter of the way to any root it could be taken for:
         // the other predictions, and the roots below the band that are not carried
-        let others = preds.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| cabs(q - pred)).fold(pred.im + band, f64::min);
+        let others = preds.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| cabs(q - pred)).fold(pred.im + band, |a, b| if b < a { b } else { a });
         if cabs(p - pred) > CONTINUE_REACH * others || mac(&x, &r.x) < CONTINUE_MAC {
             return None;
         }
