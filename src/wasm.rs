@@ -119,17 +119,27 @@ fn set(o: &Object, key: &str, v: &JsValue) {
 fn analysis_js(an: &crate::flutter::Analysis, model: &Model) -> Result<JsValue, JsError> {
     let out = to_js(&crate::report::to_json(an, model))?;
     let obj: Object = out.clone().into();
+    // every column of every branch in one Float64Array, each column a view into it (one buffer
+    // to copy out of wasm memory, and one for the worker to transfer to the page)
+    let data = crate::report::branch_data(an, model);
+    let mut all: Vec<f64> = Vec::with_capacity(data.iter().map(|b| 6 * b.param.len()).sum());
+    for b in &data {
+        for c in [&b.param, &b.re, &b.im, &b.g, &b.velocity, &b.dynamic_pressure] {
+            all.extend_from_slice(c);
+        }
+    }
+    let columns = Float64Array::from(&all[..]);
     let arr = Array::new();
-    for b in crate::report::branch_data(an, model) {
+    let mut at = 0u32;
+    for b in &data {
         let o = Object::new();
         set(&o, "start", &JsValue::from(b.start as u32));
         set(&o, "mode", &JsValue::from(b.mode as u32));
-        set(&o, "param", &Float64Array::from(&b.param[..]).into());
-        set(&o, "re", &Float64Array::from(&b.re[..]).into());
-        set(&o, "im", &Float64Array::from(&b.im[..]).into());
-        set(&o, "g", &Float64Array::from(&b.g[..]).into());
-        set(&o, "velocity", &Float64Array::from(&b.velocity[..]).into());
-        set(&o, "dynamic_pressure", &Float64Array::from(&b.dynamic_pressure[..]).into());
+        let len = b.param.len() as u32;
+        for name in ["param", "re", "im", "g", "velocity", "dynamic_pressure"] {
+            set(&o, name, &columns.subarray(at, at + len).into());
+            at += len;
+        }
         arr.push(&o);
     }
     set(&obj, "branches", &arr.into());

@@ -76,6 +76,14 @@ const ops = {
   labStudy: (p, name, from, to, n) => labStudy(p, name, from, to, n),
 };
 
+// the branch columns of an analysis are views into one buffer (src/wasm.rs): it is moved to the
+// page, not copied
+function moved(v) {
+  const an = v && (v.analysis || (v.branches ? v : null));
+  const b = an && an.branches && an.branches[0];
+  return b && b.re && b.re.buffer instanceof ArrayBuffer ? [b.re.buffer] : [];
+}
+
 self.onmessage = async (e) => {
   const { id, op, args } = e.data;
   if (op === 'boot') ready = init({ module_or_path: args[0] });
@@ -83,7 +91,7 @@ self.onmessage = async (e) => {
     if (!ready) throw new Error(`${op} before the worker was booted`);
     await ready;
     const value = op === 'boot' ? true : ops[op](...args);
-    self.postMessage({ id, ok: true, value });
+    self.postMessage({ id, ok: true, value }, moved(value));
   } catch (err) {
     self.postMessage({ id, ok: false, error: describe(err) });
   }
