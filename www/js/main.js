@@ -184,19 +184,19 @@ function buildPadeStrip() {
 }
 
 function fillEntries() {
-  const sel = $('entry');
-  sel.replaceChildren();
+  // the row i and the column j of Q_ij in two lists (n + ncols choices: one list of every pair
+  // held n x ncols options, 1600 on a 40-mode wing, whose style and layout cost the page 70 ms
+  // a frame)
+  const [rows, cols] = [$('entry'), $('entry-col')];
   const { n, ncols, modes } = store.info;
-  for (let i = 0; i < n; i++) for (let j = 0; j < ncols; j++) {
-    const o = document.createElement('option');
-    o.value = `${i},${j}`;
-    o.textContent = `Q[${i}][${j}]${i === j ? ` (${modes[i].name})` : ''}`;
-    sel.append(o);
-  }
+  const option = (value, text) => { const o = document.createElement('option'); o.value = String(value); o.textContent = text; return o; };
+  rows.replaceChildren(...Array.from({ length: n }, (_, i) => option(i, `Q[${i}] (${modes[i].name})`)));
+  cols.replaceChildren(...Array.from({ length: ncols }, (_, j) => option(j, `[${j}] (${j < n ? modes[j].name : 'control or gust column'})`)));
   // default: the diagonal entry of the flutter mode once known, else Q[0][0]
   const f = store.result && store.result.flutter_point;
   store.entry = f ? [f.mode, f.mode] : [0, 0];
-  sel.value = `${store.entry[0]},${store.entry[1]}`;
+  rows.value = String(store.entry[0]);
+  cols.value = String(store.entry[1]);
 }
 
 /** Open a source in the live worker; on success everything follows it, on error what was open
@@ -300,7 +300,7 @@ function wire() {
   $('sweep-form').addEventListener('submit', (ev) => { ev.preventDefault(); const i = sweepIntent($); if (i) send(i, 'sweep'); });
   $('sw-kind').addEventListener('change', () => { $('sw-density-l').hidden = $('sw-kind').value !== 'velocity'; $('sw-velocity-l').hidden = $('sw-kind').value === 'velocity'; });
   $('units').addEventListener('change', () => { store.system = $('units').value; fillSweepForm($); invalidate('summary', 'table', 'units'); });
-  $('entry').addEventListener('change', () => { store.entry = $('entry').value.split(',').map(Number); drawFit(); });
+  for (const id of ['entry', 'entry-col']) $(id).addEventListener('change', () => { store.entry = [Number($('entry').value), Number($('entry-col').value)]; drawFit(); });
   $('sample').addEventListener('change', async () => {
     const f = $('sample').value;
     if (!f) return;
