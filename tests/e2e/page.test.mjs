@@ -511,6 +511,14 @@ test('a 40-mode wing: the page answers a click within 50 ms while the table comp
   await page.waitForFunction(() => /computing/.test(document.querySelector('[data-testid=table-status]').textContent), null, { timeout: 20000 });
   // the delay from each click to its handler (the event's time stamp to the handler's run),
   // the page's long tasks, and the longest gap of a 10 ms timer, while the table computes
+  // (the parts' longest runs so far, the load of the wing's 4.5 MB file and its first draw
+  // included, are printed; from here on they are measured over the same window as the clicks)
+  const atLoad = await page.evaluate(() => {
+    const s = window.flutterlab.slowest;
+    const before = JSON.stringify(s, (k, v) => (typeof v === 'number' ? +v.toFixed(1) : v));
+    for (const k of Object.keys(s)) delete s[k];
+    return before;
+  });
   await page.evaluate(() => {
     window.__delays = [];
     document.addEventListener('click', (e) => window.__delays.push(performance.now() - e.timeStamp), true);
@@ -522,12 +530,12 @@ test('a 40-mode wing: the page answers a click within 50 ms while the table comp
   });
   for (let i = 0; i < 6; i++) { await page.click('#w-log'); await page.waitForTimeout(150); }
   const [delays, gap, still, long, slow] = await page.evaluate(() => { clearInterval(window.__timer); return [window.__delays, window.__gap, document.querySelector('[data-testid=table-status]').textContent, window.__long, JSON.stringify(window.flutterlab.slowest, (k, v) => (typeof v === 'number' ? +v.toFixed(1) : v))]; });
-  console.log(`40-mode wing while the table computes: click delays ${delays.map((d) => d.toFixed(1)).join(', ')} ms; longest timer gap ${gap.toFixed(1)} ms; long tasks ${long.join(' ')}; slowest parts ${slow}`);
+  console.log(`40-mode wing while the table computes: click delays ${delays.map((d) => d.toFixed(1)).join(', ')} ms; longest timer gap ${gap.toFixed(1)} ms; long tasks ${long.join(' ')}; slowest parts ${slow} (up to the load ${atLoad})`);
   assert.ok(still, 'the table was still computing while the clicks were answered');
   assert.equal(delays.length, 6);
   assert.ok(Math.max(...delays) < 50, `click delays ${delays.map((d) => d.toFixed(1)).join(', ')} ms`);
   // every part of the page's own work (each renderer of the redraw pass, each result handler)
-  // took less than 50 ms; the browser's long-task entries (which also hold garbage collection
+  // while the table computes took less than 50 ms; the browser's long-task entries (which also hold garbage collection
   // and message decoding) and a 10 ms timer's longest gap (which also counts the time the two
   // busy workers take the machine's two cores) are printed
   for (const [part, ms] of Object.entries(JSON.parse(slow))) assert.ok(ms < 50, `${part} took ${ms} ms`);
@@ -791,9 +799,11 @@ test('the root locus is labelled along its branches by V or by q_D, where the co
       const [x, y] = [p[j].re + f * (p[j + 1].re - p[j].re), p[j].im + f * (p[j + 1].im - p[j].im)];
       const scale = Math.hypot(p[j].re, p[j].im, p[j + 1].re, p[j + 1].im);
       assert.ok(Math.hypot(m.x - x, m.y - y) <= 1e-6 * scale, `${param} = ${m.value} on branch ${m.branch}: (${m.x}, ${m.y}) vs (${x}, ${y})`);
-      // the arrow points from the root at the lower value to the root at the higher one
+      // the arrow points from the root at the lower value to the root at the higher one; a root
+      // that does not move (its step within rounding of its size) has none
       const [ux, uy] = [p[j + 1].re - p[j].re, p[j + 1].im - p[j].im];
-      assert.ok(m.dx * ux + m.dy * uy > 0, `${param} = ${m.value} on branch ${m.branch}: the arrow points the way ${param} grows`);
+      if (m.dx === 0 && m.dy === 0) assert.ok(Math.hypot(ux, uy) <= 1e-8 * scale, `${param} = ${m.value} on branch ${m.branch}: no arrow, but the root moves by ${Math.hypot(ux, uy)}`);
+      else assert.ok(m.dx * ux + m.dy * uy > 0, `${param} = ${m.value} on branch ${m.branch}: the arrow points the way ${param} grows`);
     }
   }
 });

@@ -188,7 +188,10 @@ export class Plot {
           const inside = up ? a <= t && t < b : b < t && t <= a;
           if (!inside && !(i + 2 === s.x.length && t === b)) continue;
           const f = (t - a) / (b - a);
-          const dx = s.x[i + 1] - s.x[i], dy = s.y[i + 1] - s.y[i];
+          let dx = s.x[i + 1] - s.x[i], dy = s.y[i + 1] - s.y[i];
+          // a root that does not move (a mode the air does not load) has no direction: its
+          // step is rounding, and it gets no arrow
+          if (Math.hypot(dx, dy) <= 1e-9 * Math.hypot(s.x[i], s.y[i], s.x[i + 1], s.y[i + 1])) dx = dy = 0;
           const sg = up ? 1 : -1;
           out.push({ series: s.name, branch: s.branch, text: !!al.text, color: s.color, value: t, label: `${al.name} ${+t.toPrecision(6)}`, x: s.x[i] + f * dx, y: s.y[i] + f * dy, dx: sg * dx, dy: sg * dy });
         }
