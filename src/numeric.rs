@@ -321,7 +321,8 @@ impl Newton {
             }
             let d = cabs(step);
             // (comparisons: f64::max and min are calls in wasm)
-            let size = if cabs(p) > 1e-300 { cabs(p) } else { 1e-300 };
+            let ap = cabs(p);
+            let size = if ap > 1e-300 { ap } else { 1e-300 };
             // the next step's size: quadratic convergence after a Newton step, linear at the
             // observed rate after a chord step
             let rate = d / last_step;

@@ -122,9 +122,13 @@ fn analysis_js(an: &crate::flutter::Analysis, model: &Model) -> Result<JsValue, 
     // every column of every branch in one Float64Array, each column a view into it (one buffer
     // to copy out of wasm memory, and one for the worker to transfer to the page)
     let data = crate::report::branch_data(an, model);
-    let mut all: Vec<f64> = Vec::with_capacity(data.iter().map(|b| 6 * b.param.len()).sum());
+    // (the columns of a branch, named once for both loops)
+    fn columns_of(b: &crate::report::BranchData) -> [(&'static str, &Vec<f64>); 6] {
+        [("param", &b.param), ("re", &b.re), ("im", &b.im), ("g", &b.g), ("velocity", &b.velocity), ("dynamic_pressure", &b.dynamic_pressure)]
+    }
+    let mut all: Vec<f64> = Vec::with_capacity(data.iter().flat_map(|b| columns_of(b).map(|(_, c)| c.len())).sum());
     for b in &data {
-        for c in [&b.param, &b.re, &b.im, &b.g, &b.velocity, &b.dynamic_pressure] {
+        for (_, c) in columns_of(b) {
             all.extend_from_slice(c);
         }
     }
@@ -135,8 +139,8 @@ fn analysis_js(an: &crate::flutter::Analysis, model: &Model) -> Result<JsValue, 
         let o = Object::new();
         set(&o, "start", &JsValue::from(b.start as u32));
         set(&o, "mode", &JsValue::from(b.mode as u32));
-        let len = b.param.len() as u32;
-        for name in ["param", "re", "im", "g", "velocity", "dynamic_pressure"] {
+        for (name, c) in columns_of(b) {
+            let len = c.len() as u32;
             set(&o, name, &columns.subarray(at, at + len).into());
             at += len;
         }
