@@ -107,7 +107,7 @@ fn main() {
         args.iter()
             .map(|a| match a.as_str() {
                 "seed" => (a.clone(), Method::NonPade, Windows::Seed),
-                "auto" => (a.clone(), Method::NonPade, Windows::Auto),
+                "auto" | "auto/plain" => (a.clone(), Method::NonPade, Windows::Auto),
                 "full" => (a.clone(), Method::NonPade, Windows::Full),
                 m => (a.clone(), Method::parse(m.trim_end_matches("/plain")).expect("method"), Windows::Full),
             })

@@ -208,8 +208,30 @@ fn same_file(a: &str, b: &str) -> bool {
 
 /// Parse a windows file: `[[k_min, k_max], ...]`, one pair per row.
 pub fn parse_windows(text: &str, file: &str, n: usize) -> Result<Vec<(f64, f64)>> {
+    Ok(parse_windows_file(text, file, n)?.0)
+}
+
+/// Parse a windows file: `[[k_min, k_max], ...]`, one pair per row, or the page's export
+/// `{"windows": [[k_min, k_max], ...], "exact_k": [k]}` (the automatic windows with their exact
+/// point; `exact_k` empty or absent: plain least squares).
+pub fn parse_windows_file(text: &str, file: &str, n: usize) -> Result<(Vec<(f64, f64)>, Option<f64>)> {
     let v: serde_json::Value = serde_json::from_str(text).map_err(|e| Error::Parse { file: Some(file.into()), message: e.to_string() })?;
     let inv = |field: String, m: String| Error::Invalid { file: Some(file.into()), field, message: m };
+    let (v, exact) = match v {
+        serde_json::Value::Object(mut o) => {
+            if let Some(extra) = o.keys().find(|k| *k != "windows" && *k != "exact_k") {
+                return Err(inv(extra.clone(), "unknown field (expected windows and exact_k)".into()));
+            }
+            let exact = match o.remove("exact_k") {
+                None | Some(serde_json::Value::Null) => None,
+                Some(serde_json::Value::Array(a)) if a.is_empty() => None,
+                Some(serde_json::Value::Array(a)) if a.len() == 1 => Some(a[0].as_f64().filter(|x| *x > 0.0 && crate::limits::in_range(*x)).ok_or_else(|| inv("exact_k[0]".into(), "not a positive finite number within 1e100".into()))?),
+                Some(_) => return Err(inv("exact_k".into(), "expected [k] or []".into())),
+            };
+            (o.remove("windows").ok_or_else(|| inv("windows".into(), "missing (an array of [k_min, k_max] pairs)".into()))?, exact)
+        }
+        other => (other, None),
+    };
     let arr = v.as_array().ok_or_else(|| inv("(top level)".into(), "expected an array of [k_min, k_max] pairs".into()))?;
     if arr.len() != n {
         return Err(inv("(top level)".into(), format!("has {} windows, expected {n} (one per mode row)", arr.len())));
@@ -224,7 +246,7 @@ pub fn parse_windows(text: &str, file: &str, n: usize) -> Result<Vec<(f64, f64)>
         }
         out.push((a, b));
     }
-    Ok(out)
+    Ok((out, exact))
 }
 
 /// Several data files, one after the other: each file's output (`ok`) or, when it fails, its
@@ -311,7 +333,17 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
         None | Some("auto") => Windows::Auto,
         Some("seed") => Windows::Seed,
         Some("full") => Windows::Full,
-        Some(path) => Windows::Given(parse_windows(&read_file(path)?, path, model.n())?),
+        Some(path) => {
+            let (w, exact) = parse_windows_file(&read_file(path)?, path, model.n())?;
+            if let Some(k) = exact {
+                let kt = &model.aero[model.block_index(s.mach)?].k;
+                if !(k >= kt[0] && k <= kt[kt.len() - 1]) {
+                    return Err(Error::Invalid { file: Some(path.into()), field: "exact_k[0]".into(), message: format!("{k} lies outside the table's k range [{}, {}]", kt[0], kt[kt.len() - 1]) });
+                }
+            }
+            s.exact_k = exact;
+            Windows::Given(w)
+        }
     };
     let default = s.sweep.clone();
     if let Some(kind) = a.vals.get("--sweep") {

@@ -76,6 +76,10 @@ pub struct NonPadeFit {
     pub options: NonPadeOptions,
     /// Number of tabular points inside each row's window.
     pub points: Vec<usize>,
+    /// A point every row's fit also passes through (to about 1e-6, by [`EXACT_WEIGHT`]): the
+    /// table at the flutter k, interpolated as p-k interpolates it (the automatic windows,
+    /// [`crate::flutter::auto_analysis`]); None: the seed's plain least squares.
+    pub exact: Option<ExactPoint>,
 }
 
 pub(crate) fn in_window(k: f64, w: Window) -> bool {
@@ -97,6 +101,11 @@ pub fn window_ends(k: &[f64], w: Window) -> Option<(usize, usize)> {
 
 /// Fit the non-Padé parabola to one aero block.
 pub fn nonpade(model: &Model, block: &AeroBlock, options: &NonPadeOptions) -> Result<NonPadeFit> {
+    nonpade_exact(model, block, options, None)
+}
+
+/// [`nonpade`], every row also passing through an exact point (see [`NonPadeFit::exact`]).
+pub fn nonpade_exact(model: &Model, block: &AeroBlock, options: &NonPadeOptions, exact: Option<ExactPoint>) -> Result<NonPadeFit> {
     let n = model.n();
     let nc = model.ncols();
     if options.windows.len() != n {
@@ -108,6 +117,7 @@ pub fn nonpade(model: &Model, block: &AeroBlock, options: &NonPadeOptions) -> Re
         c2: DMatrix::zeros(n, nc),
         options: NonPadeOptions { windows: options.windows.clone(), real_coefficients: options.real_coefficients, zero_c0: pad_flags(&options.zero_c0, nc) },
         points: vec![0; n],
+        exact: exact.filter(|(k, q)| k.is_finite() && q.nrows() == n && q.ncols() == nc && q.iter().all(|z| z.re.is_finite() && z.im.is_finite())),
     };
     for row in 0..n {
         fit.refit_row(model, block, row, options.windows[row])?;
@@ -124,6 +134,15 @@ pub fn pad_flags(f: &[bool], nc: usize) -> Vec<bool> {
 }
 
 impl NonPadeFit {
+    /// Replace the exact point (None: plain least squares) and refit every row.
+    pub fn set_exact(&mut self, model: &Model, block: &AeroBlock, exact: Option<ExactPoint>) -> Result<()> {
+        self.exact = exact;
+        for row in 0..self.c0.nrows() {
+            self.refit_row(model, block, row, self.options.windows[row])?;
+        }
+        Ok(())
+    }
+
     /// Refit one row over a new window (the live page's drag).
     pub fn refit_row(&mut self, model: &Model, block: &AeroBlock, row: usize, window: Window) -> Result<()> {
         let name = model.modes.get(row).map(|m| m.name.clone()).unwrap_or_default();
@@ -136,8 +155,19 @@ impl NonPadeFit {
             return Err(ferr(format!("window [{}, {}] holds {} tabular k; at least {MIN_WINDOW_POINTS} are needed", window.0, window.1, idx.len())));
         }
         let nc = model.ncols();
-        let ks: Vec<f64> = idx.iter().map(|&i| block.k[i]).collect();
+        let mut ks: Vec<f64> = idx.iter().map(|&i| block.k[i]).collect();
+        let m_tab = ks.len();
+        // the exact point: one more k, EXACT_WEIGHT times the weight of a tabular k
+        let exact = self.exact.as_ref();
+        if let Some((k, _)) = exact {
+            ks.push(*k);
+        }
         let m = ks.len();
+        let wt = |r: usize| if r < m_tab { 1.0 } else { EXACT_WEIGHT };
+        let value = |r: usize, j: usize| match exact {
+            Some((_, q)) if r >= m_tab => q[(row, j)],
+            _ => block.q[idx[r]][(row, j)],
+        };
         for zero in [false, true] {
             let cols: Vec<usize> = (0..nc).filter(|&j| self.options.zero_c0[j] == zero).collect();
             if cols.is_empty() {
@@ -150,9 +180,9 @@ impl NonPadeFit {
                 (true, false) => (vec![0, 2], vec![1]),
                 (true, true) => (vec![2], vec![1]),
             };
-            let design = |pows: &[i32]| DMatrix::from_fn(m, pows.len(), |r, c| ks[r].powi(pows[c]));
-            let rhs_re = DMatrix::from_fn(m, cols.len(), |r, c| block.q[idx[r]][(row, cols[c])].re);
-            let rhs_im = DMatrix::from_fn(m, cols.len(), |r, c| block.q[idx[r]][(row, cols[c])].im);
+            let design = |pows: &[i32]| DMatrix::from_fn(m, pows.len(), |r, c| wt(r) * ks[r].powi(pows[c]));
+            let rhs_re = DMatrix::from_fn(m, cols.len(), |r, c| wt(r) * value(r, cols[c]).re);
+            let rhs_im = DMatrix::from_fn(m, cols.len(), |r, c| wt(r) * value(r, cols[c]).im);
             let xr = lstsq(&design(&re_pows), &rhs_re).map_err(&ferr)?;
             let xi = lstsq(&design(&im_pows), &rhs_im).map_err(&ferr)?;
             for (c, &j) in cols.iter().enumerate() {
@@ -182,7 +212,7 @@ impl NonPadeFit {
             }
         }
         self.options.windows[row] = window;
-        self.points[row] = m;
+        self.points[row] = m_tab;
         Ok(())
     }
 

@@ -204,8 +204,17 @@ pub fn analyze(model: &Model, settings: &Settings) -> Result<Analysis> {
             if w.len() != model.n() {
                 return Err(Error::Settings(format!("{} windows given for {} mode rows", w.len(), model.n())));
             }
-            let sys = build_system(model, block, settings, w)?;
-            run_sweep(model, block, &st, &sys, settings, w.clone(), 1)
+            let exact = settings.exact_k.filter(|_| settings.method == Method::NonPade && settings.pade_exact);
+            if let Some(k) = exact {
+                let (k0, k1) = (block.k[0], block.k[block.k.len() - 1]);
+                if !(k >= k0 && k <= k1) {
+                    return Err(Error::Settings(format!("exact point k = {k} lies outside the table's k range [{k0}, {k1}]")));
+                }
+            }
+            let sys = nonpade_exact_system(model, block, settings, w, exact)?;
+            let mut an = run_sweep(model, block, &st, &sys, settings, w.clone(), 1)?;
+            an.exact_k = exact.into_iter().collect();
+            Ok(an)
         }
         (Windows::Seed, true) => {
             let sw = &settings.sweep;

@@ -105,6 +105,9 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
     if let Some(r) = an.pade_range {
         let _ = writeln!(s, "Pade fit range k = {} to {}{}", r.0, r.1, if an.exact_k.is_empty() { String::from(" (plain least squares)") } else { format!(", exact at k = {}", an.exact_k.iter().map(|k| format!("{k:.6}")).collect::<Vec<_>>().join(", ")) });
     }
+    if an.pade_range.is_none() && !an.exact_k.is_empty() {
+        let _ = writeln!(s, "every row's fit also exact at k = {} (the automatic windows' exact point)", an.exact_k.iter().map(|k| format!("{k:.6}")).collect::<Vec<_>>().join(", "));
+    }
     if let Some((it, conv, e)) = an.fit_info {
         let _ = writeln!(s, "minimum-state fit: {it} double least-squares iterations{}, weighted rms error {:.3} %", if conv { "" } else { " (stopped at the cap before converging)" }, 100.0 * e);
     }

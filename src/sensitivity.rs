@@ -119,6 +119,9 @@ fn point_with(model: &Model, settings: &Settings, windows: &[Window], row: usize
     ws[row] = w;
     let mut s = settings.clone();
     s.windows = Windows::Given(ws);
+    // a moved window is fitted by plain least squares, as on the page (the base keeps the
+    // automatic windows' exact point when it has one)
+    s.exact_k = None;
     Ok(point_of(&flutter::analyze(model, &s)?, settings))
 }
 

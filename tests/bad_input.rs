@@ -257,6 +257,10 @@ fn json_corpus_names_the_file_and_the_field() {
 fn a_windows_file_error_names_that_file_and_row() {
     let data = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/example.json");
     refused(&["analyze", data, "--windows", &format!("{BAD}/windows-too-narrow.json")], &["windows-too-narrow.json: [0]:", "example.json", "holds 1 tabular k"]);
+    // the page's export form, {"windows": [...], "exact_k": [k]}: its fields named
+    refused(&["analyze", data, "--windows", &format!("{BAD}/windows-exact-outside.json")], &["windows-exact-outside.json: exact_k[0]:", "outside the table's k range [0, 0.3]"]);
+    refused(&["analyze", data, "--windows", &format!("{BAD}/windows-unknown-field.json")], &["windows-unknown-field.json: exact:", "unknown field"]);
+    refused(&["analyze", data, "--windows", &format!("{BAD}/windows-exact-not-array.json")], &["windows-exact-not-array.json: exact_k:", "expected [k] or []"]);
     refused(&["analyze", data, "--points", "20000"], &["--points", "limit of 10000"]);
 }
 

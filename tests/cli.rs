@@ -63,6 +63,21 @@ fn pade_order_and_windows_file() {
     let v: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &data, "--mach", "0.2", "--windows", &w, "--json"]).stdout).unwrap();
     assert_eq!(v["windows"][0], serde_json::json!([0.05, 0.2]));
     assert_eq!(v["order"], 20);
+    // the automatic windows with their exact point, written as the page exports them, read back
+    // as `--windows auto` gives them; without the point, the plain least squares over them
+    let auto: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &data, "--mach", "0.2", "--json"]).stdout).unwrap();
+    assert_eq!(auto["exact_k"].as_array().map(Vec::len), Some(1));
+    let wx = tmp("wx.json");
+    std::fs::write(&wx, serde_json::json!({"windows": auto["windows"], "exact_k": auto["exact_k"]}).to_string()).unwrap();
+    let wp = tmp("wp.json");
+    std::fs::write(&wp, auto["windows"].to_string()).unwrap();
+    let vx: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &data, "--mach", "0.2", "--windows", &wx, "--json"]).stdout).unwrap();
+    let vp: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &data, "--mach", "0.2", "--windows", &wp, "--json"]).stdout).unwrap();
+    let fv = |v: &serde_json::Value| v["flutter_point"]["velocity"].as_f64().unwrap();
+    assert!(rel(fv(&vx), fv(&auto)) < 1e-9, "{} against {}", fv(&vx), fv(&auto));
+    assert_eq!(vx["exact_k"], auto["exact_k"]);
+    assert_eq!(vp["exact_k"], serde_json::json!([]));
+    assert!(rel(fv(&vp), fv(&auto)) > 1e-6, "the plain fit is not the exact one");
     // dynamic-pressure sweep at V = 394.03 puts flutter near q = rho V^2 / 2
     let v: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &data, "--mach", "0.2", "--method", "pk", "--sweep", "dynamic-pressure", "--velocity", "394.03", "--from", "20000", "--to", "150000", "--points", "30", "--json"]).stdout).unwrap();
     let q = v["flutter"][0]["dynamic_pressure"].as_f64().unwrap();

@@ -105,3 +105,37 @@ fn intents_give_the_command_lines_numbers_and_a_state_copies_a_session() {
     let cli = flutter::analyze(&model, &cs).unwrap();
     assert!(rel(t.analyze_method("pade:2", false).unwrap().flutter_point().unwrap().velocity, cli.flutter_point().unwrap().velocity) < 1e-9);
 }
+
+/// The automatic windows' exact point lives while the windows are the automatic ones: a window
+/// moved by hand gives the seed's plain least squares (the command line's `--windows FILE`), and
+/// the Auto rule brings the exact point back (the command line's `--windows auto`).
+#[test]
+fn a_moved_window_drops_the_exact_point_and_the_auto_rule_restores_it() {
+    use flutterlab::session::Intent;
+    let model = bah_model();
+    let mut s = Session::new(model.clone()).unwrap();
+    let auto = flutter::analyze(&model, &flutter::Settings::defaults(&model)).unwrap();
+    assert_eq!(auto.exact_k.len(), 1, "the automatic windows have an exact point");
+    let v = |a: &flutter::Analysis| a.flutter_point().unwrap().velocity;
+    assert!(rel(v(&s.analyze().unwrap()), v(&auto)) < 1e-12);
+    // one row moved and moved back: plain least squares, then the automatic fit again
+    let mode = auto.flutter_point().unwrap().mode;
+    let w = s.windows[mode];
+    s.set_window(mode, (w.0, w.1 * 1.5)).unwrap();
+    let moved = s.analyze().unwrap();
+    assert!(moved.exact_k.is_empty());
+    let cli = flutter::analyze(&model, &s.settings_for(Method::NonPade, Windows::Given(s.windows.clone()))).unwrap();
+    assert!(rel(v(&moved), v(&cli)) < 1e-9, "{} against {}", v(&moved), v(&cli));
+    s.set_window(mode, w).unwrap();
+    assert!(rel(v(&s.analyze().unwrap()), v(&auto)) < 1e-9, "back on the automatic windows");
+    // the automatic windows given as a file are plain least squares, a little off the exact point
+    let given = flutter::analyze(&model, &s.settings_for(Method::NonPade, Windows::Given(auto.windows.clone()))).unwrap();
+    assert!(given.exact_k.is_empty());
+    // a rule intent after a move
+    s.set_window(0, (0.001, 0.5)).unwrap();
+    let an = s.apply_and_analyze(Intent::Rule { rule: "auto".into() }).unwrap().unwrap();
+    assert!(rel(v(&an), v(&auto)) < 1e-9);
+    // and the switch: exact points off gives the tight windows' plain fit
+    let off = s.apply_and_analyze(Intent::PadeExact { on: false }).unwrap().unwrap();
+    assert!(rel(v(&off), v(&given)) < 1e-9, "{} against {}", v(&off), v(&given));
+}

@@ -86,3 +86,62 @@ fn ha145b_auto_windows_within_half_a_percent_of_pk() {
         auto_against_pk(&m, &s, &format!("HA145B rho {rho}"));
     }
 }
+
+/// BAH at rho = 0.4: the flutter k (0.045) lies in the table's widest gap (0.001 to 0.05), where
+/// the tight window's parabola through 0.001, 0.05 and 0.1 and p-k's cubic spline are two
+/// different interpolations of the same three points (+0.62 % in V at Mach 0 before the exact
+/// point). The automatic fit passes through the table at the flutter k, interpolated as p-k
+/// interpolates it, so the two methods solve the same equation there.
+#[test]
+fn bah_auto_windows_meet_pk_with_the_flutter_k_in_the_tables_widest_gap() {
+    let m = sample("bah-plane.json");
+    for mach in [0.0, 0.2] {
+        let mut s = Settings::defaults(&m);
+        s.mach = Some(mach);
+        s.sweep.density = 0.4;
+        s.sweep.from = 60.0;
+        s.sweep.to = 1400.0;
+        auto_against_pk(&m, &s, &format!("BAH Mach {mach} rho 0.4"));
+        let an = flutter::analyze(&m, &s).unwrap();
+        let f = an.flutter_point().unwrap();
+        assert!(f.k > 0.001 && f.k < 0.05, "k_F = {} is in the gap", f.k);
+        assert_eq!(an.exact_k.len(), 1);
+        assert!(rel(an.exact_k[0], f.k) < flutter::AUTO_EXACT_TOL, "exact point {} against k_F {}", an.exact_k[0], f.k);
+        // with the exact point switched off the tight windows alone are the old, larger miss
+        let mut plain = s.clone();
+        plain.pade_exact = false;
+        let p = flutter::analyze(&m, &plain).unwrap();
+        assert!(p.exact_k.is_empty());
+        let mut pk = s.clone();
+        pk.method = Method::PK;
+        let (vp, _) = flutter_v(&m, &pk);
+        let (ve, vl) = (rel(f.velocity, vp), rel(p.flutter_point().unwrap().velocity, vp));
+        assert!(ve < 1e-4 && vl > 10.0 * ve, "Mach {mach}: exact {ve:e}, plain {vl:e}");
+    }
+}
+
+/// The automatic fit at its exact point: every entry of every row equals the table interpolated
+/// by the settings' spline (an independent evaluation, `interp::Interpolant`) to about 1e-5 of
+/// the row's size, while the tabular points keep the least squares' residuals.
+#[test]
+fn the_automatic_fit_passes_through_the_interpolated_table_at_its_exact_k() {
+    use flutterlab::fit::{self, NonPadeOptions};
+    use flutterlab::interp::Interpolant;
+    let m = sample("bah-plane.json");
+    let s = Settings::defaults(&m);
+    let an = flutter::analyze(&m, &s).unwrap();
+    let ke = an.exact_k[0];
+    let block = &m.aero[m.block_index(s.mach).unwrap()];
+    let q = Interpolant::new(&block.k, &block.q, s.spline).eval(ke);
+    let opts = NonPadeOptions { windows: an.windows.clone(), real_coefficients: false, zero_c0: vec![] };
+    let fit = fit::nonpade_exact(&m, block, &opts, Some((ke, q.clone()))).unwrap();
+    let plain = fit::nonpade(&m, block, &opts).unwrap();
+    let e = fit.eval(ke);
+    for i in 0..m.n() {
+        let size = (0..m.ncols()).map(|j| q[(i, j)].norm_sqr()).sum::<f64>().sqrt();
+        let err = (0..m.ncols()).map(|j| (e[(i, j)] - q[(i, j)]).norm_sqr()).sum::<f64>().sqrt();
+        let err_plain = (0..m.ncols()).map(|j| (plain.eval_entry(i, j, ke) - q[(i, j)]).norm_sqr()).sum::<f64>().sqrt();
+        assert!(err <= 1e-5 * size, "row {i}: |fit - table| = {err:e} of {size:e} at k = {ke}");
+        assert!(err_plain > 10.0 * err || err_plain <= 1e-5 * size, "row {i}: the plain fit is already exact ({err_plain:e})");
+    }
+}

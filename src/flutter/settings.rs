@@ -213,6 +213,11 @@ pub struct Settings {
     /// The rational fits (Padé, minimum-state) pass through the table at their own flutter k
     /// (see [`rational_analysis`]); false: plain weighted least squares.
     pub pade_exact: bool,
+    /// An exact point of the non-Padé fit over given windows (every row passes through the
+    /// table there, interpolated as p-k interpolates it): the automatic windows' exact point,
+    /// carried by a windows file (`{"windows": [...], "exact_k": [k]}`) or by the page's
+    /// state while its windows are the automatic ones. None: the seed's plain least squares.
+    pub exact_k: Option<f64>,
     /// Close the loop with the data's control section.
     pub closed_loop: bool,
     /// Gain of the closed loop (the data's gain when None).
@@ -226,7 +231,7 @@ impl Settings {
     pub fn defaults(model: &Model) -> Settings {
         let sweep = default_sweep(model);
         let mach = model.sweep.as_ref().and_then(|s| s.mach);
-        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Cubic, lags: None, pade_range: None, pade_exact: true, closed_loop: false, gain: None }
+        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Cubic, lags: None, pade_range: None, pade_exact: true, exact_k: None, closed_loop: false, gain: None }
     }
 }
 

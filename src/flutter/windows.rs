@@ -60,7 +60,7 @@ pub fn seed_windows(model: &Model, block: &AeroBlock, vref: f64) -> Vec<Window> 
 }
 
 /// At most this many passes of the root-following window rule.
-pub const AUTO_PASSES: usize = 8;
+pub const AUTO_PASSES: usize = 12;
 
 /// The root-following window rule, iterated to the flutter point ([`Windows::Auto`]).
 ///
@@ -84,6 +84,10 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
     // each pass continues the roots of the last (the windows move as in a drag)
     let mut engine = Engine::new();
     let mut an = run_sweep_with(&mut engine, model, block, st, &sys, settings, w.clone(), 1)?;
+    // the exact point of the last pass (None: plain least squares)
+    let mut exact: Option<f64> = None;
+    // the last exact point with the flutter k it gave
+    let mut last_exact: Option<(f64, f64)> = None;
     // a bisection on the sweep for a root found unstable where its fit holds: (eigenvector,
     // stable end, unstable end)
     let mut search: Option<(DVector<C64>, f64, f64)> = None;
@@ -97,16 +101,67 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
             },
         };
         let next = root_windows(model, block, st, &sys, &cond, fp, &w)?;
-        if next == w {
+        // the next exact point: the flutter k of this pass (kept when it is already exact to
+        // AUTO_EXACT_TOL), from the second exact pass on by the secant of the last two
+        // (k_e -> k_F is a contraction: its slope was 0.03 to 0.08 on BAH)
+        let kf = auto_exact_k(block, settings, &an);
+        let next_exact = kf.map(|k| match (exact, last_exact) {
+            (Some(e), _) if (e - k).abs() <= AUTO_EXACT_TOL * k => e,
+            (Some(e), Some((e0, k0))) if e != e0 => {
+                let c = (k - k0) / (e - e0);
+                if c.abs() < 0.5 { e + (k - e) / (1.0 - c) } else { k }
+            }
+            _ => k,
+        });
+        if let (Some(e), Some(k)) = (exact, kf) {
+            last_exact = Some((e, k));
+        }
+        if next == w && next_exact == exact {
             break;
         }
-        let nsys = build_system(model, block, settings, &next)?;
-        let nan = run_sweep_with(&mut engine, model, block, st, &nsys, settings, next.clone(), pass)?;
+        let mut next_exact = next_exact;
+        let mut nsys = nonpade_exact_system(model, block, settings, &next, next_exact);
+        let mut nan = match &nsys {
+            Ok(sy) => Some(run_sweep_with(&mut engine, model, block, st, sy, settings, next.clone(), pass)?),
+            Err(_) => None,
+        };
+        // an exact point the fit cannot take, or whose pass has no flutter point (the last
+        // pass's crossing was the extrapolation of a fit tight elsewhere): this pass is plain
+        if next_exact.is_some() && nan.as_ref().is_none_or(|a| a.flutter_point().is_none()) {
+            next_exact = None;
+            nsys = build_system(model, block, settings, &next);
+            nan = Some(run_sweep_with(&mut engine, model, block, st, nsys.as_ref().map_err(Clone::clone)?, settings, next.clone(), pass)?);
+        }
+        let (nsys, mut nan) = (nsys?, nan.ok_or_else(|| Error::Numeric("an automatic-window pass did not run".into()))?);
+        nan.exact_k = next_exact.into_iter().collect();
         w = next;
         sys = nsys;
         an = nan;
+        exact = next_exact;
     }
     Ok(an)
+}
+
+/// The exact point of the automatic windows converges when the flutter k it gives is within
+/// this relative distance of it.
+pub const AUTO_EXACT_TOL: f64 = 1e-4;
+
+/// The exact point the automatic windows' next pass passes through: the flutter k of `an`,
+/// when the settings ask for exact points (`pade_exact`, the same switch as the rational
+/// fits'), the method is the complex non-Padé parabola and the k lies inside the table.
+pub(crate) fn auto_exact_k(block: &AeroBlock, settings: &Settings, an: &Analysis) -> Option<f64> {
+    let f = an.flutter_point()?;
+    let (k0, k1) = (block.k[0], block.k[block.k.len() - 1]);
+    (settings.pade_exact && settings.method == Method::NonPade && f.k > k0 && f.k < k1).then_some(f.k)
+}
+
+/// The non-Padé system over `windows`, every row also passing through the table at `exact`
+/// (interpolated as p-k interpolates it) when given.
+pub(crate) fn nonpade_exact_system(model: &Model, block: &AeroBlock, settings: &Settings, windows: &[Window], exact: Option<f64>) -> Result<System> {
+    let Some(k) = exact else { return build_system(model, block, settings, windows) };
+    let opts = NonPadeOptions { windows: windows.to_vec(), real_coefficients: false, zero_c0: settings.zero_c0.clone() };
+    let point = exact_points(block, settings.spline, &[k]).pop();
+    Ok(System::NonPade { fit: fit::nonpade_exact(model, block, &opts, point)? })
 }
 
 /// Without a flutter point: the root nearest to flutter anywhere in the sweep, the largest g

@@ -237,10 +237,7 @@ impl Session {
             }
             Intent::ZeroC0 { col, on } => self.set_zero_c0(col, on),
             Intent::PadeRange { range } => self.set_pade_range(range),
-            Intent::PadeExact { on } => {
-                self.set_pade_exact(on);
-                Ok(())
-            }
+            Intent::PadeExact { on } => self.set_pade_exact(on),
             Intent::Loop { closed, gain } => self.set_loop(closed, gain),
             Intent::Gain { gain } => self.set_gain(gain),
             Intent::Control { control } => self.set_control(control),
@@ -280,7 +277,7 @@ impl Session {
             }
             self.set_loop(state.closed_loop, state.gain)?;
             self.set_pade_range(state.pade_range)?;
-            self.set_pade_exact(state.pade_exact);
+            self.set_pade_exact(state.pade_exact)?;
             if state.windows != self.windows {
                 self.set_windows(state.windows.clone())?;
             }

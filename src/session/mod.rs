@@ -35,6 +35,10 @@ pub struct Session {
     pade_plot: Option<((usize, Window, Vec<f64>, Option<Vec<f64>>, crate::interp::Spline), PadeFit)>,
     /// The flutter k of the automatic-window analysis (for the default Padé fit range).
     auto_k: Option<f64>,
+    /// The exact point of the automatic windows (the live fit passes through the table there
+    /// while the windows are the automatic ones; a window moved by hand gives the seed's plain
+    /// least squares).
+    auto_exact: Option<f64>,
     /// The live non-Padé system (its fit refitted in place, row by row, as windows move).
     sys: Option<System>,
     /// The sweep engine of the live result, continuing each frame from the last.
@@ -69,7 +73,7 @@ impl Session {
     pub fn new(model: Model) -> Result<Session> {
         let settings = Settings::defaults(&model);
         let st = Structure::new(&model);
-        let mut s = Session { windows: vec![], auto: vec![], seed: None, auto_analysis: None, pade_plot: None, auto_k: None, sys: None, engine: flutter::Engine::new(), st, settings, model };
+        let mut s = Session { windows: vec![], auto: vec![], seed: None, auto_analysis: None, pade_plot: None, auto_k: None, auto_exact: None, sys: None, engine: flutter::Engine::new(), st, settings, model };
         s.refresh_rules()?;
         s.windows = s.auto.clone();
         // data that cannot be analyzed at all is refused here, so that a page keeps what it
@@ -89,6 +93,7 @@ impl Session {
     /// The windows of a rule (`Windows::Auto` or `Windows::Seed`) at the current sweep, from
     /// the same analysis as `analyze --windows auto|seed`, with that analysis's flutter k.
     fn compute_auto(&self, rule: Windows) -> Result<(Vec<Window>, Option<f64>, Option<Analysis>)> {
+        // (the exact point, when the rule has one, is the analysis's `exact_k`)
         let mut s = self.settings.clone();
         s.method = Method::NonPade;
         s.windows = rule;
@@ -106,7 +111,33 @@ impl Session {
     /// the seed's windows until asked for (on error nothing changes).
     fn refresh_rules(&mut self) -> Result<()> {
         let (auto, k, an) = self.compute_auto(Windows::Auto)?;
-        (self.auto, self.auto_k, self.seed, self.auto_analysis) = (auto, k, None, an);
+        let exact = an.as_ref().and_then(|a| a.exact_k.first().copied());
+        (self.auto, self.auto_k, self.auto_exact, self.seed, self.auto_analysis) = (auto, k, exact, None, an);
+        Ok(())
+    }
+
+    /// The exact point the live fit should pass through: the automatic one while the windows
+    /// are the automatic windows, else none.
+    fn wanted_exact(&self) -> Option<f64> {
+        if self.windows == self.auto { self.auto_exact } else { None }
+    }
+
+    /// Give the live fit the exact point of [`Session::wanted_exact`] (every row refitted when
+    /// it changes; on error the fit is rebuilt at its next use).
+    fn sync_exact(&mut self) -> Result<()> {
+        let want = self.wanted_exact();
+        let b = self.block_index()?;
+        let spline = self.settings.spline;
+        let Some(System::NonPade { fit }) = &mut self.sys else { return Ok(()) };
+        if fit.exact.as_ref().map(|e| e.0) == want {
+            return Ok(());
+        }
+        let block = &self.model.aero[b];
+        let point = want.and_then(|k| flutter::exact_points(block, spline, &[k]).pop());
+        if let Err(e) = fit.set_exact(&self.model, block, point) {
+            self.sys = None;
+            return Err(e);
+        }
         Ok(())
     }
 
@@ -156,7 +187,7 @@ impl Session {
         }
         self.windows = windows;
         self.sys = Some(System::NonPade { fit: trial });
-        Ok(())
+        self.sync_exact()
     }
 
     /// Move one row's window; only that row is refitted. On error nothing changes.
@@ -174,7 +205,7 @@ impl Session {
             return Err(e);
         }
         self.windows[row] = w;
-        Ok(())
+        self.sync_exact()
     }
 
     /// Force C0 of column j to zero (or not); refits every row.
@@ -193,7 +224,7 @@ impl Session {
                 // the automatic windows and their flutter k (which starts the rational fits)
                 // depend on the flags, as `analyze --zero-c0` does; the windows stay as they are
                 let _ = self.refresh_rules();
-                Ok(())
+                self.sync_exact()
             }
             Err(e) => {
                 self.settings.zero_c0 = old;
@@ -229,7 +260,9 @@ impl Session {
     fn fresh_fit(&self, windows: &[Window]) -> Result<NonPadeFit> {
         let b = self.block_index()?;
         let opts = NonPadeOptions { windows: windows.to_vec(), real_coefficients: false, zero_c0: self.settings.zero_c0.clone() };
-        fit::nonpade(&self.model, &self.model.aero[b], &opts)
+        let block = &self.model.aero[b];
+        let exact = if windows == self.auto { self.auto_exact } else { None };
+        fit::nonpade_exact(&self.model, block, &opts, exact.and_then(|k| flutter::exact_points(block, self.settings.spline, &[k]).pop()))
     }
 
     /// Settings for a method over the current windows (what the command line would use).
@@ -242,7 +275,9 @@ impl Session {
 
     /// The live settings: non-Padé over the current windows.
     pub fn live_settings(&self) -> Settings {
-        self.settings_for(Method::NonPade, Windows::Given(self.windows.clone()))
+        let mut s = self.settings_for(Method::NonPade, Windows::Given(self.windows.clone()));
+        s.exact_k = self.wanted_exact();
+        s
     }
 
     /// The live result: non-Padé over the current windows, from the cached fit.
@@ -312,7 +347,7 @@ impl Session {
                     let w = self.auto.clone();
                     self.set_windows(w)?;
                 }
-                Ok(())
+                self.sync_exact()
             }
             Err(e) => {
                 self.settings = old;
@@ -328,7 +363,10 @@ impl Session {
         }
         self.settings.gain = Some(gain);
         self.auto_analysis = None;
-        Ok(())
+        // the automatic windows' exact point was the flutter k at the old gain (the windows
+        // stay; the Auto rule is computed again when the loop or the sweep changes)
+        self.auto_exact = None;
+        self.sync_exact()
     }
 
     /// Replace the control section (validated against the data; nothing changes on error).
@@ -353,9 +391,24 @@ impl Session {
         Ok(flutter::pade_range_rule(&self.model, block, &self.settings.sweep, flutter::range_lags(Method::MinState(0)), self.auto_k))
     }
 
-    /// Make the rational fits pass through the table at their flutter k (the default), or not.
-    pub fn set_pade_exact(&mut self, on: bool) {
+    /// Make the fits pass through the table at their flutter k (the default), or not: the
+    /// rational fits, and the non-Padé fit while its windows are the automatic ones (which are
+    /// recomputed; windows still on that rule follow it).
+    pub fn set_pade_exact(&mut self, on: bool) -> Result<()> {
+        if self.settings.pade_exact == on {
+            return Ok(());
+        }
+        let was_auto = self.windows == self.auto;
         self.settings.pade_exact = on;
+        if let Err(e) = self.refresh_rules() {
+            self.settings.pade_exact = !on;
+            return Err(e);
+        }
+        if was_auto && self.windows != self.auto {
+            let w = self.auto.clone();
+            self.set_windows(w)?;
+        }
+        self.sync_exact()
     }
 
     /// Set the fit range of Padé and minimum-state (None: back to the default rule). The range
