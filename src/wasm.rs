@@ -277,7 +277,8 @@ impl Session {
     }
 
     /// Fit-quality curves of entry Q_ij: typed arrays `k`, `table_re`, `table_im`, `k_fit`,
-    /// `fit_re`, `fit_im`, `k_pade`, `pade_re`, `pade_im`, and `error_nonpade`, `error_pade`.
+    /// `fit_re`, `fit_im`, `k_pade`, `pade_re`, `pade_im`, `error_nonpade`, `error_pade`, and the
+    /// exact point `exact_k`, `exact_re`, `exact_im` (NaN without one).
     #[wasm_bindgen(js_name = fitCurves)]
     pub fn fit_curves(&mut self, i: u32, j: u32, points: u32) -> Result<JsValue, JsError> {
         let c = self.inner.fit_curves(i as usize, j as usize, points as usize).map_err(err)?;
@@ -296,6 +297,11 @@ impl Session {
         set(&o, "view_hi", &JsValue::from(c.view.1));
         set(&o, "error_nonpade", &JsValue::from(c.rel_error.0));
         set(&o, "error_pade", &JsValue::from(c.rel_error.1));
+        // the automatic windows' exact point (NaN without one)
+        let (ek, ez) = c.exact.unwrap_or((f64::NAN, num_complex::Complex64::new(f64::NAN, f64::NAN)));
+        set(&o, "exact_k", &JsValue::from(ek));
+        set(&o, "exact_re", &JsValue::from(ez.re));
+        set(&o, "exact_im", &JsValue::from(ez.im));
         Ok(o.into())
     }
 }

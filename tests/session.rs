@@ -121,7 +121,14 @@ fn a_moved_window_drops_the_exact_point_and_the_auto_rule_restores_it() {
     // one row moved and moved back: plain least squares, then the automatic fit again
     let mode = auto.flutter_point().unwrap().mode;
     let w = s.windows[mode];
+    // the fit plot shows the exact point: the table there, interpolated as p-k interpolates it
+    let c = s.fit_curves(mode, mode, 50).unwrap();
+    let (ke, qe) = c.exact.expect("the fit plot has the exact point");
+    let block = &model.aero[s.block_index().unwrap()];
+    let want = flutterlab::interp::Interpolant::new(&block.k, &block.q, s.settings.spline).eval(ke)[(mode, mode)];
+    assert!(ke == auto.exact_k[0] && (qe - want).norm() <= 1e-12 * want.norm());
     s.set_window(mode, (w.0, w.1 * 1.5)).unwrap();
+    assert!(s.fit_curves(mode, mode, 50).unwrap().exact.is_none(), "a moved window has no exact point");
     let moved = s.analyze().unwrap();
     assert!(moved.exact_k.is_empty());
     let cli = flutter::analyze(&model, &s.settings_for(Method::NonPade, Windows::Given(s.windows.clone()))).unwrap();

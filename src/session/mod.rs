@@ -66,6 +66,9 @@ pub struct FitCurves {
     /// RMS of |fit - table| over the window's tabular points, divided by the RMS of |table|
     /// there (non-Padé), and over the tabular points of its fit range (Padé).
     pub rel_error: (f64, f64),
+    /// The automatic windows' exact point, when the live fit has one: k and the table's Q_ij
+    /// there, interpolated as p-k interpolates it (the non-Padé curve passes through it).
+    pub exact: Option<(f64, C64)>,
 }
 
 impl Session {
@@ -485,6 +488,7 @@ impl Session {
             k_pade,
             view: (k0, k1),
             rel_error: (ratio(num.0, den.0), ratio(num.1, den.1)),
+            exact: fit.exact.as_ref().map(|(k, q)| (*k, q[(i, j)])),
         })
     }
 }

@@ -7,7 +7,8 @@ import { Rpc, Live, Table } from './client.js';
 import { Strips } from './strips.js';
 import { useSystems } from './units.js';
 import { showError } from './errors.js';
-import { makePlots, pin, plotSVG } from './plots.js';
+import { makePlots, pin } from './plots.js';
+import { wireExports } from './exports.js';
 import { FitEntry } from './fit-entry.js';
 import { makeSummary } from './summary.js';
 import { makeTable, tableKeys, rationalKeys, windowKeys, refKey, liveKey } from './table.js';
@@ -267,26 +268,7 @@ function wire() {
     if (store.source) rpc.call('open', store.source).then((res) => { adopt(res, store.source); }).catch((e) => showError(e.message));
   });
   $('table-cancel').addEventListener('click', () => { table.cancel(); settler.clear(); });
-  // exports: Blob URLs, nothing leaves the browser
-  const download = (name, blob) => {
-    const a = document.createElement('a');
-    a.href = URL.createObjectURL(blob);
-    a.download = name;
-    a.click();
-    setTimeout(() => URL.revokeObjectURL(a.href), 10000);
-  };
-  const base = () => (store.info.name || 'flutterlab').replace(/[^\w.-]+/g, '_');
-  $('export-json').addEventListener('click', async () => download(`${base()}-report.json`, new Blob([await rpc.call('report', 'json')], { type: 'application/json' })));
-  $('export-csv').addEventListener('click', async () => download(`${base()}-roots.csv`, new Blob([await rpc.call('report', 'csv')], { type: 'text/csv' })));
-  // (the automatic windows carry their exact point: `analyze --windows FILE` reads both)
-  $('export-windows').addEventListener('click', () => {
-    const w = store.view.state.windows, e = store.result?.exact_k ?? [];
-    download(`${base()}-windows.json`, new Blob([`${JSON.stringify(e.length ? { windows: w, exact_k: e } : w)}\n`], { type: 'application/json' }));
-  });
-  for (const p of ['locus', 'vg', 'vf', 'fit']) {
-    $(`export-png-${p}`).addEventListener('click', () => document.querySelector(`#p-${p} canvas`).toBlob((b) => download(`${base()}-${p}.png`, b), 'image/png'));
-    $(`export-svg-${p}`).addEventListener('click', () => download(`${base()}-${p}.svg`, new Blob([plotSVG(p)], { type: 'image/svg+xml' })));
-  }
+  wireExports($, rpc);
   $('share-copy').addEventListener('click', async () => {
     try { await navigator.clipboard.writeText($('share-link').href); $('share-note').textContent = 'copied'; } catch { $('share-note').textContent = 'select the link and copy it (the browser refused the clipboard)'; }
   });

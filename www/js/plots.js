@@ -114,8 +114,11 @@ export function setFitCurves(c, errEl) {
     { name: 'table', color: '#333', x: pick(c.table_re), y: pick(c.table_im), mode: 'points', radius: 3, labels: idx.map((t) => fmt(c.k[t], 3)), k: pick(c.k) },
     { name: 'non-Padé', color: '#1f77b4', x: c.fit_re, y: c.fit_im, width: 2.2, k: c.k_fit },
     { name: 'Padé n_L = 2', color: '#d62728', x: c.pade_re, y: c.pade_im, dash: [6, 4], k: c.k_pade },
+    // the automatic windows' exact point: the table interpolated at k_F (as p-k interpolates it)
+    ...(Number.isFinite(c.exact_k) ? [{ name: 'exact point', color: '#2ca02c', x: Float64Array.of(c.exact_re), y: Float64Array.of(c.exact_im), mode: 'points', radius: 4, k: Float64Array.of(c.exact_k) }] : []),
   ]);
-  errEl.textContent = `rms error: non-Padé ${fmt(100 * c.error_nonpade, 3)} % over its window, Padé ${fmt(100 * c.error_pade, 3)} % over its fit range (non-Padé solid, Padé dashed)`;
+  const ex = Number.isFinite(c.exact_k) ? `; the Auto fit passes through the table interpolated at k_F = ${fmt(c.exact_k, 5)} (green)` : '';
+  errEl.textContent = `rms error: non-Padé ${fmt(100 * c.error_nonpade, 3)} % over its window, Padé ${fmt(100 * c.error_pade, 3)} % over its fit range (non-Padé solid, Padé dashed)${ex}`;
 }
 
 export { velSI, presSI };
