@@ -18,7 +18,7 @@ usage:
   flutterlab analyze DATA.json [DATA2.json ...] [--mach M] [--method nonpade|nonpade-real|pade:N|ms[:N]|pk|k]
       [--windows auto|seed|full|WINDOWS.json] [--zero-c0 I,J,...]
       [--sweep velocity --density RHO | --sweep dynamic-pressure --velocity V]
-      [--from X --to Y] [--points N] [--spline linear|cubic] [--lags B1,B2,...]
+      [--from X --to Y] [--points N] [--spline linear|cubic|nastran] [--lags B1,B2,...]
       [--pade-range KMIN,KMAX] [--pade-exact on|off]
       [--closed-loop [--gain G]] [--json | --jsonl] [--roots] [--threads N]
   flutterlab sensitivity DATA.json [analyze options] [--map ROW] [--json]

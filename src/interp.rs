@@ -6,6 +6,12 @@
 //!   reproduces the f06 flutter summary best (p-k 394.12 m/s, 3.1781 Hz against Nastran's
 //!   394.03 m/s, 3.178 Hz; linear gives 393.25 m/s), see `docs/methods.md`.
 //! - [`Spline::Linear`]: piecewise linear in k.
+//! - [`Spline::Nastran`]: the spline of NASA's NASTRAN-95 PK method (`FA1PKI`/`FA1PKE`): Q^R and
+//!   Q^I / k (the imaginary part divided by each tabular k) interpolated by
+//!   `f(k) = sum_j a_j (|k - k_j|^3 + (k + k_j)^3) + c` with `sum_j a_j = 0`, through every tabular
+//!   value; the basis is even in k (the table mirrored to negative k), so Q^R and Q^I / k are flat
+//!   at k = 0 and Q^I / k needs no floor there. On the BAH data it reproduces MSC Nastran's PK
+//!   table (the f06) about five times closer than the natural cubic spline (docs/methods.md).
 //!
 //! Outside the table both extrapolate linearly from the end interval, so k = 0 is reachable
 //! from a table that starts at k = 0.001.
@@ -21,15 +27,18 @@ pub enum Spline {
     Linear,
     /// Natural cubic spline (default).
     Cubic,
+    /// NASTRAN-95's PK spline of Q^R and Q^I / k (see the module's notes).
+    Nastran,
 }
 
 impl Spline {
-    /// Parse "linear" or "cubic".
+    /// Parse "linear", "cubic" or "nastran".
     pub fn parse(s: &str) -> Result<Spline> {
         match s {
             "linear" => Ok(Spline::Linear),
             "cubic" => Ok(Spline::Cubic),
-            _ => Err(Error::Settings(format!("unknown spline {s:?}; expected linear or cubic"))),
+            "nastran" => Ok(Spline::Nastran),
+            _ => Err(Error::Settings(format!("unknown spline {s:?}; expected linear, cubic or nastran"))),
         }
     }
 }
@@ -40,20 +49,86 @@ pub struct Interpolant {
     k: Vec<f64>,
     q: Vec<DMatrix<C64>>,
     d2: Option<Vec<DMatrix<C64>>>,
+    /// [`Spline::Nastran`]: Q^R over every tabular k and Q^I / k over the positive ones.
+    even: Option<(EvenSpline, Option<EvenSpline>)>,
+}
+
+/// One even spline `f(k) = sum_j a_j (|k - k_j|^3 + (k + k_j)^3) + c`, `sum_j a_j = 0`, through
+/// real matrices `y_j` at `k_j`: the inverse of its (m + 1) x (m + 1) system, applied to the
+/// basis at k, gives the weights of the y_j.
+#[derive(Debug, Clone)]
+struct EvenSpline {
+    k: Vec<f64>,
+    inv: DMatrix<f64>,
+    y: Vec<DMatrix<f64>>,
+}
+
+fn even_basis(a: f64, b: f64) -> f64 {
+    (a - b).abs().powi(3) + (a + b).powi(3)
+}
+
+impl EvenSpline {
+    fn new(k: Vec<f64>, y: Vec<DMatrix<f64>>) -> Option<EvenSpline> {
+        let m = k.len();
+        if m == 0 {
+            return None;
+        }
+        let a = DMatrix::from_fn(m + 1, m + 1, |i, j| match (i < m, j < m) {
+            (true, true) => even_basis(k[i], k[j]),
+            (false, false) => 0.0,
+            _ => 1.0,
+        });
+        let inv = a.try_inverse().filter(|x| x.iter().all(|v| v.is_finite()))?;
+        Some(EvenSpline { k, inv, y })
+    }
+
+    fn eval(&self, x: f64) -> DMatrix<f64> {
+        let m = self.k.len();
+        let phi: Vec<f64> = self.k.iter().map(|&kj| even_basis(x, kj)).chain(std::iter::once(1.0)).collect();
+        let mut out = DMatrix::zeros(self.y[0].nrows(), self.y[0].ncols());
+        for j in 0..m {
+            let w: f64 = (0..=m).map(|t| self.inv[(j, t)] * phi[t]).sum();
+            out += &self.y[j] * w;
+        }
+        out
+    }
 }
 
 impl Interpolant {
     /// Build from tabular k (strictly increasing, at least 2) and matrices.
     pub fn new(k: &[f64], q: &[DMatrix<C64>], spline: Spline) -> Interpolant {
+        let even = (spline == Spline::Nastran)
+            .then(|| {
+                let re = EvenSpline::new(k.to_vec(), q.iter().map(|m| m.map(|z| z.re)).collect())?;
+                let pos: Vec<usize> = (0..k.len()).filter(|&i| k[i] > 0.0).collect();
+                let im = EvenSpline::new(pos.iter().map(|&i| k[i]).collect(), pos.iter().map(|&i| q[i].map(|z| z.im / k[i])).collect());
+                Some((re, im))
+            })
+            .flatten();
+        // (a singular system, which distinct tabular k do not give, falls back to the cubic)
         let d2 = match spline {
             Spline::Linear => None,
             Spline::Cubic => Some(natural_second_derivatives(k, q)),
+            Spline::Nastran => even.is_none().then(|| natural_second_derivatives(k, q)),
         };
-        Interpolant { k: k.to_vec(), q: q.to_vec(), d2 }
+        Interpolant { k: k.to_vec(), q: q.to_vec(), d2, even }
+    }
+
+    /// Q^I(k) / k as the spline gives it, for [`Spline::Nastran`] (which interpolates it, even
+    /// in k, so it needs no floor at k = 0); None for the other splines.
+    pub fn damping(&self, k: f64) -> Option<DMatrix<f64>> {
+        self.even.as_ref().and_then(|(_, im)| im.as_ref()).map(|im| im.eval(k))
     }
 
     /// Q(k).
     pub fn eval(&self, k: f64) -> DMatrix<C64> {
+        if let Some((re, im)) = &self.even {
+            let r = re.eval(k);
+            return match im {
+                Some(im) => r.zip_map(&im.eval(k), |a, b| C64::new(a, b * k)),
+                None => r.map(|a| C64::new(a, 0.0)),
+            };
+        }
         let n = self.k.len();
         let i = match self.k.iter().position(|&t| t > k) {
             Some(0) => 0,
@@ -143,6 +218,32 @@ mod tests {
                 assert!((it.eval(x) - f(x)).norm() < 1e-12, "{s:?} at {x}");
             }
         }
+    }
+
+    /// The NASTRAN-95 spline passes through the table (Q^R and Q^I / k), is even in k (flat at
+    /// k = 0), and reproduces a function of k^2 closely between the points.
+    #[test]
+    fn nastran_spline_passes_through_the_table_and_is_even_in_k() {
+        let k = [0.001, 0.05, 0.1, 0.2, 0.5, 1.0, 1.5, 2.0];
+        // Q^R = 1 - k^2, Q^I = k (2 + k^2): Q^I / k = 2 + k^2, both even
+        let f = |x: f64| DMatrix::from_element(2, 3, C64::new(1.0 - x * x, x * (2.0 + x * x)));
+        let q: Vec<_> = k.iter().map(|&x| f(x)).collect();
+        let it = Interpolant::new(&k, &q, Spline::Nastran);
+        for (x, y) in k.iter().zip(&q) {
+            assert!((it.eval(*x) - y).norm() < 1e-9, "at {x}");
+            assert!((it.damping(*x).unwrap()[(0, 0)] - y[(0, 0)].im / x).abs() < 1e-9);
+        }
+        // between the points it is as good an interpolant as the natural cubic spline (the
+        // worst error over the table within a factor of two of the cubic's)
+        let cubic = Interpolant::new(&k, &q, Spline::Cubic);
+        let worst = |it: &Interpolant| (0..=200).map(|t| 2.0 * t as f64 / 200.0).map(|x| (it.eval(x) - f(x)).norm()).fold(0.0, f64::max);
+        let (we, wc) = (worst(&it), worst(&cubic));
+        println!("worst error: even {we:e}, natural cubic {wc:e}");
+        assert!(we < 2.0 * wc, "even spline {we:e} against the natural cubic's {wc:e}");
+        let h = 1e-6;
+        let slope = (it.eval(h)[(0, 0)].re - it.eval(0.0)[(0, 0)].re) / h;
+        assert!(slope.abs() < 1e-4, "flat at k = 0: slope {slope}");
+        assert!(Interpolant::new(&k, &q, Spline::Cubic).damping(0.1).is_none());
     }
 
     #[test]

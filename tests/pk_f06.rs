@@ -1,7 +1,7 @@
 //! Our p-k against the BAH run's own Nastran PK table (subcase 2: Mach 0.2, density 1.225,
-//! 30 velocities from 30 to 450 m/s, linear interpolation of the table as the FLUTTER card's
-//! default IMETH = L), read from the f06 by pyNastran's independent parser
-//! (tests/data/bah_plane/bah_pk_f06.json, written by scripts/f06_pk.py).
+//! 30 velocities from 30 to 450 m/s), read from the f06 by pyNastran's independent parser
+//! (tests/data/bah_plane/bah_pk_f06.json, written by scripts/f06_pk.py), with our natural cubic
+//! spline and with NASTRAN-95's PK spline (`Spline::Nastran`).
 //!
 //! Every f06 root, the two rigid-body roots included, is matched at every velocity by the
 //! nearest of our roots: |dp| <= 0.01 |p| + 0.02 rad/s, and for the elastic roots
@@ -12,7 +12,7 @@ use flutterlab::interp::Spline;
 use flutterlab::model::SweepKind;
 use num_complex::Complex64 as C64;
 
-fn compare(rigid: bool, check_g: bool) {
+fn compare(rigid: bool, check_g: bool, spline: Spline) {
     let model = common::bah_model();
     let text = std::fs::read_to_string(format!("{}/bah_pk_f06.json", common::BAH)).unwrap();
     let f06: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -21,7 +21,7 @@ fn compare(rigid: bool, check_g: bool) {
     let vel: Vec<f64> = modes[0]["velocity"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
     let mut s = common::settings(&model, Method::PK, Windows::Full);
     s.mach = Some(0.2);
-    s.spline = Spline::Cubic;
+    s.spline = spline;
     s.sweep.kind = SweepKind::Velocity;
     s.sweep.density = 1.225 * sc["density_ratio"].as_f64().unwrap();
     s.sweep.from = vel[0];
@@ -62,7 +62,7 @@ fn compare(rigid: bool, check_g: bool) {
 /// The eight elastic roots at all 30 velocities, in p and in frequency.
 #[test]
 fn pk_elastic_roots_match_the_f06_pk_table() {
-    compare(false, false);
+    compare(false, false, Spline::Cubic);
 }
 
 /// The damping of the elastic roots: a known miss at one of 240 points (mode 7 at 435.5 m/s,
@@ -70,7 +70,7 @@ fn pk_elastic_roots_match_the_f06_pk_table() {
 #[test]
 #[ignore = "known miss: mode 7 at 435.5 m/s, |dg| = 0.00101, see docs/methods.md (p-k and the f06)"]
 fn pk_elastic_damping_matches_the_f06_pk_table() {
-    compare(false, true);
+    compare(false, true, Spline::Cubic);
 }
 
 /// The two rigid-body roots (modes 1 and 2) at all 30 velocities: a known miss, kept as a test
@@ -81,5 +81,20 @@ fn pk_elastic_damping_matches_the_f06_pk_table() {
 #[test]
 #[ignore = "known miss: the rigid-body roots, see docs/methods.md (p-k and the f06)"]
 fn pk_rigid_roots_match_the_f06_pk_table() {
-    compare(true, true);
+    compare(true, true, Spline::Cubic);
+}
+
+/// With NASTRAN-95's PK spline (`--spline nastran`: Q^R and Q^I / k by the even cubic spline of
+/// `FA1PKI`) every elastic root matches in p, frequency and damping at all 240 points.
+#[test]
+fn pk_with_the_nastran_spline_matches_the_f06_elastic_damping_everywhere() {
+    compare(false, true, Spline::Nastran);
+}
+
+/// The rigid-body roots with the NASTRAN-95 spline (a known miss too, the figures by
+/// `cargo test -- --ignored`).
+#[test]
+#[ignore = "known miss: the rigid-body roots, see docs/methods.md (p-k and the f06)"]
+fn pk_rigid_roots_with_the_nastran_spline_match_the_f06_pk_table() {
+    compare(true, true, Spline::Nastran);
 }

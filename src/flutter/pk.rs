@@ -63,13 +63,17 @@ pub(crate) fn pk_quadratic(st: &Structure, interp: &Interpolant, kfloor: f64, c:
     let qr = q.map(|z| z.re);
     // the aerodynamic damping Q^I(k) / k, held at its value at the smallest tabular k below it
     // (Q^I / k tends to dQ^I/dk as k -> 0; Q^I at k over the floor would drop it to zero)
-    let qi = if k >= kfloor { q.map(|z| z.im) } else { square(&interp.eval(kfloor), n).map(|z| z.im) };
+    // (the NASTRAN-95 spline interpolates Q^I / k itself, even in k: no floor)
+    let (qi, per_k) = match interp.damping(k.max(0.0)) {
+        Some(d) => (d.columns(0, n).into_owned(), 1.0),
+        None => (if k >= kfloor { q.map(|z| z.im) } else { square(&interp.eval(kfloor), n).map(|z| z.im) }, ke),
+    };
     let mut kk = cplx(&(&st.k - qr * (h * v * v)));
     if let Some(ctl) = &st.control {
         // the loop at the current root: - q_D Q_c(ik) h(p) shape^T
         kk -= ctl.loop_matrix(&full.column(ctl.surface).into_owned(), ctl.h(p) * c.dynamic_pressure());
     }
-    Quadratic { m: cplx(&st.m), b: cplx(&(&st.b - qi * (h * v * st.bref / ke))), k: kk }
+    Quadratic { m: cplx(&st.m), b: cplx(&(&st.b - qi * (h * v * st.bref / per_k))), k: kk }
 }
 
 pub(crate) fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hint: Option<&[Root]>, notes: &mut Vec<String>) -> Result<Vec<Root>> {
