@@ -119,6 +119,30 @@ fn mutated_json_is_read_or_refused() {
     });
 }
 
+/// Windows files, the plain array and the page's export with its exact point, mutated: read or
+/// refused, never a panic; a file that is read holds finite increasing pairs and a positive k.
+#[test]
+fn mutated_windows_files_are_read_or_refused() {
+    let text = r#"{"windows": [[0.05, 0.2], [0.05, 0.2], [0.1, 0.5]], "exact_k": [0.1013]}"#;
+    check("windows", 300, edits(), |e| {
+        let t = apply(text, &e);
+        let r = std::panic::catch_unwind(|| flutterlab::cli::parse_windows_file(&t, "fuzz-windows.json", 3));
+        match r {
+            Err(_) => Err(TestCaseError::fail(format!("panic on {t:?}"))),
+            Ok(Ok((w, exact))) => {
+                if w.len() != 3 || w.iter().any(|(a, b)| !(a.is_finite() && b.is_finite() && b >= a)) || exact.is_some_and(|k| !(k > 0.0 && k.is_finite())) {
+                    return Err(TestCaseError::fail(format!("read badly: {t:?} -> {w:?} {exact:?}")));
+                }
+                Ok(())
+            }
+            Ok(Err(e)) => {
+                let m = e.to_string();
+                if m.contains("fuzz-windows.json") { Ok(()) } else { Err(TestCaseError::fail(format!("the error does not name the file: {m}"))) }
+            }
+        }
+    });
+}
+
 #[test]
 fn random_bytes_are_refused_by_every_reader() {
     check("bytes", 300, prop::collection::vec(any::<u8>(), 0..400), |bytes| {
