@@ -12,7 +12,8 @@ use flutterlab::interp::Spline;
 use flutterlab::model::SweepKind;
 use num_complex::Complex64 as C64;
 
-fn compare(rigid: bool, check_g: bool, spline: Spline) {
+/// The f06's roots that ours miss (printed with the worst ratio to the allowance).
+fn misses(rigid: bool, check_g: bool, spline: Spline) -> Vec<String> {
     let model = common::bah_model();
     let text = std::fs::read_to_string(format!("{}/bah_pk_f06.json", common::BAH)).unwrap();
     let f06: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -55,14 +56,19 @@ fn compare(rigid: bool, check_g: bool, spline: Spline) {
             }
         }
     }
-    println!("worst |dp| / allowed: {:.3} ({})", worst.0, worst.1);
+    println!("{spline:?}: worst |dp| / allowed: {:.3} ({})", worst.0, worst.1);
+    fails
+}
+
+fn compare(rigid: bool, check_g: bool, splines: &[Spline]) {
+    let fails: Vec<String> = splines.iter().flat_map(|&s| misses(rigid, check_g, s).into_iter().map(move |f| format!("{s:?}: {f}"))).collect();
     assert!(fails.is_empty(), "{} roots differ from the f06:\n{}", fails.len(), fails.join("\n"));
 }
 
 /// The eight elastic roots at all 30 velocities, in p and in frequency.
 #[test]
 fn pk_elastic_roots_match_the_f06_pk_table() {
-    compare(false, false, Spline::Cubic);
+    compare(false, false, &[Spline::Cubic, Spline::Nastran]);
 }
 
 /// The damping of the elastic roots: a known miss at one of 240 points (mode 7 at 435.5 m/s,
@@ -70,31 +76,25 @@ fn pk_elastic_roots_match_the_f06_pk_table() {
 #[test]
 #[ignore = "known miss: mode 7 at 435.5 m/s, |dg| = 0.00101, see docs/methods.md (p-k and the f06)"]
 fn pk_elastic_damping_matches_the_f06_pk_table() {
-    compare(false, true, Spline::Cubic);
+    compare(false, true, &[Spline::Cubic]);
 }
 
 /// The two rigid-body roots (modes 1 and 2) at all 30 velocities: a known miss, kept as a test
 /// that fails (`cargo test -- --ignored` shows the figures). The oscillatory rigid root (mode 2)
 /// matches from 30 to 262 m/s and drifts to 7 % at 334 m/s, where the f06 turns it into a real
 /// root; the f06's real root (mode 1, +0.0087 at 30 m/s) is 3.4 times smaller than ours at every
-/// velocity. See docs/methods.md, "p-k and the f06".
+/// velocity. With the NASTRAN-95 spline the oscillatory root matches to 334 m/s and the real root
+/// is ten times smaller than the f06's. See docs/methods.md, "p-k and the f06".
 #[test]
 #[ignore = "known miss: the rigid-body roots, see docs/methods.md (p-k and the f06)"]
 fn pk_rigid_roots_match_the_f06_pk_table() {
-    compare(true, true, Spline::Cubic);
+    compare(true, true, &[Spline::Cubic, Spline::Nastran]);
 }
 
 /// With NASTRAN-95's PK spline (`--spline nastran`: Q^R and Q^I / k by the even cubic spline of
 /// `FA1PKI`) every elastic root matches in p, frequency and damping at all 240 points.
 #[test]
 fn pk_with_the_nastran_spline_matches_the_f06_elastic_damping_everywhere() {
-    compare(false, true, Spline::Nastran);
+    compare(false, true, &[Spline::Nastran]);
 }
 
-/// The rigid-body roots with the NASTRAN-95 spline (a known miss too, the figures by
-/// `cargo test -- --ignored`).
-#[test]
-#[ignore = "known miss: the rigid-body roots, see docs/methods.md (p-k and the f06)"]
-fn pk_rigid_roots_with_the_nastran_spline_match_the_f06_pk_table() {
-    compare(true, true, Spline::Nastran);
-}
