@@ -125,8 +125,9 @@ pub struct Analysis {
     pub closed_loop: bool,
     /// The fit range of the rational fits (Padé and minimum-state).
     pub pade_range: Option<Window>,
-    /// The reduced frequencies at which the rational fit passes through the table (see
-    /// [`rational_analysis`]); empty for the other methods.
+    /// The reduced frequencies at which the fit passes through the table: the rational fits' (see
+    /// [`rational_analysis`]) and the automatic windows' non-Padé exact point (see
+    /// [`auto_analysis`]); empty for the other methods and for plain least squares.
     pub exact_k: Vec<f64>,
     /// Minimum-state: the double least-squares iterations, whether they converged, and the
     /// weighted rms fit error.
@@ -212,9 +213,7 @@ pub fn analyze(model: &Model, settings: &Settings) -> Result<Analysis> {
                 }
             }
             let sys = nonpade_exact_system(model, block, settings, w, exact)?;
-            let mut an = run_sweep(model, block, &st, &sys, settings, w.clone(), 1)?;
-            an.exact_k = exact.into_iter().collect();
-            Ok(an)
+            run_sweep(model, block, &st, &sys, settings, w.clone(), 1)
         }
         (Windows::Seed, true) => {
             let sw = &settings.sweep;
@@ -300,7 +299,11 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
             System::MinState { fit } => Some(fit.range),
             _ => None,
         },
-        exact_k: vec![],
+        // a non-Padé fit's exact point (the automatic windows'); the rational analysis sets its own
+        exact_k: match sys {
+            System::NonPade { fit } => fit.exact.iter().map(|e| e.0).collect(),
+            _ => vec![],
+        },
         fit_info: match sys {
             System::MinState { fit } => Some((fit.iterations, fit.converged, fit.error)),
             _ => None,

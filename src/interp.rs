@@ -13,8 +13,9 @@
 //!   at k = 0 and Q^I / k needs no floor there. On the BAH data it reproduces MSC Nastran's PK
 //!   table (the f06) about five times closer than the natural cubic spline (docs/methods.md).
 //!
-//! Outside the table both extrapolate linearly from the end interval, so k = 0 is reachable
-//! from a table that starts at k = 0.001.
+//! Outside the table the linear and cubic splines extrapolate linearly from the end interval,
+//! so k = 0 is reachable from a table that starts at k = 0.001; the NASTRAN-95 spline is even
+//! below the table (flat at k = 0) and linear above it.
 
 use crate::error::{Error, Result};
 use nalgebra::DMatrix;
@@ -54,13 +55,13 @@ pub struct Interpolant {
 }
 
 /// One even spline `f(k) = sum_j a_j (|k - k_j|^3 + (k + k_j)^3) + c`, `sum_j a_j = 0`, through
-/// real matrices `y_j` at `k_j`: the inverse of its (m + 1) x (m + 1) system, applied to the
-/// basis at k, gives the weights of the y_j.
+/// real matrices `y_j` at `k_j`: the coefficients `a_j` and `c` (matrices) solve its
+/// (m + 1) x (m + 1) system once; f(k) is then the basis at k times them.
 #[derive(Debug, Clone)]
 struct EvenSpline {
     k: Vec<f64>,
-    inv: DMatrix<f64>,
-    y: Vec<DMatrix<f64>>,
+    /// a_0 .. a_(m-1), then c.
+    coef: Vec<DMatrix<f64>>,
 }
 
 fn even_basis(a: f64, b: f64) -> f64 {
@@ -68,9 +69,11 @@ fn even_basis(a: f64, b: f64) -> f64 {
 }
 
 impl EvenSpline {
+    /// None when the system is singular or a value or coefficient is not finite (a tabular k so
+    /// small that Q^I / k overflows).
     fn new(k: Vec<f64>, y: Vec<DMatrix<f64>>) -> Option<EvenSpline> {
         let m = k.len();
-        if m == 0 {
+        if m == 0 || y.iter().any(|m| m.iter().any(|v| !v.is_finite())) {
             return None;
         }
         let a = DMatrix::from_fn(m + 1, m + 1, |i, j| match (i < m, j < m) {
@@ -79,16 +82,16 @@ impl EvenSpline {
             _ => 1.0,
         });
         let inv = a.try_inverse().filter(|x| x.iter().all(|v| v.is_finite()))?;
-        Some(EvenSpline { k, inv, y })
+        // [a; c] = inverse times [y; 0]
+        let coef: Vec<DMatrix<f64>> = (0..=m).map(|t| (0..m).fold(DMatrix::zeros(y[0].nrows(), y[0].ncols()), |acc, j| acc + &y[j] * inv[(t, j)])).collect();
+        coef.iter().all(|c| c.iter().all(|v| v.is_finite())).then_some(EvenSpline { k, coef })
     }
 
     fn eval(&self, x: f64) -> DMatrix<f64> {
         let m = self.k.len();
-        let phi: Vec<f64> = self.k.iter().map(|&kj| even_basis(x, kj)).chain(std::iter::once(1.0)).collect();
-        let mut out = DMatrix::zeros(self.y[0].nrows(), self.y[0].ncols());
-        for j in 0..m {
-            let w: f64 = (0..=m).map(|t| self.inv[(j, t)] * phi[t]).sum();
-            out += &self.y[j] * w;
+        let mut out = self.coef[m].clone();
+        for (j, &kj) in self.k.iter().enumerate() {
+            out += &self.coef[j] * even_basis(x, kj);
         }
         out
     }
@@ -101,8 +104,8 @@ impl Interpolant {
             .then(|| {
                 let re = EvenSpline::new(k.to_vec(), q.iter().map(|m| m.map(|z| z.re)).collect())?;
                 let pos: Vec<usize> = (0..k.len()).filter(|&i| k[i] > 0.0).collect();
-                let im = EvenSpline::new(pos.iter().map(|&i| k[i]).collect(), pos.iter().map(|&i| q[i].map(|z| z.im / k[i])).collect());
-                Some((re, im))
+                let im = EvenSpline::new(pos.iter().map(|&i| k[i]).collect(), pos.iter().map(|&i| q[i].map(|z| z.im / k[i])).collect())?;
+                Some((re, Some(im)))
             })
             .flatten();
         // (a singular system, which distinct tabular k do not give, falls back to the cubic)

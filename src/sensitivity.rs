@@ -119,9 +119,11 @@ fn point_with(model: &Model, settings: &Settings, windows: &[Window], row: usize
     ws[row] = w;
     let mut s = settings.clone();
     s.windows = Windows::Given(ws);
-    // a moved window is fitted by plain least squares, as on the page (the base keeps the
-    // automatic windows' exact point when it has one)
-    s.exact_k = None;
+    // a moved window is fitted by plain least squares, as on the page (the base, and the map's
+    // cell of the current window, keep the automatic windows' exact point when it has one)
+    if w != windows[row] {
+        s.exact_k = None;
+    }
     Ok(point_of(&flutter::analyze(model, &s)?, settings))
 }
 
@@ -152,7 +154,10 @@ pub fn window_map(model: &Model, settings: &Settings, row: usize) -> Result<(Ana
     }
     let w = base.windows[row];
     let current = fit::window_ends(&k, w).unwrap_or((nearest(&k, w.0), nearest(&k, w.1)));
-    let values = (0..k.len()).map(|a| window_map_line(model, settings, &base.windows, &k, row, a)).collect::<Result<Vec<_>>>()?;
+    // (the cell of the current window keeps the base's exact point: the rule's, for --windows auto)
+    let mut s = settings.clone();
+    s.exact_k = base.exact_k.first().copied();
+    let values = (0..k.len()).map(|a| window_map_line(model, &s, &base.windows, &k, row, a)).collect::<Result<Vec<_>>>()?;
     Ok((base, WindowMap { row, k, current, base: v0, values }))
 }
 

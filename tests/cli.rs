@@ -368,7 +368,9 @@ fn window_map_cells_are_the_command_lines_moved_windows() {
         let r = flutterlab(&["analyze", &data, "--mach", "0.2", "--windows", &wf, "--json"]);
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
         let an: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
-        let want = an["flutter_point"]["velocity"].as_f64();
+        // (the current window's cell is the base: the automatic windows with their exact point;
+        // every other cell is a window moved by hand, plain least squares as the file asks)
+        let want = if (a, b) == (ca, cb) { Some(base) } else { an["flutter_point"]["velocity"].as_f64() };
         let got = values[a][b].as_f64();
         match (got, want) {
             (Some(g), Some(w)) => assert!((g - w).abs() <= 1e-9 * w, "cell [{a}][{b}]: {g} vs {w}"),

@@ -71,8 +71,9 @@ fn pk_elastic_roots_match_the_f06_pk_table() {
     compare(false, false, &[Spline::Cubic, Spline::Nastran]);
 }
 
-/// The damping of the elastic roots: a known miss at one of 240 points (mode 7 at 435.5 m/s,
-/// |dg| = 0.00101 against 0.001; Nastran converges k only to its EPS = 1e-3).
+/// The damping of the elastic roots with the natural cubic spline: a known miss at one of 240
+/// points (mode 7 at 435.5 m/s, |dg| = 0.00101 against 0.001), an interpolation difference (the
+/// NASTRAN-95 spline below matches every point).
 #[test]
 #[ignore = "known miss: mode 7 at 435.5 m/s, |dg| = 0.00101, see docs/methods.md (p-k and the f06)"]
 fn pk_elastic_damping_matches_the_f06_pk_table() {

@@ -75,8 +75,10 @@ pub const AUTO_PASSES: usize = 12;
 /// point, the same around a root already unstable at the start, else around the root nearest
 /// to flutter anywhere in the sweep ([`most_critical_root`]: the largest g), else each row the
 /// tight window around the k of its own root (the root it takes the largest share in) at the
-/// end of the sweep. Passes stop when the windows stop changing, at most [`AUTO_PASSES`]; the
-/// result is the last pass.
+/// end of the sweep. After a pass with a flutter point every row's fit also passes through the
+/// table at its k (the exact point, [`auto_exact_k`]), iterated with the windows. Passes stop
+/// when the windows and the exact point stop changing, at most [`AUTO_PASSES`]; the result is
+/// the last pass.
 pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, settings: &Settings) -> Result<Analysis> {
     let sw = &settings.sweep;
     let mut w = seed_windows(model, block, sw.reference_velocity());
@@ -88,6 +90,8 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
     let mut exact: Option<f64> = None;
     // the last exact point with the flutter k it gave
     let mut last_exact: Option<(f64, f64)> = None;
+    // an exact point was refused: no more of them in this analysis
+    let mut exact_refused = false;
     // a bisection on the sweep for a root found unstable where its fit holds: (eigenvector,
     // stable end, unstable end)
     let mut search: Option<(DVector<C64>, f64, f64)> = None;
@@ -104,12 +108,14 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
         // the next exact point: the flutter k of this pass (kept when it is already exact to
         // AUTO_EXACT_TOL), from the second exact pass on by the secant of the last two
         // (k_e -> k_F is a contraction: its slope was 0.03 to 0.08 on BAH)
-        let kf = auto_exact_k(block, settings, &an);
+        let kf = auto_exact_k(block, settings, &an).filter(|_| !exact_refused);
         let next_exact = kf.map(|k| match (exact, last_exact) {
             (Some(e), _) if (e - k).abs() <= AUTO_EXACT_TOL * k => e,
             (Some(e), Some((e0, k0))) if e != e0 => {
                 let c = (k - k0) / (e - e0);
-                if c.abs() < 0.5 { e + (k - e) / (1.0 - c) } else { k }
+                let s = e + (k - e) / (1.0 - c);
+                // (inside the table, as k is)
+                if c.abs() < 0.5 && s > block.k[0] && s < block.k[block.k.len() - 1] { s } else { k }
             }
             _ => k,
         });
@@ -122,13 +128,17 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
         let mut next_exact = next_exact;
         let mut nsys = nonpade_exact_system(model, block, settings, &next, next_exact);
         let mut nan = match &nsys {
+            Ok(sy) if next_exact.is_some() => run_sweep_with(&mut engine, model, block, st, sy, settings, next.clone(), pass).ok(),
             Ok(sy) => Some(run_sweep_with(&mut engine, model, block, st, sy, settings, next.clone(), pass)?),
             Err(_) => None,
         };
-        // an exact point the fit cannot take, or whose pass has no flutter point (the last
-        // pass's crossing was the extrapolation of a fit tight elsewhere): this pass is plain
+        // an exact point the fit or the sweep cannot take, or whose pass has no flutter point
+        // (the last pass's crossing was the extrapolation of a fit tight elsewhere): this pass
+        // is plain, and so are the passes after it
         if next_exact.is_some() && nan.as_ref().is_none_or(|a| a.flutter_point().is_none()) {
             next_exact = None;
+            exact_refused = true;
+            last_exact = None;
             nsys = build_system(model, block, settings, &next);
             nan = Some(run_sweep_with(&mut engine, model, block, st, nsys.as_ref().map_err(Clone::clone)?, settings, next.clone(), pass)?);
         }

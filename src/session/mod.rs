@@ -366,9 +366,11 @@ impl Session {
         }
         self.settings.gain = Some(gain);
         self.auto_analysis = None;
-        // the automatic windows' exact point was the flutter k at the old gain (the windows
-        // stay; the Auto rule is computed again when the loop or the sweep changes)
-        self.auto_exact = None;
+        // in closed loop the automatic windows' exact point was the flutter k at the old gain
+        // (the windows stay; the Auto rule is computed again when the loop or the sweep changes)
+        if self.settings.closed_loop {
+            self.auto_exact = None;
+        }
         self.sync_exact()
     }
 
@@ -380,7 +382,11 @@ impl Session {
         }
         self.model.control = Some(c);
         self.auto_analysis = None;
-        Ok(())
+        // in closed loop the exact point was the old law's flutter k (as for a gain change)
+        if self.settings.closed_loop {
+            self.auto_exact = None;
+        }
+        self.sync_exact()
     }
 
     /// The fit range of Padé and minimum-state the page's strip shows: the user's, or the
