@@ -206,11 +206,6 @@ fn same_file(a: &str, b: &str) -> bool {
     false
 }
 
-/// Parse a windows file: `[[k_min, k_max], ...]`, one pair per row.
-pub fn parse_windows(text: &str, file: &str, n: usize) -> Result<Vec<(f64, f64)>> {
-    Ok(parse_windows_file(text, file, n)?.0)
-}
-
 /// Parse a windows file: `[[k_min, k_max], ...]`, one pair per row, or the page's export
 /// `{"windows": [[k_min, k_max], ...], "exact_k": [k]}` (the automatic windows with their exact
 /// point; `exact_k` empty or absent: plain least squares).

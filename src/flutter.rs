@@ -168,13 +168,15 @@ pub fn dominant_row(mass: &DMatrix<f64>, x: &DVector<C64>) -> usize {
     best
 }
 
+/// The non-Padé fit options of the settings over `windows`.
+pub(crate) fn nonpade_options(settings: &Settings, windows: &[Window]) -> NonPadeOptions {
+    NonPadeOptions { windows: windows.to_vec(), real_coefficients: settings.method == Method::NonPadeReal, zero_c0: settings.zero_c0.clone() }
+}
+
 /// Build the system of a method (non-k methods) for given windows.
 pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windows: &[Window]) -> Result<System> {
     Ok(match settings.method {
-        Method::NonPade | Method::NonPadeReal => {
-            let opts = NonPadeOptions { windows: windows.to_vec(), real_coefficients: settings.method == Method::NonPadeReal, zero_c0: settings.zero_c0.clone() };
-            System::NonPade { fit: fit::nonpade(model, block, &opts)? }
-        }
+        Method::NonPade | Method::NonPadeReal => System::NonPade { fit: fit::nonpade(model, block, &nonpade_options(settings, windows))? },
         Method::Pade(_) | Method::MinState(_) => rational_system(model, block, settings, settings.pade_range.unwrap_or_else(|| default_pade_range(model, block, settings)), &[])?,
         Method::PK => {
             let kfloor = block.k.iter().cloned().find(|&k| k > 0.0).unwrap_or(1e-3);

@@ -51,7 +51,7 @@ pub struct Interpolant {
     q: Vec<DMatrix<C64>>,
     d2: Option<Vec<DMatrix<C64>>>,
     /// [`Spline::Nastran`]: Q^R over every tabular k and Q^I / k over the positive ones.
-    even: Option<(EvenSpline, Option<EvenSpline>)>,
+    even: Option<(EvenSpline, EvenSpline)>,
 }
 
 /// One even spline `f(k) = sum_j a_j (|k - k_j|^3 + (k + k_j)^3) + c`, `sum_j a_j = 0`, through
@@ -105,7 +105,7 @@ impl Interpolant {
                 let re = EvenSpline::new(k.to_vec(), q.iter().map(|m| m.map(|z| z.re)).collect())?;
                 let pos: Vec<usize> = (0..k.len()).filter(|&i| k[i] > 0.0).collect();
                 let im = EvenSpline::new(pos.iter().map(|&i| k[i]).collect(), pos.iter().map(|&i| q[i].map(|z| z.im / k[i])).collect())?;
-                Some((re, Some(im)))
+                Some((re, im))
             })
             .flatten();
         // (a singular system, which distinct tabular k do not give, falls back to the cubic)
@@ -120,17 +120,13 @@ impl Interpolant {
     /// Q^I(k) / k as the spline gives it, for [`Spline::Nastran`] (which interpolates it, even
     /// in k, so it needs no floor at k = 0); None for the other splines.
     pub fn damping(&self, k: f64) -> Option<DMatrix<f64>> {
-        self.even.as_ref().and_then(|(_, im)| im.as_ref()).map(|im| im.eval(k))
+        self.even.as_ref().map(|(_, im)| im.eval(k))
     }
 
     /// Q(k).
     pub fn eval(&self, k: f64) -> DMatrix<C64> {
         if let Some((re, im)) = &self.even {
-            let r = re.eval(k);
-            return match im {
-                Some(im) => r.zip_map(&im.eval(k), |a, b| C64::new(a, b * k)),
-                None => r.map(|a| C64::new(a, 0.0)),
-            };
+            return re.eval(k).zip_map(&im.eval(k), |a, b| C64::new(a, b * k));
         }
         let n = self.k.len();
         let i = match self.k.iter().position(|&t| t > k) {

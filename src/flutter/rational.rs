@@ -70,6 +70,12 @@ pub fn exact_start(settings: &Settings, kf: Option<f64>, range: Window) -> Vec<f
     }
 }
 
+/// The exact point at `k` (None without one): [`exact_points`] for one reduced frequency (the
+/// automatic windows' non-Padé fit).
+pub fn exact_point(block: &AeroBlock, spline: Spline, k: Option<f64>) -> Option<fit::ExactPoint> {
+    exact_points(block, spline, &[k?]).pop()
+}
+
 /// The exact points at reduced frequencies `ks`: the table there, interpolated as p-k
 /// interpolates it (`spline`).
 pub fn exact_points(block: &AeroBlock, spline: Spline, ks: &[f64]) -> Vec<fit::ExactPoint> {

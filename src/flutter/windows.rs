@@ -142,8 +142,7 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
             nsys = build_system(model, block, settings, &next);
             nan = Some(run_sweep_with(&mut engine, model, block, st, nsys.as_ref().map_err(Clone::clone)?, settings, next.clone(), pass)?);
         }
-        let (nsys, mut nan) = (nsys?, nan.ok_or_else(|| Error::Numeric("an automatic-window pass did not run".into()))?);
-        nan.exact_k = next_exact.into_iter().collect();
+        let (nsys, nan) = (nsys?, nan.ok_or_else(|| Error::Numeric("an automatic-window pass did not run".into()))?);
         w = next;
         sys = nsys;
         an = nan;
@@ -169,9 +168,7 @@ pub(crate) fn auto_exact_k(block: &AeroBlock, settings: &Settings, an: &Analysis
 /// (interpolated as p-k interpolates it) when given.
 pub(crate) fn nonpade_exact_system(model: &Model, block: &AeroBlock, settings: &Settings, windows: &[Window], exact: Option<f64>) -> Result<System> {
     let Some(k) = exact else { return build_system(model, block, settings, windows) };
-    let opts = NonPadeOptions { windows: windows.to_vec(), real_coefficients: false, zero_c0: settings.zero_c0.clone() };
-    let point = exact_points(block, settings.spline, &[k]).pop();
-    Ok(System::NonPade { fit: fit::nonpade_exact(model, block, &opts, point)? })
+    Ok(System::NonPade { fit: fit::nonpade_exact(model, block, &nonpade_options(settings, windows), exact_point(block, settings.spline, Some(k)))? })
 }
 
 /// Without a flutter point: the root nearest to flutter anywhere in the sweep, the largest g

@@ -122,7 +122,13 @@ impl Session {
     /// The exact point the live fit should pass through: the automatic one while the windows
     /// are the automatic windows, else none.
     fn wanted_exact(&self) -> Option<f64> {
-        if self.windows == self.auto { self.auto_exact } else { None }
+        self.exact_for(&self.windows)
+    }
+
+    /// The exact point of a fit over `windows`: the automatic one when they are the automatic
+    /// windows.
+    fn exact_for(&self, windows: &[Window]) -> Option<f64> {
+        if windows == self.auto { self.auto_exact } else { None }
     }
 
     /// Give the live fit the exact point of [`Session::wanted_exact`] (every row refitted when
@@ -136,8 +142,7 @@ impl Session {
             return Ok(());
         }
         let block = &self.model.aero[b];
-        let point = want.and_then(|k| flutter::exact_points(block, spline, &[k]).pop());
-        if let Err(e) = fit.set_exact(&self.model, block, point) {
+        if let Err(e) = fit.set_exact(&self.model, block, flutter::exact_point(block, spline, want)) {
             self.sys = None;
             return Err(e);
         }
@@ -264,8 +269,7 @@ impl Session {
         let b = self.block_index()?;
         let opts = NonPadeOptions { windows: windows.to_vec(), real_coefficients: false, zero_c0: self.settings.zero_c0.clone() };
         let block = &self.model.aero[b];
-        let exact = if windows == self.auto { self.auto_exact } else { None };
-        fit::nonpade_exact(&self.model, block, &opts, exact.and_then(|k| flutter::exact_points(block, self.settings.spline, &[k]).pop()))
+        fit::nonpade_exact(&self.model, block, &opts, flutter::exact_point(block, self.settings.spline, self.exact_for(windows)))
     }
 
     /// Settings for a method over the current windows (what the command line would use).
