@@ -548,9 +548,7 @@ pub fn run(args: &[String]) -> Result<String> {
                             *slot = v;
                         }
                     }
-                    if let Some(k) = a.list("--k")? {
-                        t.k = k;
-                    }
+                    let given_k = a.list("--k")?;
                     let as_control = a.flags.iter().any(|f| f == "--flap-as-control");
                     let flap_keys = ["--c", "--x-beta", "--r2-beta", "--omega-beta"];
                     if as_control || a.flags.iter().any(|f| f == "--flap") {
@@ -563,6 +561,13 @@ pub fn run(args: &[String]) -> Result<String> {
                         t.flap = Some(f);
                     } else if let Some(k) = flap_keys.iter().find(|k| a.vals.contains_key(**k)) {
                         return Err(Error::Settings(format!("{k} describes the flap; add --flap or --flap-as-control")));
+                    }
+                    // the default table reaches past the analytic flutter point; a given list is kept
+                    match given_k {
+                        Some(k) => t.k = k,
+                        None => {
+                            t.cover_flutter_k();
+                        }
                     }
                     let model = t.model()?;
                     emit(&a, &model)

@@ -360,6 +360,42 @@ pub fn divergence_disagreements(an: &Analysis) -> Vec<String> {
     out
 }
 
+/// The flutter crossings (onsets and recoveries, every method) whose reduced frequency lies
+/// outside the table's tabulated k (`k_table`, ascending): there every method's aerodynamics
+/// are extrapolated (p-k and the k-method by the spline's end, the fits by their polynomial or
+/// rational form), so the methods may disagree by any amount and none is checked by the data.
+/// One line per crossing, with its velocity, its k and the table's range; empty when every
+/// crossing lies inside [k_first, k_last] (to a relative 1e-9).
+pub fn outside_table(an: &Analysis, k_table: &[f64]) -> Vec<String> {
+    let (Some(&k0), Some(&k1)) = (k_table.first(), k_table.last()) else { return vec![] };
+    an.flutter
+        .iter()
+        .filter_map(|f| {
+            let kind = match f.kind {
+                CrossingKind::Onset => "onset",
+                CrossingKind::Recovery => "recovery",
+            };
+            let at = format!("the {kind} at velocity {} (mode {}) has k = {}", fmt_trim(f.velocity), f.mode, fmt_trim(f.k));
+            if f.k > k1 * (1.0 + 1e-9) {
+                Some(format!("{at}, above the table's largest k = {}: its aerodynamics are extrapolated (extend the table to higher k)", fmt_trim(k1)))
+            } else if f.k < k0 * (1.0 - 1e-9) {
+                Some(format!("{at}, below the table's smallest k = {}: its aerodynamics are extrapolated (extend the table to lower k)", fmt_trim(k0)))
+            } else {
+                None
+            }
+        })
+        .collect()
+}
+
+/// Six significant digits without trailing zeros (2, 0.25, 3.28266).
+fn fmt_trim(x: f64) -> String {
+    let s = fmt_g(x);
+    match s.find(['e', 'E']) {
+        None if s.contains('.') => s.trim_end_matches('0').trim_end_matches('.').to_string(),
+        _ => s,
+    }
+}
+
 /// Six significant digits.
 fn fmt_g(x: f64) -> String {
     if x != 0.0 && (x.abs() >= 1e6 || x.abs() < 1e-3) { format!("{x:.5e}") } else if x == 0.0 { "0".into() } else { format!("{:.*}", (5 - x.abs().log10().floor() as i64).max(0) as usize, x) }

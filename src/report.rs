@@ -47,7 +47,14 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
         "root_divergence": root_divergence,
         "divergence_warnings": crate::flutter::divergence_disagreements(an),
         "unstable_at_start": unstable_at_start(an, model),
+        "k_warnings": k_warnings(an, model),
     })
+}
+
+/// The flutter crossings whose k lies outside the analysed block's table
+/// ([`crate::flutter::outside_table`]).
+pub fn k_warnings(an: &Analysis, model: &Model) -> Vec<String> {
+    model.block_index(Some(an.mach)).map(|b| crate::flutter::outside_table(an, &model.aero[b].k)).unwrap_or_default()
 }
 
 /// The JSON report with every tracked root at every sweep point (`--json --roots`):
@@ -116,6 +123,9 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
     let unstable = unstable_at_start(an, model);
     if !unstable.is_empty() {
         let _ = writeln!(s, "WARNING: root(s) {:?} already have g > 0 at the start of the sweep: their flutter lies below {}", unstable, an.sweep.from);
+    }
+    for w in k_warnings(an, model) {
+        let _ = writeln!(s, "WARNING: {w}");
     }
     for (b, br) in an.branches.iter().enumerate() {
         let first = &br.roots[0];

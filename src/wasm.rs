@@ -50,6 +50,8 @@ fn lab_section(params: &JsValue) -> Result<crate::examples::typical::TypicalSect
             t.set_param(name, x).map_err(err)?;
         }
     }
+    // the table reaches past the exact flutter k, as the generator's does
+    t.cover_flutter_k();
     Ok(t)
 }
 

@@ -394,3 +394,37 @@ fn window_map_cells_are_the_command_lines_moved_windows() {
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(err.contains("--map 10") && err.lines().count() == 1, "{err}");
 }
+
+/// A flutter crossing whose k lies above the table (the default typical section, its table cut
+/// at k = 0.2 while the analytic flutter point, Theodorsen's C(k), has k_F of about 0.26) is named
+/// in `k_warnings` and in the readable table, for p-k and the non-Padé method alike; with the
+/// whole table (k to 2) there is none.
+#[test]
+fn a_flutter_point_beyond_the_table_is_named() {
+    let (_, _, kf) = flutterlab::examples::typical::TypicalSection::default().exact_flutter().unwrap();
+    assert!(kf > 0.22, "the analytic k_F = {kf}");
+    let short = tmp("ts-short.json");
+    let ks: Vec<String> = (0..=10).map(|i| format!("{}", i as f64 * 0.02)).collect();
+    assert!(flutterlab(&["generate", "typical-section", "--k", &ks.join(","), "-o", &short]).status.success());
+    let full = tmp("ts-full.json");
+    assert!(flutterlab(&["generate", "typical-section", "-o", &full]).status.success());
+    for method in ["pk", "nonpade"] {
+        let v: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &short, "--method", method, "--json"]).stdout).unwrap();
+        let k = v["flutter_point"]["k"].as_f64().unwrap();
+        assert!(k > 0.2, "{method}: k = {k}");
+        let w: Vec<&str> = v["k_warnings"].as_array().unwrap().iter().map(|x| x.as_str().unwrap()).collect();
+        assert!(w.iter().any(|s| s.contains("onset") && s.contains("above the table's largest k = 0.2")), "{method}: {w:?}");
+        let table = String::from_utf8_lossy(&flutterlab(&["analyze", &short, "--method", method]).stdout).into_owned();
+        assert!(table.contains("WARNING: the onset at velocity"), "{method}: {table}");
+        // the whole table: the flutter point (k about 0.3) is inside it; a crossing is named
+        // exactly when its k lies above k = 2 (the non-Padé method's low-speed recovery of the
+        // pitch root, where the sweep's first points have k up to 4.6 and its parabola
+        // extrapolates: named, not hidden)
+        let v: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &full, "--method", method, "--json"]).stdout).unwrap();
+        let named = v["k_warnings"].as_array().unwrap().len();
+        let above = v["flutter"].as_array().unwrap().iter().filter(|f| f["k"].as_f64().unwrap() > 2.0).count();
+        assert_eq!(named, above, "{method}: {}", v["k_warnings"]);
+        assert!(v["flutter_point"]["k"].as_f64().unwrap() < 2.0);
+        assert!(!v["k_warnings"].to_string().contains("onset"), "{method}: {}", v["k_warnings"]);
+    }
+}

@@ -114,3 +114,27 @@ fn k_method_reports_the_static_divergence_too() {
     assert_eq!(b.divergence.len(), 1);
     assert!(rel(b.divergence[0].velocity, vdiv) < 1e-6);
 }
+
+/// A light section stiff in pitch (mu = 6.9, sigma = 1.24) flutters at k_F of about 2.4, above
+/// the default table's last k = 2, where every method would extrapolate: the generator's table
+/// reaches 1.25 k_F ([`TypicalSection::cover_flutter_k`]), and on it p-k lands on the analytic
+/// zero-damping solve and the non-Padé method with automatic windows on p-k. A section whose
+/// flutter k lies inside the table keeps its table.
+#[test]
+fn a_light_section_gets_a_table_past_its_flutter_k() {
+    let mut ts = TypicalSection { a: -0.2, x_theta: 0.26, mu: 6.9, r2: 0.23, sigma: 1.24, ..TypicalSection::default() };
+    let (ue, we, kf) = ts.exact_flutter().unwrap();
+    assert!(kf > 2.2, "k_F = {kf}");
+    ts.cover_flutter_k();
+    let last = *ts.k.last().unwrap();
+    assert!(last >= 1.25 * kf && last < 1.25 * kf + 0.02 + 1e-9, "the table ends at k = {last}, k_F = {kf}");
+    let model = ts.model().unwrap();
+    let (vpk, wpk) = flutter_v(&model, &settings(&model, Method::PK, Windows::Full));
+    assert!(rel(vpk, ue) < 1e-3, "p-k {vpk} vs exact {ue}");
+    assert!(rel(wpk, we) < 1e-3, "p-k {wpk} vs exact {we}");
+    let (v, w) = flutter_v(&model, &settings(&model, Method::NonPade, Windows::Auto));
+    assert!(rel(v, vpk) < 5e-3 && rel(w, wpk) < 5e-3, "non-Padé {v}, {w} vs p-k {vpk}, {wpk}");
+    let mut d = TypicalSection::default();
+    d.cover_flutter_k();
+    assert_eq!(d.k, TypicalSection::default().k);
+}

@@ -112,7 +112,35 @@ pub fn default_k() -> Vec<f64> {
     (0..=100).map(|i| i as f64 * 0.02).collect()
 }
 
+/// How far above the analytic flutter k a generated table reaches ([`TypicalSection::cover_flutter_k`]).
+pub const COVER_KF: f64 = 1.25;
+
 impl TypicalSection {
+    /// Extend the k list above its last value, at its last spacing, until it reaches
+    /// [`COVER_KF`] times the analytic flutter k (when the exact solve finds one): the default
+    /// table (k to 2) stops below the flutter point of light sections stiff in pitch (mu under
+    /// about 8 with sigma near 1 flutter at k above 2), where every method would extrapolate the
+    /// aerodynamics. The generator applies it when no k list is given; a list unchanged when the
+    /// flutter k lies well inside it or there is no flutter. Returns the exact solve's
+    /// (U_F, omega_F, k_F) ([`TypicalSection::exact_flutter`]), None without one.
+    pub fn cover_flutter_k(&mut self) -> Option<(f64, f64, f64)> {
+        let n = self.k.len();
+        if n < 2 || self.check().is_err() {
+            return None;
+        }
+        let exact = self.exact_flutter().ok()?;
+        let step = self.k[n - 1] - self.k[n - 2];
+        let want = COVER_KF * exact.2;
+        if step > 0.0 && want.is_finite() {
+            let last = self.k[n - 1];
+            let extra = ((want - last) / step).ceil();
+            for i in 1..=(extra.clamp(0.0, 10_000.0) as usize) {
+                self.k.push(last + i as f64 * step);
+            }
+        }
+        Some(exact)
+    }
+
     fn check(&self) -> Result<()> {
         let pos = [("mu", self.mu), ("r2", self.r2), ("sigma", self.sigma), ("b", self.b), ("omega_theta", self.omega_theta), ("density", self.density)];
         for (n, v) in pos {

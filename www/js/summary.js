@@ -44,6 +44,12 @@ export function makeSummary($, strips) {
     const list = an ? an.unstable_at_start || [] : [];
     un.hidden = list.length === 0;
     un.textContent = list.length ? `unstable already at the start of the sweep (${list.map((b) => modeLabel(an.branches[b].mode)).join('; ')}): its flutter lies below the range — lower “from”` : '';
+    // the crossings at a k outside the table (Rust's k_warnings: extrapolated aerodynamics)
+    const kw = $('k-outside');
+    const kl = an ? an.k_warnings || [] : [];
+    kw.hidden = kl.length === 0;
+    const kt = kl.length ? `outside the table's k: ${kl.join('; ')}` : '';
+    if (kw.textContent !== kt) kw.textContent = kt;
     strips.setMark(f ? f.k : null);
     const um = $('update-ms');
     if (Number.isFinite(store.ms)) {
