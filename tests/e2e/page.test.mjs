@@ -506,13 +506,13 @@ test('a flutter point at a k beyond the table is named on the page as the comman
   const short = path.join(tmp, 'ts-short.json');
   spawnSync(bin, ['generate', 'typical-section', '--k', '0,0.05,0.1,0.15,0.2', '-o', short]);
   const r = cli(['analyze', short, '--json']);
-  assert.equal(r.k_warnings.length, 1);
+  assert.ok(r.k_warnings.some((w) => w.startsWith('the onset')), r.k_warnings.join('; '));
   const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
   await page.setInputFiles('[data-testid=file-input]', short);
   await flutterChange(before);
   await page.waitForSelector('[data-testid=k-outside-table]:not([hidden])', { timeout: 30000 });
   const text = await page.textContent('[data-testid=k-outside-table]');
-  assert.ok(text.includes(r.k_warnings[0]), `${text} against ${r.k_warnings[0]}`);
+  for (const w of r.k_warnings) assert.ok(text.includes(w), `${text} against ${w}`);
   assert.match(text, /above the table's largest k = 0\.2/);
   await selectSample('goland.json');
   await page.waitForSelector('[data-testid=k-outside-table][hidden]', { state: 'attached', timeout: 30000 });
