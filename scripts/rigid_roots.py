@@ -49,3 +49,58 @@ for V, f06 in ((30.0, 0.00869013), (102.4138, 0.0297343)):
     v = [positive(V, k) - f06 for k in grid]
     hit = [grid[i] for i in range(len(grid) - 1) if v[i] * v[i + 1] < 0]
     print(f"  the f06's real root {f06} is the root at k_e = {hit[0]:.6f}" if hit else "  no k_e gives the f06's root")
+
+# The f06's whole real pair: mode 1 of the PK table and the negative root of its "LESS CRITICAL
+# REAL ROOTS" blocks (subcase 2), against the pair of the k = 0 equation; then the two-parameter
+# family Q^R(0) = Q^R(k1) + alpha (Q^R(k2) - Q^R(k1)), (Q^I/k)(0) likewise with beta, solved for
+# the (alpha, beta) that reproduce both f06 roots at each velocity: no fixed pair does.
+import re
+
+from scipy.optimize import least_squares
+
+f06 = (root / "tests/data/bah_plane/bah_plane_qhh.f06").read_text().split("\n")
+less = {}
+for i, ln in enumerate(f06):
+    if "LESS CRITICAL REAL ROOTS FOR LOOP" in ln:
+        mach, v = (float(x) for x in f06[i + 1].split()[:2])
+        if abs(mach - 0.2) < 1e-6:
+            vals = [float(r.split()[2]) for r in f06[i + 4:i + 8] if re.match(r"^\s+0\.0000\s", r) and float(r.split()[3]) == 0.0]
+            less[v] = vals
+pk = json.loads((root / "tests/data/bah_plane/bah_pk_f06.json").read_text())
+sc = next(s for s in pk["subcases"] if abs(s["mach"] - 0.2) < 1e-6)
+m1 = sc["modes"][0]
+R0, R1 = Q[0].real, Q[1].real
+D0, D1 = Q[0].imag / ks[0], Q[1].imag / ks[1]
+
+
+def pair(V, al, be):
+    qr, qik = R0 + al * (R1 - R0), D0 + be * (D1 - D0)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K - 0.5 * rho * V * V * qr), np.linalg.solve(M, rho * V * b * qik / 2)]])
+    e = np.linalg.eigvals(A)
+    return np.sort_complex(e[np.abs(e) < 0.3])
+
+
+print("\nthe f06's real pair (Mach 0.2), ours at k = 0 (natural cubic), and the (alpha, beta) that give the f06's:")
+x0 = [0.0, 0.0]
+for j, V in enumerate(m1["velocity"]):
+    if V > 340:
+        continue
+    near = [x for key, xs in less.items() if abs(key - V) < 1e-2 for x in xs if abs(x) < 1.0]
+    if not near:
+        continue
+    neg, pos = min(near, key=abs), m1["eigr"][j]
+    qr, qik = sR(0.0), sI(ks[0]) / ks[0]
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K - 0.5 * rho * V * V * qr), np.linalg.solve(M, rho * V * b * qik / 2)]])
+    e = np.linalg.eigvals(A)
+    small = np.sort(e[(np.abs(e) < 0.3 * V / 30) & (np.abs(e.imag) < 1e-9)].real)
+
+    def miss(x):
+        e2 = pair(V, *x)
+        return [(e2[0].real - neg) * 1e4, (e2[-1].real - pos) * 1e4] if len(e2) == 2 else [1e3, 1e3]
+
+    # (continued from the last velocity's solution: the family has other, far solutions)
+    r = least_squares(miss, x0, xtol=1e-14)
+    x0 = list(r.x)
+    if j % 7:
+        continue
+    print(f"  V = {V:7.2f}: f06 {neg:+.6f} {pos:+.6f} (sum {neg + pos:+.2e}, +root / V {pos / V:.4e}); ours {np.round(small, 5)}; alpha = {r.x[0]:+.5f}, beta = {r.x[1]:+.5f}")
