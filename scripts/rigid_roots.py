@@ -5,7 +5,10 @@ NumPy/SciPy evaluation of www/data/bah-plane.json (Mach 0.2, rho = 1.225), not f
     python3 scripts/rigid_roots.py
 
 prints, for 30 and 102.4 m/s, the k_c at which the two roots meet at p = 0, the roots for
-several k_e with |p| / sqrt(k_c - k_e), and the k_e that gives the f06's real root."""
+several k_e with |p| / sqrt(k_c - k_e), and the k_e that gives the f06's real root; then the
+f06's whole real pair (its PK table's mode 1 and its "LESS CRITICAL REAL ROOTS") against the pair
+of the k = 0 equation, and the (alpha, beta) of the k = 0 matrices that reproduce both f06 roots
+at each velocity."""
 import json
 import pathlib
 
