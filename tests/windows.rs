@@ -145,3 +145,31 @@ fn the_automatic_fit_passes_through_the_interpolated_table_at_its_exact_k() {
         assert!(err_plain > 10.0 * err || err_plain <= 1e-5 * size, "row {i}: the plain fit is already exact ({err_plain:e})");
     }
 }
+
+/// Where p-k has no flutter in the sweep (BAH, Mach 0.2, rho = 0.3, 60.6 to 1010 m/s; p-k's
+/// flutter is at 1097.8 m/s, just above) the automatic windows have none either. Their passes
+/// do not settle there: each moves the windows to a crossing of a fit tight elsewhere (k = 0.030,
+/// 0.72, 0.27), which the next pass, tight there, does not confirm; before, the twelfth pass's
+/// spurious onset at 64.7 m/s (k = 0.72, outside its windows [2, 4]) was the flutter point. With
+/// the sweep to 1200 m/s both find p-k's point.
+#[test]
+fn bah_auto_windows_report_no_flutter_where_pk_has_none() {
+    let m = sample("bah-plane.json");
+    let mut s = Settings::defaults(&m);
+    s.mach = Some(0.2);
+    s.sweep.density = 0.3;
+    s.sweep.from = 60.6;
+    s.sweep.to = 1010.0;
+    let mut pk = s.clone();
+    pk.method = Method::PK;
+    pk.windows = Windows::Full;
+    assert!(flutter::analyze(&m, &pk).unwrap().flutter_point().is_none(), "p-k has flutter below 1010 m/s");
+    let mut np = s.clone();
+    np.method = Method::NonPade;
+    np.windows = Windows::Auto;
+    let an = flutter::analyze(&m, &np).unwrap();
+    assert!(an.flutter_point().is_none(), "automatic windows: {:?} with windows {:?}", an.flutter_point(), an.windows);
+    assert!(an.notes.iter().any(|n| n.starts_with("automatic windows: the passes did not settle")), "{:?}", an.notes);
+    s.sweep.to = 1200.0;
+    auto_against_pk(&m, &s, "BAH Mach 0.2 rho 0.3 to 1200 m/s");
+}

@@ -95,6 +95,9 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
     // a bisection on the sweep for a root found unstable where its fit holds: (eigenvector,
     // stable end, unstable end)
     let mut search: Option<(DVector<C64>, f64, f64)> = None;
+    // the passes before the last (for a choice among them when the passes do not settle)
+    let mut earlier: Vec<Analysis> = Vec::new();
+    let mut settled = false;
     for pass in 2..=AUTO_PASSES {
         let (cond, fp) = match (an.flutter_point(), unstable_root_at_start(&an, st, block)) {
             (Some(f), _) => (Condition { velocity: f.velocity, density: f.density }, Some(f.p)),
@@ -123,6 +126,7 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
             last_exact = Some((e, k));
         }
         if next == w && next_exact == exact {
+            settled = true;
             break;
         }
         let mut next_exact = next_exact;
@@ -145,10 +149,35 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
         let (nsys, nan) = (nsys?, nan.ok_or_else(|| Error::Numeric("an automatic-window pass did not run".into()))?);
         w = next;
         sys = nsys;
-        an = nan;
+        earlier.push(std::mem::replace(&mut an, nan));
         exact = next_exact;
     }
-    Ok(an)
+    if settled || self_consistent(&an) {
+        return Ok(an);
+    }
+    // the passes did not settle (they cycle, each pass's windows moving to a flutter point
+    // that the next pass's fit, tight there, does not confirm) and the last pass's flutter point
+    // lies outside its own windows: the latest pass whose flutter point lies inside its
+    // windows, else the latest pass without a flutter point (a crossing every tight fit around
+    // it removed is the extrapolation of a fit tight elsewhere)
+    let last = earlier.len() + 1;
+    let pick = earlier.iter().rposition(self_consistent).or_else(|| earlier.iter().rposition(|a| a.flutter_point().is_none()));
+    let Some(i) = pick else { return Ok(an) };
+    let mut chosen = earlier.swap_remove(i);
+    chosen.notes.push(format!(
+        "automatic windows: the passes did not settle in {AUTO_PASSES} and the last one's flutter point lies outside its windows; the result is pass {} of {last}, {}",
+        i + 1,
+        if chosen.flutter_point().is_some() { "whose flutter point lies inside its windows" } else { "which has no flutter point (every other pass's lay outside its own windows)" }
+    ));
+    Ok(chosen)
+}
+
+/// A pass whose flutter point lies inside the window of the row that dominates its root (or at
+/// its exact point): the fit that found it holds there.
+fn self_consistent(an: &Analysis) -> bool {
+    let Some(f) = an.flutter_point() else { return false };
+    let inside = an.windows.get(f.mode).is_some_and(|&(lo, hi)| f.k >= lo * (1.0 - 1e-9) && f.k <= hi * (1.0 + 1e-9));
+    inside || an.exact_k.iter().any(|e| (e - f.k).abs() <= 1e-3 * f.k)
 }
 
 /// The exact point of the automatic windows converges when the flutter k it gives is within
