@@ -360,14 +360,17 @@ pub fn divergence_disagreements(an: &Analysis) -> Vec<String> {
     out
 }
 
-/// The flutter crossings (onsets and recoveries, every method) whose reduced frequency lies
-/// outside the table's tabulated k (`k_table`, ascending): there every method's aerodynamics
-/// are extrapolated (p-k and the k-method by the spline's end, the fits by their polynomial or
-/// rational form), so the methods may disagree by any amount and none is checked by the data.
-/// One line per crossing, with its velocity, its k and the table's range; empty when every
-/// crossing lies inside [k_first, k_last] (to a relative 1e-9).
-pub fn outside_table(an: &Analysis, k_table: &[f64]) -> Vec<String> {
+/// The flutter crossings whose reduced frequency lies where the method's aerodynamics are not
+/// checked by the data it was fitted to: outside the table's tabulated k (`k_table`,
+/// ascending), for every method (p-k and the k-method extrapolate the spline's end, the fits
+/// their own form), and, for a crossing on a structural root, outside the fit's own range: the
+/// window of the row that dominates the root for the non-Padé methods (its exact point counts
+/// as inside), the fit range for Padé and minimum-state. There the methods may disagree by any
+/// amount. One line per crossing, with its velocity, its k and the range it left; empty when
+/// every crossing lies inside (to a relative 1e-9).
+pub fn outside_fit(an: &Analysis, k_table: &[f64]) -> Vec<String> {
     let (Some(&k0), Some(&k1)) = (k_table.first(), k_table.last()) else { return vec![] };
+    let inside = |k: f64, (lo, hi): Window| k >= lo * (1.0 - 1e-9) && k <= hi * (1.0 + 1e-9);
     an.flutter
         .iter()
         .filter_map(|f| {
@@ -377,11 +380,26 @@ pub fn outside_table(an: &Analysis, k_table: &[f64]) -> Vec<String> {
             };
             let at = format!("the {kind} at velocity {} (mode {}) has k = {}", fmt_trim(f.velocity), f.mode, fmt_trim(f.k));
             if f.k > k1 * (1.0 + 1e-9) {
-                Some(format!("{at}, above the table's largest k = {}: its aerodynamics are extrapolated (extend the table to higher k)", fmt_trim(k1)))
-            } else if f.k < k0 * (1.0 - 1e-9) {
-                Some(format!("{at}, below the table's smallest k = {}: its aerodynamics are extrapolated (extend the table to lower k)", fmt_trim(k0)))
-            } else {
-                None
+                return Some(format!("{at}, above the table's largest k = {}: its aerodynamics are extrapolated (extend the table to higher k)", fmt_trim(k1)));
+            }
+            if f.k < k0 * (1.0 - 1e-9) {
+                return Some(format!("{at}, below the table's smallest k = {}: its aerodynamics are extrapolated (extend the table to lower k)", fmt_trim(k0)));
+            }
+            if f.rigid {
+                return None;
+            }
+            let range = |(lo, hi): Window| format!("[{}, {}]", fmt_trim(lo), fmt_trim(hi));
+            match an.method {
+                Method::NonPade | Method::NonPadeReal => {
+                    let w = *an.windows.get(f.mode)?;
+                    let exact = an.exact_k.iter().any(|e| (e - f.k).abs() <= 1e-3 * f.k);
+                    (!inside(f.k, w) && !exact).then(|| format!("{at}, outside the window {} of its row: the parabola extrapolates there", range(w)))
+                }
+                Method::Pade(_) | Method::MinState(_) => {
+                    let r = an.pade_range?;
+                    (!inside(f.k, r)).then(|| format!("{at}, outside the fit range {}: the fit extrapolates there", range(r)))
+                }
+                Method::PK | Method::K => None,
             }
         })
         .collect()

@@ -51,10 +51,10 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
     })
 }
 
-/// The flutter crossings whose k lies outside the analysed block's table
-/// ([`crate::flutter::outside_table`]).
+/// The flutter crossings at a k where the method's aerodynamics are not checked by the data
+/// ([`crate::flutter::outside_fit`]: outside the analysed block's table, or the fit's range).
 pub fn k_warnings(an: &Analysis, model: &Model) -> Vec<String> {
-    model.block_index(Some(an.mach)).map(|b| crate::flutter::outside_table(an, &model.aero[b].k)).unwrap_or_default()
+    model.block_index(Some(an.mach)).map(|b| crate::flutter::outside_fit(an, &model.aero[b].k)).unwrap_or_default()
 }
 
 /// The JSON report with every tracked root at every sweep point (`--json --roots`):

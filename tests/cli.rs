@@ -416,14 +416,19 @@ fn a_flutter_point_beyond_the_table_is_named() {
         assert!(w.iter().any(|s| s.contains("onset") && s.contains("above the table's largest k = 0.2")), "{method}: {w:?}");
         let table = String::from_utf8_lossy(&flutterlab(&["analyze", &short, "--method", method]).stdout).into_owned();
         assert!(table.contains("WARNING: the onset at velocity"), "{method}: {table}");
-        // the whole table: the flutter point (k about 0.3) is inside it; a crossing is named
-        // exactly when its k lies above k = 2 (the non-Padé method's low-speed recovery of the
-        // pitch root, where the sweep's first points have k up to 4.6 and its parabola
-        // extrapolates: named, not hidden)
+        // the whole table: the flutter point (k about 0.3) is inside it and inside every
+        // window; a crossing is named exactly when its k lies above k = 2 or, for the non-Padé
+        // method, outside the window of its row (its low-speed recovery of the pitch root,
+        // where the sweep's first points have k up to 4.6: named, not hidden)
         let v: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &full, "--method", method, "--json"]).stdout).unwrap();
+        let windows = v["windows"].as_array().unwrap().clone();
+        let outside = |f: &serde_json::Value| {
+            let k = f["k"].as_f64().unwrap();
+            let w = &windows[f["mode"].as_u64().unwrap() as usize];
+            k > 2.0 || (method == "nonpade" && (k < w[0].as_f64().unwrap() || k > w[1].as_f64().unwrap()))
+        };
         let named = v["k_warnings"].as_array().unwrap().len();
-        let above = v["flutter"].as_array().unwrap().iter().filter(|f| f["k"].as_f64().unwrap() > 2.0).count();
-        assert_eq!(named, above, "{method}: {}", v["k_warnings"]);
+        assert_eq!(named, v["flutter"].as_array().unwrap().iter().filter(|f| outside(f)).count(), "{method}: {}", v["k_warnings"]);
         assert!(v["flutter_point"]["k"].as_f64().unwrap() < 2.0);
         assert!(!v["k_warnings"].to_string().contains("onset"), "{method}: {}", v["k_warnings"]);
     }

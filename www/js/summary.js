@@ -44,12 +44,17 @@ export function makeSummary($, strips) {
     const list = an ? an.unstable_at_start || [] : [];
     un.hidden = list.length === 0;
     un.textContent = list.length ? `unstable already at the start of the sweep (${list.map((b) => modeLabel(an.branches[b].mode)).join('; ')}): its flutter lies below the range — lower “from”` : '';
-    // the crossings at a k outside the table (Rust's k_warnings: extrapolated aerodynamics)
+    // the crossings at a k the method's data does not check (Rust's k_warnings: outside the
+    // table, or the fit's window or range), one line each under a one-line head
     const kw = $('k-outside');
     const kl = an ? an.k_warnings || [] : [];
     kw.hidden = kl.length === 0;
-    const kt = kl.length ? `outside the table's k: ${kl.join('; ')}` : '';
-    if (kw.textContent !== kt) kw.textContent = kt;
+    const kkey = kl.join('\n');
+    if (kw.dataset.key !== kkey) {
+      kw.dataset.key = kkey;
+      $('k-outside-head').textContent = kl.length ? `${kl.length} crossing${kl.length > 1 ? 's' : ''} where the aerodynamics are extrapolated (not checked by the data)` : '';
+      $('k-outside-list').replaceChildren(...kl.map((t) => { const li = document.createElement('li'); li.textContent = t; return li; }));
+    }
     strips.setMark(f ? f.k : null);
     const um = $('update-ms');
     if (Number.isFinite(store.ms)) {
