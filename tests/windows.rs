@@ -173,3 +173,19 @@ fn bah_auto_windows_report_no_flutter_where_pk_has_none() {
     s.sweep.to = 1200.0;
     auto_against_pk(&m, &s, "BAH Mach 0.2 rho 0.3 to 1200 m/s");
 }
+
+/// The flap's closed loop at gain -0.4 (conditions in no file of the repository): a fit tight at
+/// the flutter k (0.22) gives an onset of the pitch root at 137 m/s, k = 0.72, far outside its
+/// windows, which a pass tight at 0.72 does not confirm; before, the passes cycled between the
+/// two and ended at +1.87 % in V, +3.04 % in omega from p-k. The refuted onset is left out and
+/// named in the notes, and the automatic windows land on p-k's point.
+#[test]
+fn closed_loop_auto_windows_leave_out_an_onset_a_tight_fit_refutes() {
+    let m = sample("typical-section-flap.json");
+    let mut s = Settings::defaults(&m);
+    s.closed_loop = true;
+    s.gain = Some(-0.4);
+    auto_against_pk(&m, &s, "typical section, flap loop at gain -0.4");
+    let an = flutter::analyze(&m, &s).unwrap();
+    assert!(an.notes.iter().any(|n| n.contains("not reported")), "{:?}", an.notes);
+}

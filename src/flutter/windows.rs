@@ -98,6 +98,8 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
     // the passes before the last (for a choice among them when the passes do not settle)
     let mut earlier: Vec<Analysis> = Vec::new();
     let mut settled = false;
+    // onsets a pass tight at their k did not confirm: (row, k)
+    let mut refuted: Vec<(usize, f64)> = Vec::new();
     for pass in 2..=AUTO_PASSES {
         let (cond, fp) = match (an.flutter_point(), unstable_root_at_start(&an, st, block)) {
             (Some(f), _) => (Condition { velocity: f.velocity, density: f.density }, Some(f.p)),
@@ -146,7 +148,17 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
             nsys = build_system(model, block, settings, &next);
             nan = Some(run_sweep_with(&mut engine, model, block, st, nsys.as_ref().map_err(Clone::clone)?, settings, next.clone(), pass)?);
         }
-        let (nsys, nan) = (nsys?, nan.ok_or_else(|| Error::Numeric("an automatic-window pass did not run".into()))?);
+        let (nsys, mut nan) = (nsys?, nan.ok_or_else(|| Error::Numeric("an automatic-window pass did not run".into()))?);
+        // the last pass's flutter point lay outside its own windows, and this pass's windows,
+        // tight at its k, have no onset of that row near it: refuted (an extrapolation of a fit
+        // tight elsewhere), and left out of every later pass
+        if let Some(f) = an.flutter_point().filter(|f| !inside_fit(&an, f)) {
+            let near = |g: &FlutterPoint| g.kind == CrossingKind::Onset && g.mode == f.mode && (g.k - f.k).abs() <= 0.1 * f.k;
+            if next.get(f.mode).is_some_and(|&(lo, hi)| f.k >= lo && f.k <= hi) && !nan.flutter.iter().any(near) {
+                refuted.push((f.mode, f.k));
+            }
+        }
+        strip_refuted(&mut nan, &refuted);
         w = next;
         sys = nsys;
         earlier.push(std::mem::replace(&mut an, nan));
@@ -175,9 +187,27 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
 /// A pass whose flutter point lies inside the window of the row that dominates its root (or at
 /// its exact point): the fit that found it holds there.
 fn self_consistent(an: &Analysis) -> bool {
-    let Some(f) = an.flutter_point() else { return false };
+    an.flutter_point().is_some_and(|f| inside_fit(an, f))
+}
+
+/// A crossing inside the window of the row that dominates its root, or at the exact point.
+fn inside_fit(an: &Analysis, f: &FlutterPoint) -> bool {
     let inside = an.windows.get(f.mode).is_some_and(|&(lo, hi)| f.k >= lo * (1.0 - 1e-9) && f.k <= hi * (1.0 + 1e-9));
     inside || an.exact_k.iter().any(|e| (e - f.k).abs() <= 1e-3 * f.k)
+}
+
+/// Leave out of a pass the onsets outside their windows that an earlier pass refuted (same row,
+/// k within 10 %), each named in the notes.
+fn strip_refuted(an: &mut Analysis, refuted: &[(usize, f64)]) {
+    let gone = |f: &FlutterPoint, an: &Analysis| f.kind == CrossingKind::Onset && !inside_fit(an, f) && refuted.iter().any(|&(m, k)| m == f.mode && (f.k - k).abs() <= 0.1 * k);
+    let (keep, drop): (Vec<FlutterPoint>, Vec<FlutterPoint>) = std::mem::take(&mut an.flutter).into_iter().partition(|f| !gone(f, an));
+    an.flutter = keep;
+    for f in drop {
+        an.notes.push(format!(
+            "automatic windows: the onset at velocity {:.6} (mode {}, k = {:.4}) lies outside its row's window and a pass with every window tight at its k had none there: an extrapolation of this fit, not reported",
+            f.velocity, f.mode, f.k
+        ));
+    }
 }
 
 /// The exact point of the automatic windows converges when the flutter k it gives is within
