@@ -138,6 +138,10 @@ pub struct Analysis {
     /// What did not converge but did not stop the analysis (a p-k root whose k still moved
     /// after [`pk::PK_MAX_ITERATIONS`] steps, named by root and velocity).
     pub notes: Vec<String>,
+    /// The branches already unstable at the sweep's start as judged by another pass of the
+    /// automatic windows (tight at those roots' k there; see `windows::auto_analysis`), which
+    /// the report's `unstable_at_start` then lists; None: judged on this analysis's own windows.
+    pub unstable_start: Option<Vec<usize>>,
 }
 
 impl Analysis {
@@ -314,6 +318,7 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
             System::MinState { fit } => Some((fit.iterations, fit.converged, fit.error)),
             _ => None,
         },
+        unstable_start: None,
     })
 }
 

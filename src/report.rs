@@ -96,6 +96,9 @@ pub fn to_json_with_roots(an: &Analysis, model: &Model) -> Value {
 /// fit range (its window for the non-Padé methods, the table for the others): see
 /// [`crate::flutter::unstable_at_start`].
 pub fn unstable_at_start(an: &Analysis, model: &Model) -> Vec<usize> {
+    if let Some(b) = &an.unstable_start {
+        return b.clone();
+    }
     crate::flutter::unstable_at_start(an, &crate::flutter::Structure::new(model), &an.windows)
 }
 

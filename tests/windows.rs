@@ -189,3 +189,31 @@ fn closed_loop_auto_windows_leave_out_an_onset_a_tight_fit_refutes() {
     let an = flutter::analyze(&m, &s).unwrap();
     assert!(an.notes.iter().any(|n| n.contains("not reported")), "{:?}", an.notes);
 }
+
+/// Goland's closed loop at gain -0.03, rho = 0.0012 slug/ft^3, 140.8 to 1266.9 ft/s (no file of
+/// the repository): p-k has the torsion-like root already unstable at the sweep's start and the
+/// bending root's onset at 495.96 ft/s. Before, the windows settled tight at the start's root
+/// (k = 2.05) and the automatic windows had no flutter point; now a second run of the passes
+/// without that root finds p-k's onset, and the start's root stays flagged as p-k flags it.
+#[test]
+fn auto_windows_find_the_flutter_point_beside_a_root_unstable_at_the_start() {
+    let g = sample("goland.json");
+    let mut s = Settings::defaults(&g);
+    s.closed_loop = true;
+    s.gain = Some(-0.03);
+    s.sweep.density = 0.0012;
+    s.sweep.from = 140.77;
+    s.sweep.to = 1266.9;
+    s.sweep.points = 60;
+    auto_against_pk(&g, &s, "Goland closed loop, gain -0.03, rho 0.0012");
+    let mut pk = s.clone();
+    pk.method = Method::PK;
+    pk.windows = Windows::Full;
+    let (ap, an) = (flutter::analyze(&g, &pk).unwrap(), flutter::analyze(&g, &s).unwrap());
+    let (up, ua) = (flutterlab::report::unstable_at_start(&ap, &g), flutterlab::report::unstable_at_start(&an, &g));
+    assert_eq!(up.len(), 1, "p-k: {up:?}");
+    assert_eq!(ua.len(), 1, "automatic windows: {ua:?}");
+    // the same root: the row that dominates it at the sweep's start
+    let row = |a: &flutter::Analysis, b: usize| flutter::dominant_row(&g.mass, &a.branches[b].roots[0].x);
+    assert_eq!(row(&an, ua[0]), row(&ap, up[0]));
+}

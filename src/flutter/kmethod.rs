@@ -184,6 +184,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
                 pade_range: None,
                 exact_k: vec![],
                 fit_info: None,
+                unstable_start: None,
             })
         }
         SweepKind::DynamicPressure => {
@@ -236,6 +237,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
                 pade_range: None,
                 exact_k: vec![],
                 fit_info: None,
+                unstable_start: None,
             })
         }
     }

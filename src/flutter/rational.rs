@@ -107,7 +107,9 @@ pub const RATIONAL_PASSES: usize = 6;
 /// `kf`'s: `kf` only starts the iteration. The exact points are interpolated from the table as p-k does (the settings'
 /// spline).
 pub fn rational_analysis(model: &Model, block: &AeroBlock, st: &Structure, settings: &Settings, kf: Option<f64>) -> Result<Analysis> {
-    let range = settings.pade_range.unwrap_or_else(|| pade_range_rule(model, block, &settings.sweep, range_lags(settings.method), kf));
+    let mut range = settings.pade_range.unwrap_or_else(|| pade_range_rule(model, block, &settings.sweep, range_lags(settings.method), kf));
+    // the default range widened once to the method's own flutter k when that lies above it
+    let mut widened = settings.pade_range.is_some();
     let w = full_windows(model, block);
     let mut exact = exact_start(settings, kf, range);
     // an exact point is two equations per entry: at most as many as the fit's coefficients
@@ -133,6 +135,20 @@ pub fn rational_analysis(model: &Model, block: &AeroBlock, st: &Structure, setti
             (Err(_), Some(prev)) => return Ok(prev),
         };
         an.exact_k = exact.clone();
+        // a flutter point above the default range is an extrapolation of the fit: the range
+        // takes the rule at that k ([`pade_range_rule`]) and the pass runs again, once; an onset
+        // the wider fit does not confirm goes, one it confirms stays
+        if let (Some(f), false) = (an.flutter_point(), widened) {
+            let wider = pade_range_rule(model, block, &settings.sweep, range_lags(settings.method), Some(f.k));
+            widened = true;
+            if f.k > range.1 * (1.0 + 1e-9) && wider.1 > range.1 {
+                range = (range.0, wider.1);
+                exact.retain(|&k| k >= range.0 && k <= range.1);
+                last = Some(an);
+                pass += 1;
+                continue;
+            }
+        }
         let next = an.flutter_point().map(|f| f.k).filter(|&k| k >= range.0 && k <= range.1);
         let (Some(k), true) = (next, settings.pade_exact) else { return Ok(an) };
         if pass >= RATIONAL_PASSES {

@@ -80,12 +80,59 @@ pub const AUTO_PASSES: usize = 12;
 /// when the windows and the exact point stop changing, at most [`AUTO_PASSES`]; the result is
 /// the last pass.
 pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, settings: &Settings) -> Result<Analysis> {
+    let an = auto_passes(model, block, st, settings, &[])?;
+    if an.flutter_point().is_some() {
+        return Ok(an);
+    }
+    // no flutter point, and the passes settled on a root already unstable at the sweep's start
+    // (its flutter lies below the range): the windows tight there judge that root, but a
+    // flutter point inside the range (another root's onset) lies where their fit extrapolates.
+    // The passes run again without the start's root; a flutter point inside its own windows is
+    // the result, and the start's roots, matched by their first root, stay flagged.
+    let starts = unstable_at_start(&an, st, &an.windows);
+    if starts.is_empty() {
+        return Ok(an);
+    }
+    // (the rows that dominate those roots: their onsets outside their windows are that root's
+    // instability seen through a fit tight elsewhere)
+    let mut exclude: Vec<usize> = starts.iter().map(|&b| dominant_mode(st, &an.branches[b].roots[0].x)).collect();
+    exclude.dedup();
+    let Ok(mut other) = auto_passes(model, block, st, settings, &exclude) else { return Ok(an) };
+    if !self_consistent(&other) {
+        return Ok(an);
+    }
+    let mut flagged = Vec::new();
+    for &b in &starts {
+        let p = an.branches[b].roots[0].p;
+        let near = other.branches.iter().enumerate().filter(|(_, br)| br.start == 0 && !br.roots.is_empty()).min_by(|x, y| (x.1.roots[0].p - p).norm().partial_cmp(&(y.1.roots[0].p - p).norm()).unwrap_or(std::cmp::Ordering::Equal));
+        if let Some((i, _)) = near {
+            if !flagged.contains(&i) {
+                flagged.push(i);
+            }
+        }
+    }
+    let k0: Vec<String> = starts.iter().map(|&b| format!("{:.4}", an.branches[b].roots[0].p.im * st.bref / an.sweep.condition(an.sweep.from).velocity)).collect();
+    other.notes.push(format!(
+        "automatic windows: {} root(s) already unstable at the sweep's start, judged by a pass with every window tight at their k there (k = {}); the flutter point and the other roots come from the passes tight at the flutter k, where the fit of those roots at the start extrapolates",
+        starts.len(),
+        k0.join(", ")
+    ));
+    other.unstable_start = Some(flagged);
+    Ok(other)
+}
+
+/// The passes of [`auto_analysis`]. With rows in `exclude` (those of roots already unstable at
+/// the start, judged by earlier passes) such a root does not place the windows, and onsets on
+/// those rows outside their windows are left out (named in the notes).
+fn auto_passes(model: &Model, block: &AeroBlock, st: &Structure, settings: &Settings, exclude: &[usize]) -> Result<Analysis> {
+    let ignore_start = !exclude.is_empty();
     let sw = &settings.sweep;
     let mut w = seed_windows(model, block, sw.reference_velocity());
     let mut sys = build_system(model, block, settings, &w)?;
     // each pass continues the roots of the last (the windows move as in a drag)
     let mut engine = Engine::new();
     let mut an = run_sweep_with(&mut engine, model, block, st, &sys, settings, w.clone(), 1)?;
+    strip_refuted(&mut an, &[], exclude);
     // the exact point of the last pass (None: plain least squares)
     let mut exact: Option<f64> = None;
     // the last exact point with the flutter k it gave
@@ -101,7 +148,8 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
     // onsets a pass tight at their k did not confirm: (row, k)
     let mut refuted: Vec<(usize, f64)> = Vec::new();
     for pass in 2..=AUTO_PASSES {
-        let (cond, fp) = match (an.flutter_point(), unstable_root_at_start(&an, st, block)) {
+        let start = if ignore_start { None } else { unstable_root_at_start(&an, st, block) };
+        let (cond, fp) = match (an.flutter_point(), start) {
             (Some(f), _) => (Condition { velocity: f.velocity, density: f.density }, Some(f.p)),
             (None, Some(p)) => (sw.condition(sw.from), Some(p)),
             (None, None) => match critical_search(&an, st, block, &w, &mut search) {
@@ -158,7 +206,7 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
                 refuted.push((f.mode, f.k));
             }
         }
-        strip_refuted(&mut nan, &refuted);
+        strip_refuted(&mut nan, &refuted, exclude);
         w = next;
         sys = nsys;
         earlier.push(std::mem::replace(&mut an, nan));
@@ -197,16 +245,15 @@ fn inside_fit(an: &Analysis, f: &FlutterPoint) -> bool {
 }
 
 /// Leave out of a pass the onsets outside their windows that an earlier pass refuted (same row,
-/// k within 10 %), each named in the notes.
-fn strip_refuted(an: &mut Analysis, refuted: &[(usize, f64)]) {
-    let gone = |f: &FlutterPoint, an: &Analysis| f.kind == CrossingKind::Onset && !inside_fit(an, f) && refuted.iter().any(|&(m, k)| m == f.mode && (f.k - k).abs() <= 0.1 * k);
+/// k within 10 %) or that lie on a row of `exclude`, each named in the notes.
+fn strip_refuted(an: &mut Analysis, refuted: &[(usize, f64)], exclude: &[usize]) {
+    let was_refuted = |f: &FlutterPoint| refuted.iter().any(|&(m, k)| m == f.mode && (f.k - k).abs() <= 0.1 * k);
+    let gone = |f: &FlutterPoint, an: &Analysis| f.kind == CrossingKind::Onset && !inside_fit(an, f) && (was_refuted(f) || exclude.contains(&f.mode));
     let (keep, drop): (Vec<FlutterPoint>, Vec<FlutterPoint>) = std::mem::take(&mut an.flutter).into_iter().partition(|f| !gone(f, an));
     an.flutter = keep;
     for f in drop {
-        an.notes.push(format!(
-            "automatic windows: the onset at velocity {:.6} (mode {}, k = {:.4}) lies outside its row's window and a pass with every window tight at its k had none there: an extrapolation of this fit, not reported",
-            f.velocity, f.mode, f.k
-        ));
+        let why = if was_refuted(&f) { "a pass with every window tight at its k had none there" } else { "its root is already unstable at the sweep's start" };
+        an.notes.push(format!("automatic windows: the onset at velocity {:.6} (mode {}, k = {:.4}) lies outside its row's window and {why}: an extrapolation of this fit, not reported", f.velocity, f.mode, f.k));
     }
 }
 
