@@ -161,3 +161,30 @@ fn a_dynamic_pressure_sweep_gives_the_velocity_sweeps_rational_point() {
     // at the same V, the density at flutter is the sweep's (to the fits' own tolerance)
     assert!(rel(g.density, f.density) < 1e-3, "{} vs {}", g.density, f.density);
 }
+
+/// Goland's closed loop at gain -0.03, rho = 0.0012 slug/ft^3, 140.8 to 1266.9 ft/s (no file of
+/// the repository), with a root already unstable at the sweep's start: the minimum-state fit on
+/// the default range had an onset at 151 ft/s, k = 1.91, above the range's top (1.8), 69.5 %
+/// below p-k's 495.96 ft/s; the range widened to that k confirms p-k's point instead. Padé
+/// n_L = 3 and 4 and ms:8 within 1 % of p-k there too.
+#[test]
+fn a_flutter_k_above_the_default_range_widens_it_and_is_judged_there() {
+    let g = goland();
+    let mut s = settings(&g, Method::PK, Windows::Full);
+    s.closed_loop = true;
+    s.gain = Some(-0.03);
+    s.sweep.density = 0.0012;
+    s.sweep.from = 140.77;
+    s.sweep.to = 1266.9;
+    s.sweep.points = 60;
+    let (vp, wp) = flutter_v(&g, &s);
+    for m in [Method::MinState(12), Method::MinState(8), Method::Pade(4), Method::Pade(3)] {
+        let mut r = s.clone();
+        r.method = m;
+        let an = flutter::analyze(&g, &r).unwrap();
+        let f = an.flutter_point().unwrap_or_else(|| panic!("{}: no flutter point", m.name()));
+        assert!(rel(f.velocity, vp) < 1e-2 && rel(f.frequency, wp) < 1e-2, "{}: {} ft/s, {} rad/s against p-k's {vp}, {wp} (range {:?})", m.name(), f.velocity, f.frequency, an.pade_range);
+        let range = an.pade_range.unwrap();
+        assert!(f.k >= range.0 && f.k <= range.1, "{}: k_F = {} outside {range:?}", m.name(), f.k);
+    }
+}
