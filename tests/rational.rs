@@ -170,13 +170,7 @@ fn a_dynamic_pressure_sweep_gives_the_velocity_sweeps_rational_point() {
 #[test]
 fn a_flutter_k_above_the_default_range_widens_it_and_is_judged_there() {
     let g = goland();
-    let mut s = settings(&g, Method::PK, Windows::Full);
-    s.closed_loop = true;
-    s.gain = Some(-0.03);
-    s.sweep.density = 0.0012;
-    s.sweep.from = 140.77;
-    s.sweep.to = 1266.9;
-    s.sweep.points = 60;
+    let s = goland_loop_unstable_at_start(&g, Method::PK, Windows::Full);
     let (vp, wp) = flutter_v(&g, &s);
     for m in [Method::MinState(12), Method::MinState(8), Method::Pade(4), Method::Pade(3)] {
         let mut r = s.clone();

@@ -198,13 +198,7 @@ fn closed_loop_auto_windows_leave_out_an_onset_a_tight_fit_refutes() {
 #[test]
 fn auto_windows_find_the_flutter_point_beside_a_root_unstable_at_the_start() {
     let g = sample("goland.json");
-    let mut s = Settings::defaults(&g);
-    s.closed_loop = true;
-    s.gain = Some(-0.03);
-    s.sweep.density = 0.0012;
-    s.sweep.from = 140.77;
-    s.sweep.to = 1266.9;
-    s.sweep.points = 60;
+    let s = goland_loop_unstable_at_start(&g, Method::NonPade, Windows::Auto);
     auto_against_pk(&g, &s, "Goland closed loop, gain -0.03, rho 0.0012");
     let mut pk = s.clone();
     pk.method = Method::PK;

@@ -24,6 +24,20 @@ pub fn settings(model: &Model, method: Method, windows: Windows) -> Settings {
     s
 }
 
+/// Goland's closed loop at gain -0.03, rho = 0.0012 slug/ft^3, 140.77 to 1266.9 ft/s in 60
+/// points: a condition in no file of the repository where p-k has a root already unstable at
+/// the sweep's start beside the bending root's onset at 495.96 ft/s.
+pub fn goland_loop_unstable_at_start(model: &Model, method: Method, windows: Windows) -> Settings {
+    let mut s = settings(model, method, windows);
+    s.closed_loop = true;
+    s.gain = Some(-0.03);
+    s.sweep.density = 0.0012;
+    s.sweep.from = 140.77;
+    s.sweep.to = 1266.9;
+    s.sweep.points = 60;
+    s
+}
+
 pub fn flutter_v(model: &Model, s: &Settings) -> (f64, f64) {
     let an = flutter::analyze(model, s).unwrap();
     let f = an.flutter_point().expect("a flutter point");
