@@ -78,9 +78,9 @@ pub fn study(base: &TypicalSection, name: &str, from: f64, to: f64, n: usize) ->
             let mut t = base.clone();
             t.set_param(name, value)?;
             // (the table reaches past the exact flutter k, as the generator's does)
-            let exact = t.cover_flutter_k();
+            t.cover_flutter_k();
             let scale = |u: f64, w: f64| (u / (t.b * t.omega_theta), w / t.omega_theta);
-            let exact = exact.map(|(u, w, _)| scale(u, w));
+            let exact = t.exact_flutter().ok().map(|(u, w, _)| scale(u, w));
             let nonpade = t.model().ok().and_then(|m| flutter::analyze(&m, &Settings::defaults(&m)).ok()).and_then(|an| an.flutter_point().map(|f| scale(f.velocity, f.frequency)));
             Ok(StudyPoint { value, exact, nonpade })
         })

@@ -121,24 +121,23 @@ impl TypicalSection {
     /// table (k to 2) stops below the flutter point of light sections stiff in pitch (mu under
     /// about 8 with sigma near 1 flutter at k above 2), where every method would extrapolate the
     /// aerodynamics. The generator applies it when no k list is given; a list unchanged when the
-    /// flutter k lies well inside it or there is no flutter. Returns the exact solve's
-    /// (U_F, omega_F, k_F) ([`TypicalSection::exact_flutter`]), None without one.
-    pub fn cover_flutter_k(&mut self) -> Option<(f64, f64, f64)> {
+    /// flutter k lies well inside it or there is no flutter. (The exact solve's grid is scanned
+    /// only above `k_last / COVER_KF`, a tenth of it for the default table.)
+    pub fn cover_flutter_k(&mut self) {
         let n = self.k.len();
         if n < 2 || self.check().is_err() {
-            return None;
+            return;
         }
-        let exact = self.exact_flutter().ok()?;
-        let step = self.k[n - 1] - self.k[n - 2];
-        let want = COVER_KF * exact.2;
+        let last = self.k[n - 1];
+        let Ok((_, _, kf)) = self.exact_scan(None, last / COVER_KF) else { return };
+        let step = last - self.k[n - 2];
+        let want = COVER_KF * kf;
         if step > 0.0 && want.is_finite() {
-            let last = self.k[n - 1];
             let extra = ((want - last) / step).ceil();
             for i in 1..=(extra.clamp(0.0, 10_000.0) as usize) {
                 self.k.push(last + i as f64 * step);
             }
         }
-        Some(exact)
     }
 
     fn check(&self) -> Result<()> {
@@ -314,6 +313,12 @@ impl TypicalSection {
     /// `K x = omega^2 [M + rho b^2 / (2 k^2) (Q(k) + Q_flap(k) h(i omega) shape^T)] x`, with
     /// `h` the loop's actuator, gain, law and sensor at `p = i omega` (exact at g = 0).
     pub fn exact_flutter_with(&self, ctl: Option<&crate::control::Control>) -> Result<(f64, f64, f64)> {
+        self.exact_scan(ctl, 0.0)
+    }
+
+    /// The zero-damping solve of [`TypicalSection::exact_flutter_with`] with its k grid
+    /// scanned from the top down to `k_stop` only (a crossing below it is not sought).
+    fn exact_scan(&self, ctl: Option<&crate::control::Control>, k_stop: f64) -> Result<(f64, f64, f64)> {
         self.check()?;
         let (m, kk) = self.structure();
         let mc = m.map(|x| C64::new(x, 0.0));
@@ -368,7 +373,7 @@ impl TypicalSection {
         let (k_hi, k_lo) = (3.0f64, 0.005f64);
         let grid: Vec<f64> = (0..ng).map(|i| k_hi * (k_lo / k_hi).powf(i as f64 / (ng - 1) as f64)).collect();
         let mut prev: Option<(f64, Vec<(f64, f64)>)> = None;
-        for &k in &grid {
+        for &k in grid.iter().take_while(|&&k| k >= k_stop) {
             let r = roots(k)?;
             if let Some((kp, rp)) = &prev {
                 if rp.len() == r.len() {
