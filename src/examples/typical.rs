@@ -121,15 +121,15 @@ impl TypicalSection {
     /// table (k to 2) stops below the flutter point of light sections stiff in pitch (mu under
     /// about 8 with sigma near 1 flutter at k above 2), where every method would extrapolate the
     /// aerodynamics. The generator applies it when no k list is given; a list unchanged when the
-    /// flutter k lies well inside it or there is no flutter. (The exact solve's grid is scanned
-    /// only above `k_last / COVER_KF`, a tenth of it for the default table.)
+    /// flutter k lies well inside it or there is no flutter. (The exact solve is scanned only
+    /// above `k_last / COVER_KF`, on a grid ten times coarser than its own, then refined.)
     pub fn cover_flutter_k(&mut self) {
         let n = self.k.len();
         if n < 2 || self.check().is_err() {
             return;
         }
         let last = self.k[n - 1];
-        let Ok((_, _, kf)) = self.exact_scan(None, last / COVER_KF) else { return };
+        let Ok((_, _, kf)) = self.exact_scan(None, last / COVER_KF, 400) else { return };
         let step = last - self.k[n - 2];
         let want = COVER_KF * kf;
         if step > 0.0 && want.is_finite() {
@@ -313,12 +313,13 @@ impl TypicalSection {
     /// `K x = omega^2 [M + rho b^2 / (2 k^2) (Q(k) + Q_flap(k) h(i omega) shape^T)] x`, with
     /// `h` the loop's actuator, gain, law and sensor at `p = i omega` (exact at g = 0).
     pub fn exact_flutter_with(&self, ctl: Option<&crate::control::Control>) -> Result<(f64, f64, f64)> {
-        self.exact_scan(ctl, 0.0)
+        self.exact_scan(ctl, 0.0, 4000)
     }
 
-    /// The zero-damping solve of [`TypicalSection::exact_flutter_with`] with its k grid
-    /// scanned from the top down to `k_stop` only (a crossing below it is not sought).
-    fn exact_scan(&self, ctl: Option<&crate::control::Control>, k_stop: f64) -> Result<(f64, f64, f64)> {
+    /// The zero-damping solve of [`TypicalSection::exact_flutter_with`] on a grid of `ng`
+    /// logarithmic k from 3 to 0.005, scanned from the top down to `k_stop` only (a crossing
+    /// below it is not sought).
+    fn exact_scan(&self, ctl: Option<&crate::control::Control>, k_stop: f64, ng: usize) -> Result<(f64, f64, f64)> {
         self.check()?;
         let (m, kk) = self.structure();
         let mc = m.map(|x| C64::new(x, 0.0));
@@ -369,7 +370,6 @@ impl TypicalSection {
             out.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
             Ok(out)
         };
-        let ng = 4000;
         let (k_hi, k_lo) = (3.0f64, 0.005f64);
         let grid: Vec<f64> = (0..ng).map(|i| k_hi * (k_lo / k_hi).powf(i as f64 / (ng - 1) as f64)).collect();
         let mut prev: Option<(f64, Vec<(f64, f64)>)> = None;
