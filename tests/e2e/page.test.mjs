@@ -511,6 +511,9 @@ test('a flutter point at a k beyond the table is named on the page as the comman
   await page.setInputFiles('[data-testid=file-input]', short);
   await flutterChange(before);
   await page.waitForSelector('[data-testid=k-outside-table]:not([hidden])', { timeout: 30000 });
+  assert.match(await page.textContent('#k-outside-head'), new RegExp(`^${r.k_warnings.length} crossing`));
+  await page.click('#k-outside-head');
+  await page.waitForFunction(() => document.querySelectorAll('#k-outside-list li').length > 0);
   const text = await page.textContent('[data-testid=k-outside-table]');
   for (const w of r.k_warnings) assert.ok(text.includes(w), `${text} against ${w}`);
   assert.match(text, /above the table's largest k = 0\.2/);

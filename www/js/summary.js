@@ -6,7 +6,17 @@ import { fmt, pct } from './units.js';
 import { velSI, presSI, vText, qText, wText, isQ, modeLabel } from './quantities.js';
 import { splineNote } from './sweep-form.js';
 
+let kWarnings = [];
+function fillKWarnings($) {
+  const list = $('k-outside-list');
+  const key = kWarnings.join('\n');
+  if (list.dataset.key === key) return;
+  list.dataset.key = key;
+  list.replaceChildren(...kWarnings.map((t) => { const li = document.createElement('li'); li.textContent = t; return li; }));
+}
+
 export function makeSummary($, strips) {
+  $('k-outside').addEventListener('toggle', () => { if ($('k-outside').open) fillKWarnings($); });
   const setField = (id, text, value) => {
     const el = $(id);
     el.textContent = text;
@@ -45,16 +55,15 @@ export function makeSummary($, strips) {
     un.hidden = list.length === 0;
     un.textContent = list.length ? `unstable already at the start of the sweep (${list.map((b) => modeLabel(an.branches[b].mode)).join('; ')}): its flutter lies below the range — lower “from”` : '';
     // the crossings at a k the method's data does not check (Rust's k_warnings: outside the
-    // table, or the fit's window or range), one line each under a one-line head
+    // table, or the fit's window or range): a one-line head, the lines themselves only while
+    // the list is open (a drag changes them at every frame)
     const kw = $('k-outside');
     const kl = an ? an.k_warnings || [] : [];
     kw.hidden = kl.length === 0;
-    const kkey = kl.join('\n');
-    if (kw.dataset.key !== kkey) {
-      kw.dataset.key = kkey;
-      $('k-outside-head').textContent = kl.length ? `${kl.length} crossing${kl.length > 1 ? 's' : ''} where the aerodynamics are extrapolated (not checked by the data)` : '';
-      $('k-outside-list').replaceChildren(...kl.map((t) => { const li = document.createElement('li'); li.textContent = t; return li; }));
-    }
+    const head = kl.length ? `${kl.length} crossing${kl.length > 1 ? 's' : ''} where the aerodynamics are extrapolated (not checked by the data)` : '';
+    if ($('k-outside-head').textContent !== head) $('k-outside-head').textContent = head;
+    kWarnings = kl;
+    if (kw.open) fillKWarnings($);
     strips.setMark(f ? f.k : null);
     const um = $('update-ms');
     if (Number.isFinite(store.ms)) {
