@@ -565,9 +565,7 @@ pub fn run(args: &[String]) -> Result<String> {
                     // the default table reaches past the analytic flutter point; a given list is kept
                     match given_k {
                         Some(k) => t.k = k,
-                        None => {
-                            t.cover_flutter_k();
-                        }
+                        None => t.cover_flutter_k(),
                     }
                     let model = t.model()?;
                     emit(&a, &model)

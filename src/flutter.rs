@@ -375,7 +375,6 @@ pub fn divergence_disagreements(an: &Analysis) -> Vec<String> {
 /// every crossing lies inside (to a relative 1e-9).
 pub fn outside_fit(an: &Analysis, k_table: &[f64]) -> Vec<String> {
     let (Some(&k0), Some(&k1)) = (k_table.first(), k_table.last()) else { return vec![] };
-    let inside = |k: f64, (lo, hi): Window| k >= lo * (1.0 - 1e-9) && k <= hi * (1.0 + 1e-9);
     an.flutter
         .iter()
         .filter_map(|f| {
@@ -397,17 +396,27 @@ pub fn outside_fit(an: &Analysis, k_table: &[f64]) -> Vec<String> {
             match an.method {
                 Method::NonPade | Method::NonPadeReal => {
                     let w = *an.windows.get(f.mode)?;
-                    let exact = an.exact_k.iter().any(|e| (e - f.k).abs() <= 1e-3 * f.k);
-                    (!inside(f.k, w) && !exact).then(|| format!("{at}, outside the window {} of its row: the parabola extrapolates there", range(w)))
+                    (!inside_fit(an, f)).then(|| format!("{at}, outside the window {} of its row: the parabola extrapolates there", range(w)))
                 }
                 Method::Pade(_) | Method::MinState(_) => {
                     let r = an.pade_range?;
-                    (!inside(f.k, r)).then(|| format!("{at}, outside the fit range {}: the fit extrapolates there", range(r)))
+                    (!inside_window(f.k, r)).then(|| format!("{at}, outside the fit range {}: the fit extrapolates there", range(r)))
                 }
                 Method::PK | Method::K => None,
             }
         })
         .collect()
+}
+
+/// k inside a window, to a relative 1e-9.
+fn inside_window(k: f64, (lo, hi): Window) -> bool {
+    k >= lo * (1.0 - 1e-9) && k <= hi * (1.0 + 1e-9)
+}
+
+/// A crossing of a non-Padé analysis inside the window of the row that dominates its root, or
+/// at its exact point (within a relative 1e-3): where the fit that found it holds.
+fn inside_fit(an: &Analysis, f: &FlutterPoint) -> bool {
+    an.windows.get(f.mode).is_some_and(|&w| inside_window(f.k, w)) || an.exact_k.iter().any(|e| (e - f.k).abs() <= 1e-3 * f.k)
 }
 
 /// Six significant digits without trailing zeros (2, 0.25, 3.28266).

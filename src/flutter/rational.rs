@@ -139,10 +139,10 @@ pub fn rational_analysis(model: &Model, block: &AeroBlock, st: &Structure, setti
         // takes the rule at that k ([`pade_range_rule`]) and the pass runs again, once; an onset
         // the wider fit does not confirm goes, one it confirms stays
         if let (Some(f), false) = (an.flutter_point(), widened) {
-            let wider = pade_range_rule(model, block, &settings.sweep, range_lags(settings.method), Some(f.k));
             widened = true;
-            if f.k > range.1 * (1.0 + 1e-9) && wider.1 > range.1 {
-                range = (range.0, wider.1);
+            let wider = (f.k > range.1 * (1.0 + 1e-9)).then(|| pade_range_rule(model, block, &settings.sweep, range_lags(settings.method), Some(f.k)).1);
+            if let Some(top) = wider.filter(|&top| top > range.1) {
+                range = (range.0, top);
                 exact.retain(|&k| k >= range.0 && k <= range.1);
                 last = Some(an);
                 pass += 1;

@@ -95,8 +95,7 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
     }
     // (the rows that dominate those roots: their onsets outside their windows are that root's
     // instability seen through a fit tight elsewhere)
-    let mut exclude: Vec<usize> = starts.iter().map(|&b| dominant_mode(st, &an.branches[b].roots[0].x)).collect();
-    exclude.dedup();
+    let exclude: Vec<usize> = starts.iter().map(|&b| dominant_mode(st, &an.branches[b].roots[0].x)).collect();
     let Ok(mut other) = auto_passes(model, block, st, settings, &exclude) else { return Ok(an) };
     if !self_consistent(&other) {
         return Ok(an);
@@ -236,12 +235,6 @@ fn auto_passes(model: &Model, block: &AeroBlock, st: &Structure, settings: &Sett
 /// its exact point): the fit that found it holds there.
 fn self_consistent(an: &Analysis) -> bool {
     an.flutter_point().is_some_and(|f| inside_fit(an, f))
-}
-
-/// A crossing inside the window of the row that dominates its root, or at the exact point.
-fn inside_fit(an: &Analysis, f: &FlutterPoint) -> bool {
-    let inside = an.windows.get(f.mode).is_some_and(|&(lo, hi)| f.k >= lo * (1.0 - 1e-9) && f.k <= hi * (1.0 + 1e-9));
-    inside || an.exact_k.iter().any(|e| (e - f.k).abs() <= 1e-3 * f.k)
 }
 
 /// Leave out of a pass the onsets outside their windows that an earlier pass refuted (same row,
