@@ -97,6 +97,26 @@ fn closed_loop_nonpade_over_a_tight_window_lies_within_half_a_percent_of_pk() {
     assert!(rel(vnp, vpk) < 5e-3, "acceleration sensor: non-Padé {vnp} vs p-k {vpk}");
 }
 
+/// p-k follows each root along the sweep (its start at the next velocity extrapolated from the
+/// last two): in closed loop, where the loop pulls the roots close together, its crossings are
+/// those of Padé n_L = 4, an independent route (the state space with lag and actuator states):
+/// one onset on the flap section and on Goland with its control surface, not the onsets and
+/// recoveries of a root taken for its neighbour from one sweep point to the next.
+#[test]
+fn closed_loop_pk_crossings_are_those_of_pade_4() {
+    let flap = flap_section().model().unwrap();
+    let goland = Goland { control_surface: true, ..Default::default() }.model().unwrap();
+    for (name, model) in [("flap section", &flap), ("Goland", &goland)] {
+        let pk = flutter::analyze(model, &closed(model, Method::PK, Windows::Full, None)).unwrap();
+        let pade = flutter::analyze(model, &closed(model, Method::Pade(4), Windows::Full, None)).unwrap();
+        let kinds = |an: &flutter::Analysis| an.flutter.iter().filter(|f| !f.rigid).map(|f| (f.kind, f.mode)).collect::<Vec<_>>();
+        assert_eq!(kinds(&pk), kinds(&pade), "{name}: p-k crossings {:?}, Padé 4 {:?}", pk.flutter.iter().map(|f| f.velocity).collect::<Vec<_>>(), pade.flutter.iter().map(|f| f.velocity).collect::<Vec<_>>());
+        for (a, b) in pk.flutter.iter().zip(&pade.flutter) {
+            assert!(rel(a.velocity, b.velocity) < 1e-3, "{name}: p-k {} vs Padé 4 {}", a.velocity, b.velocity);
+        }
+    }
+}
+
 #[test]
 fn gain_zero_reproduces_the_open_loop_in_every_method() {
     let model = Goland { control_surface: true, modes: 6, ..Default::default() }.model().unwrap();

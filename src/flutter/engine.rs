@@ -354,8 +354,9 @@ fn predictions(last: &[Root], before: Option<&[Root]>) -> Vec<C64> {
     }
 }
 
-/// Every point by the system's own solve (p-k continues each root from the previous velocity,
-/// with the reduced frequency held for roots of rows without an in-vacuo frequency).
+/// Every point by the system's own solve (p-k continues each root from the previous velocity:
+/// an elastic root from its p extrapolated over the last two velocities, a root of rows without
+/// an in-vacuo frequency with its reduced frequency held).
 pub(crate) fn sweep_points(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64]) -> Result<Vec<Vec<Root>>> {
     let mut points: Vec<Vec<Root>> = Vec::with_capacity(params.len());
     for (j, &s) in params.iter().enumerate() {
@@ -363,8 +364,28 @@ pub(crate) fn sweep_points(st: &Structure, sys: &System, sweep: &Sweep, params: 
             // p-k: an aerodynamically dominated (rigid-body) root keeps its reduced frequency
             // from one velocity to the next (p b / V nearly constant), an elastic root its p
             (Some(last), System::PK(_)) => {
-                let ratio = sweep.condition(s).velocity / sweep.condition(params[j - 1]).velocity;
-                Some(last.iter().map(|r| Root { p: if st.zero_frequency_dominated(&r.x) { r.p * ratio } else { r.p }, x: r.x.clone() }).collect::<Vec<_>>())
+                let (v, v1) = (sweep.condition(s).velocity, sweep.condition(params[j - 1]).velocity);
+                let ratio = v / v1;
+                // an elastic root continued along the sweep: extrapolated linearly from the last
+                // two velocities (the roots keep their order from point to point)
+                let before = (j >= 2).then(|| &points[j - 2]).filter(|b| b.len() == last.len());
+                let v2 = if j >= 2 { sweep.condition(params[j - 2]).velocity } else { v1 };
+                let slope = if before.is_some() && v1 != v2 { (v - v1) / (v1 - v2) } else { 0.0 };
+                Some(
+                    last.iter()
+                        .enumerate()
+                        .map(|(i, r)| Root {
+                            p: if st.zero_frequency_dominated(&r.x) {
+                                r.p * ratio
+                            } else if let Some(b) = before.filter(|_| slope.is_finite() && slope != 0.0) {
+                                r.p + (r.p - b[i].p) * slope
+                            } else {
+                                r.p
+                            },
+                            x: r.x.clone(),
+                        })
+                        .collect::<Vec<_>>(),
+                )
             }
             (Some(last), _) => Some(last.clone()),
             (None, _) => None,
