@@ -191,9 +191,14 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
     // the list at j - 1 was continued from the previous frame (index-aligned with it)
     let mut framed = false;
     let mut framed_before = false;
+    // the workspace of the segment: the quadratic of the point, the continuations' starts
+    let n = st.m.nrows();
+    let mut quad = Quadratic { m: DMatrix::zeros(n, n), b: DMatrix::zeros(n, n), k: DMatrix::zeros(n, n) };
+    let mut start_buf: Vec<DVector<C64>> = Vec::new();
+    let mut preds: Vec<C64> = Vec::new();
     for (j, &s) in params.iter().enumerate() {
         let c = sweep.condition(s);
-        let quad = System::nonpade_quadratic(st, fit, &c);
+        super::nonpade::quadratic_into(st, fit, &c, &mut quad);
         let mut got = None;
         let was_framed2 = framed_before;
         let was_framed = std::mem::replace(&mut framed, false);
@@ -207,54 +212,54 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
                 // previous point (the lists are kept in one order along the sweep)
                 let shift = j > 0 && was_framed && carried[j - 1].len() == fr.len() && frame[j - 1].len() == fr.len();
                 let shift2 = shift && j > 1 && was_framed2 && carried[j - 2].len() == fr.len() && frame[j - 2].len() == fr.len();
-                let preds: Vec<C64> = fr
-                    .iter()
-                    .enumerate()
-                    .map(|(i, r)| {
-                        if shift2 {
-                            r.p + (carried[j - 1][i].p - frame[j - 1][i].p) * 2.0 - (carried[j - 2][i].p - frame[j - 2][i].p)
-                        } else if shift {
-                            r.p + carried[j - 1][i].p - frame[j - 1][i].p
-                        } else {
-                            r.p
+                preds.clear();
+                preds.extend(fr.iter().enumerate().map(|(i, r)| {
+                    if shift2 {
+                        r.p + (carried[j - 1][i].p - frame[j - 1][i].p) * 2.0 - (carried[j - 2][i].p - frame[j - 2][i].p)
+                    } else if shift {
+                        r.p + carried[j - 1][i].p - frame[j - 1][i].p
+                    } else {
+                        r.p
+                    }
+                }));
+                // the eigenvectors moved the same way, carried over in this point's phase (into
+                // the segment's buffers)
+                if shift {
+                    while start_buf.len() < fr.len() {
+                        start_buf.push(DVector::zeros(n));
+                    }
+                    for (i, (r, x)) in fr.iter().zip(start_buf.iter_mut()).enumerate() {
+                        // (the difference at a neighbour and its phase factor to this point;
+                        // summed in place, in the order of the vector expression
+                        // r.x + 2 moved(j - 1) - moved(j - 2))
+                        let phase = |k: usize| {
+                            let c = frame[k][i].x.dotc(&r.x);
+                            if cabs(c) > 0.0 { c / cabs(c) } else { C64::new(1.0, 0.0) }
+                        };
+                        if x.len() != r.x.len() {
+                            *x = DVector::zeros(r.x.len());
                         }
-                    })
-                    .collect();
-                // the eigenvectors moved the same way, carried over in this point's phase
-                let starts: Option<Vec<DVector<C64>>> = shift.then(|| {
-                    fr.iter()
-                        .enumerate()
-                        .map(|(i, r)| {
-                            // (the difference at a neighbour and its phase factor to this point;
-                            // summed in place, in the order of the vector expression
-                            // r.x + 2 moved(j - 1) - moved(j - 2))
-                            let phase = |k: usize| {
-                                let c = frame[k][i].x.dotc(&r.x);
-                                if cabs(c) > 0.0 { c / cabs(c) } else { C64::new(1.0, 0.0) }
-                            };
-                            let mut x = r.x.clone();
-                            let (a1, b1, f1) = (&frame[j - 1][i].x, &carried[j - 1][i].x, phase(j - 1));
-                            if shift2 {
-                                let (a2, b2, f2) = (&frame[j - 2][i].x, &carried[j - 2][i].x, phase(j - 2));
-                                for t in 0..x.len() {
-                                    x[t] = (x[t] + (b1[t] - a1[t]) * f1 * C64::new(2.0, 0.0)) - (b2[t] - a2[t]) * f2;
-                                }
-                            } else {
-                                for t in 0..x.len() {
-                                    x[t] += (b1[t] - a1[t]) * f1;
-                                }
+                        x.copy_from(&r.x);
+                        let (a1, b1, f1) = (&frame[j - 1][i].x, &carried[j - 1][i].x, phase(j - 1));
+                        if shift2 {
+                            let (a2, b2, f2) = (&frame[j - 2][i].x, &carried[j - 2][i].x, phase(j - 2));
+                            for t in 0..x.len() {
+                                x[t] = (x[t] + (b1[t] - a1[t]) * f1 * C64::new(2.0, 0.0)) - (b2[t] - a2[t]) * f2;
                             }
-                            let nx = x.norm();
-                            if nx > 0.0 {
-                                x.iter_mut().for_each(|e| *e /= C64::new(nx, 0.0));
-                                x
-                            } else {
-                                r.x.clone()
+                        } else {
+                            for t in 0..x.len() {
+                                x[t] += (b1[t] - a1[t]) * f1;
                             }
-                        })
-                        .collect()
-                });
-                got = continue_roots(newton, &quad, &preds, starts.as_deref(), fr, st.omega_scale);
+                        }
+                        let nx = x.norm();
+                        if nx > 0.0 {
+                            x.iter_mut().for_each(|e| *e /= C64::new(nx, 0.0));
+                        } else {
+                            x.copy_from(&r.x);
+                        }
+                    }
+                }
+                got = continue_roots(newton, &quad, &preds, shift.then(|| &start_buf[..fr.len()]), fr, st.omega_scale);
                 if got.is_some() {
                     stats.from_frame += 1;
                     framed = true;

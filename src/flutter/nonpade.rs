@@ -6,12 +6,34 @@ use super::*;
 /// The non-Padé quadratic at a condition.
 pub(crate) fn quadratic(st: &Structure, fit: &NonPadeFit, c: &Condition) -> Quadratic {
     let n = st.m.nrows();
+    let z = || DMatrix::zeros(n, n);
+    let mut q = Quadratic { m: z(), b: z(), k: z() };
+    quadratic_into(st, fit, c, &mut q);
+    q
+}
+
+/// [`quadratic`] written into `q` (n x n matrices; the sweep engine fills one per sweep point
+/// and frame, allocated once).
+pub(crate) fn quadratic_into(st: &Structure, fit: &NonPadeFit, c: &Condition, q: &mut Quadratic) {
+    let n = st.m.nrows();
+    for a in [&mut q.m, &mut q.b, &mut q.k] {
+        if a.shape() != (n, n) {
+            *a = DMatrix::zeros(n, n);
+        }
+    }
     let h = 0.5 * c.density;
     let b = st.bref;
     let v = c.velocity;
-    // each matrix in one pass (the sweep builds one quadratic per point and frame)
-    let term = |s: &DMatrix<f64>, c: &DMatrix<C64>, f: f64| DMatrix::from_fn(n, n, |i, j| C64::new(s[(i, j)], 0.0) - c[(i, j)] * f);
-    Quadratic { m: term(&st.m, &fit.c2, h * b * b), b: term(&st.b, &fit.c1, h * b * v), k: term(&st.k, &fit.c0, h * v * v) }
+    // each matrix in one pass down the columns (both column-major)
+    let term = |out: &mut DMatrix<C64>, s: &DMatrix<f64>, c: &DMatrix<C64>, f: f64| {
+        for ((o, s), c) in out.as_mut_slice().iter_mut().zip(s.as_slice()).zip(c.as_slice()) {
+            // (as C64::new(s, 0.0) - c * f, to the sign of a zero)
+            *o = C64::new(s - c.re * f, 0.0 - c.im * f);
+        }
+    };
+    term(&mut q.m, &st.m, &fit.c2, h * b * b);
+    term(&mut q.b, &st.b, &fit.c1, h * b * v);
+    term(&mut q.k, &st.k, &fit.c0, h * v * v);
 }
 
 impl FlutterSystem for NonPadeFit {
