@@ -15,7 +15,12 @@
 // 4. The lab (2-DOF typical section): from an input event of mu to the frame that shows the
 //    new flutter point (the data made again by the generator, opened, analyzed, drawn), and to
 //    the exact solve's line beside it.
+// 5. The drag's apply without the page, for the host's speed at that minute: the same wasm in
+//    Node's V8 on one core, k_max of the flutter row across the tabular k as the mouse drag
+//    moves it, back to back and with 20 ms between applies (a drag's pace).
+import fs from 'node:fs';
 import path from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { chromium } from 'playwright-core';
 import { build } from './build.mjs';
 import { serve } from './serve.mjs';
@@ -137,3 +142,20 @@ console.log(`lab (2-DOF typical section), ${lab.shown.length} changes of mu: inp
 await ctx.close();
 await browser.close();
 s.server.close();
+
+// 5. the drag's apply without the page (Node, the same wasm)
+const { default: initWasm, Session } = await import(pathToFileURL(path.join(dist, 'pkg', 'flutterlab.js')).href);
+await initWasm({ module_or_path: await WebAssembly.compile(fs.readFileSync(path.join(dist, 'pkg', 'flutterlab_bg.wasm'))) });
+const ses = Session.fromJson(fs.readFileSync(path.join(dist, 'data', 'bah-plane.json'), 'utf8'), 'bah-plane.json');
+const view = ses.view();
+const row = ses.analyze().flutter_point?.mode ?? mode;
+const kmin = view.state.windows[row][0];
+const tab = view.k.filter((k) => k > kmin);
+const walk = [...tab.slice(1), ...tab.slice(1).reverse()];
+let step = 0;
+const applyOnce = () => { const t0 = performance.now(); ses.apply({ type: 'window', row, kmin, kmax: walk[step++ % walk.length] }); return performance.now() - t0; };
+for (let i = 0; i < 300; i++) applyOnce();
+const backToBack = Array.from({ length: 200 }, applyOnce);
+const paced = [];
+for (let i = 0; i < 60; i++) { await new Promise((r) => setTimeout(r, 20)); paced.push(applyOnce()); }
+console.log(`the drag's apply without the page (Node ${process.versions.node}, the same wasm, k_max of row ${row} across the tabular k): median ${median(backToBack).toFixed(2)} ms back to back, ${median(paced).toFixed(2)} ms with 20 ms between applies (the host's speed at this minute)`);
