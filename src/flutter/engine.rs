@@ -359,9 +359,9 @@ fn predictions(last: &[Root], before: Option<&[Root]>) -> Vec<C64> {
     }
 }
 
-/// Every point by the system's own solve (p-k continues each root from the previous velocity:
-/// an elastic root from its p extrapolated over the last two velocities, a root of rows without
-/// an in-vacuo frequency with its reduced frequency held).
+/// Every point by the system's own solve (p-k continues each root from the previous point: an
+/// elastic root from its p extrapolated over the last two points, a root of rows without an
+/// in-vacuo frequency with its reduced frequency held).
 pub(crate) fn sweep_points(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64]) -> Result<Vec<Vec<Root>>> {
     let mut points: Vec<Vec<Root>> = Vec::with_capacity(params.len());
     for (j, &s) in params.iter().enumerate() {
@@ -369,13 +369,13 @@ pub(crate) fn sweep_points(st: &Structure, sys: &System, sweep: &Sweep, params: 
             // p-k: an aerodynamically dominated (rigid-body) root keeps its reduced frequency
             // from one velocity to the next (p b / V nearly constant), an elastic root its p
             (Some(last), System::PK(_)) => {
-                let (v, v1) = (sweep.condition(s).velocity, sweep.condition(params[j - 1]).velocity);
-                let ratio = v / v1;
-                // an elastic root continued along the sweep: extrapolated linearly from the last
-                // two velocities (the roots keep their order from point to point)
+                let ratio = sweep.condition(s).velocity / sweep.condition(params[j - 1]).velocity;
+                // an elastic root continued along the sweep: extrapolated linearly in the swept
+                // parameter (velocity or dynamic pressure) from the last two points (the roots
+                // keep their order from point to point)
                 let before = (j >= 2).then(|| &points[j - 2]).filter(|b| b.len() == last.len());
-                let v2 = if j >= 2 { sweep.condition(params[j - 2]).velocity } else { v1 };
-                let slope = if before.is_some() && v1 != v2 { (v - v1) / (v1 - v2) } else { 0.0 };
+                let (s1, s2) = (params[j - 1], if j >= 2 { params[j - 2] } else { params[j - 1] });
+                let slope = if before.is_some() && s1 != s2 { (s - s1) / (s1 - s2) } else { 0.0 };
                 Some(
                     last.iter()
                         .enumerate()
