@@ -526,6 +526,12 @@ fn crossings(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64], branch
                     Some(k) => k,
                     None => continue,
                 };
+                // a root neutral to round-off at the first point of its branch was not unstable
+                // there: a sweep from zero dynamic pressure starts every undamped root at g = 0,
+                // and the air's damping after it is no recovery
+                if kind == CrossingKind::Recovery && j == 0 && ga.abs() < UNLOADED_G {
+                    continue;
+                }
                 let mut last = ra.clone();
                 let s = brent(
                     |s| {

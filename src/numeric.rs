@@ -16,8 +16,11 @@ pub fn cabs(z: C64) -> f64 {
     (z.re * z.re + z.im * z.im).sqrt()
 }
 
-/// Brent's method for a root of f on [a, b] with f(a) f(b) <= 0, to |b - a| <= tol |x|.
+/// Brent's method for a root of f on [a, b] with f(a) f(b) <= 0, to |b - a| <= tol |x|, and for
+/// a root within a millionth of the bracket's size of zero (a sweep from zero dynamic pressure),
+/// to tol times that millionth (|x| tol alone would never close the bracket at x = 0).
 pub fn brent<F: FnMut(f64) -> Result<f64>>(mut f: F, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, rtol: f64) -> Result<f64> {
+    let floor = 1e-6 * (a.abs() + b.abs());
     if fa == 0.0 {
         return Ok(a);
     }
@@ -43,7 +46,7 @@ pub fn brent<F: FnMut(f64) -> Result<f64>>(mut f: F, mut a: f64, mut b: f64, mut
             fb = fc;
             fc = fa;
         }
-        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * rtol * b.abs().max(1e-300);
+        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * rtol * b.abs().max(floor).max(1e-300);
         let xm = 0.5 * (c - b);
         if xm.abs() <= tol1 || fb == 0.0 {
             return Ok(b);

@@ -138,3 +138,30 @@ fn a_light_section_gets_a_table_past_its_flutter_k() {
     d.cover_flutter_k();
     assert_eq!(d.k, TypicalSection::default().k);
 }
+
+/// A dynamic-pressure sweep from zero, as the page's sweep of that kind starts: at q_D = 0 every
+/// undamped root has g = 0 to round-off, which is no recovery when the air then damps it, and
+/// p-k's refinement of a crossing next to q_D = 0 must close (it failed with "the bracket did not
+/// close" on this section, one of a random study's, in no file of the repository). The point
+/// (V, rho) of the velocity sweep's flutter lies on the dynamic-pressure sweep at that V: both
+/// sweeps must find it, p-k and non-Padé over full windows (one fit for both sweeps).
+#[test]
+fn a_dynamic_pressure_sweep_from_zero_finds_the_velocity_sweeps_flutter_point() {
+    let ts = TypicalSection { a: -0.305, x_theta: 0.248, mu: 57.42, r2: 0.392, sigma: 0.87, ..Default::default() };
+    let model = ts.model().unwrap();
+    let rho = ts.density;
+    for method in [Method::PK, Method::NonPade] {
+        let by_v = settings(&model, method, Windows::Full);
+        let (vf, _) = flutter_v(&model, &by_v);
+        let mut by_q = by_v.clone();
+        by_q.sweep.kind = flutterlab::model::SweepKind::DynamicPressure;
+        by_q.sweep.velocity = vf;
+        by_q.sweep.from = 0.0;
+        by_q.sweep.to = rho * vf * vf;
+        by_q.sweep.points = 60;
+        let an = flutter::analyze(&model, &by_q).unwrap_or_else(|e| panic!("{method:?}: {e}"));
+        assert!(an.flutter.iter().all(|f| f.dynamic_pressure > 1e-6 * by_q.sweep.to), "{method:?}: a crossing at q_D = 0: {:?}", an.flutter.iter().map(|f| f.dynamic_pressure).collect::<Vec<_>>());
+        let f = an.flutter_point().unwrap();
+        assert!(rel(f.density, rho) < 1e-6, "{method:?}: flutter density {} on the dynamic-pressure sweep at V = {vf}, {rho} on the velocity sweep", f.density);
+    }
+}
