@@ -373,19 +373,17 @@ pub(crate) fn sweep_points(st: &Structure, sys: &System, sweep: &Sweep, params: 
                 // an elastic root continued along the sweep: extrapolated linearly in the swept
                 // parameter (velocity or dynamic pressure) from the last two points (the roots
                 // keep their order from point to point)
-                let before = (j >= 2).then(|| &points[j - 2]).filter(|b| b.len() == last.len());
-                let (s1, s2) = (params[j - 1], if j >= 2 { params[j - 2] } else { params[j - 1] });
-                let slope = if before.is_some() && s1 != s2 { (s - s1) / (s1 - s2) } else { 0.0 };
+                let trend = (j >= 2)
+                    .then(|| (&points[j - 2], (s - params[j - 1]) / (params[j - 1] - params[j - 2])))
+                    .filter(|(before, slope)| before.len() == last.len() && slope.is_finite() && *slope != 0.0);
                 Some(
                     last.iter()
                         .enumerate()
                         .map(|(i, r)| Root {
-                            p: if st.zero_frequency_dominated(&r.x) {
-                                r.p * ratio
-                            } else if let Some(b) = before.filter(|_| slope.is_finite() && slope != 0.0) {
-                                r.p + (r.p - b[i].p) * slope
-                            } else {
-                                r.p
+                            p: match trend {
+                                _ if st.zero_frequency_dominated(&r.x) => r.p * ratio,
+                                Some((before, slope)) => r.p + (r.p - before[i].p) * slope,
+                                None => r.p,
                             },
                             x: r.x.clone(),
                         })
