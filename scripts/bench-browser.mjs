@@ -21,13 +21,14 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { chromium } from 'playwright-core';
 import { build } from './build.mjs';
 import { serve } from './serve.mjs';
 import { ensureNpm } from './lib.mjs';
 import { ensureChromium, CHROMIUM_ARGS } from './chromium.mjs';
 
 ensureNpm();
+// (imported once npm installed it: `npm run bench` on a fresh clone)
+const { chromium } = await import('playwright-core');
 const exe = ensureChromium();
 const dist = process.env.NO_BUILD ? path.resolve('dist') : build();
 const s = await serve(dist, 0);
