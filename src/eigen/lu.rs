@@ -10,7 +10,8 @@ use super::simd::C2;
 use num_complex::Complex64 as C64;
 
 /// Factor the n x n column-major matrix held as separate real and imaginary parts in place (L
-/// below the diagonal with a unit diagonal, U on and above it) with row interchanges recorded
+/// below the diagonal with a unit diagonal, U above it and the reciprocals of U's diagonal on
+/// it, which [`solve_split`] multiplies by) with row interchanges recorded
 /// in `piv`; the trailing update runs two rows at a time ([`super::simd`]), four with fused
 /// multiply-adds from order [`WIDE_FROM`] on x86_64 CPUs with AVX2 and FMA. A pivot smaller
 /// than `tiny` in the 1-norm of its entry is replaced by `tiny` (the matrix is singular to
@@ -213,6 +214,10 @@ unsafe fn pivot(pr: *mut f64, pi: *mut f64, n: usize, k: usize, piv: &mut [usize
             *pr.add(col + r) = a * inv.re - b * inv.im;
             *pi.add(col + r) = a * inv.im + b * inv.re;
         }
+        // U's diagonal is kept as its reciprocal: every solve multiplies by it (the later columns'
+        // updates do not read it)
+        *pr.add(col + k) = inv.re;
+        *pi.add(col + k) = inv.im;
     }
     regular
 }
@@ -254,7 +259,7 @@ unsafe fn solve_with(re: &[f64], im: &[f64], n: usize, piv: &[usize], br: &mut [
             }
         }
         for k in (0..n).rev() {
-            let q = C64::new(*xr.add(k), *xi.add(k)) / C64::new(*pr.add(k * n + k), *pi.add(k * n + k));
+            let q = C64::new(*xr.add(k), *xi.add(k)) * C64::new(*pr.add(k * n + k), *pi.add(k * n + k));
             *xr.add(k) = q.re;
             *xi.add(k) = q.im;
             if q.re != 0.0 || q.im != 0.0 {
@@ -298,10 +303,13 @@ mod tests {
         (*seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     }
 
-    /// max |P^T L U - A| of factors in place (L below the diagonal with a unit diagonal, U on
-    /// and above it) against the matrix they came from.
+    /// max |P^T L U - A| of factors in place (L below the diagonal with a unit diagonal, U
+    /// above it and the reciprocals of its diagonal on it) against the matrix they came from.
     fn plu_error(a0: &[C64], re: &[f64], im: &[f64], piv: &[usize], n: usize) -> f64 {
-        let a: Vec<C64> = re.iter().zip(im).map(|(r, i)| C64::new(*r, *i)).collect();
+        let mut a: Vec<C64> = re.iter().zip(im).map(|(r, i)| C64::new(*r, *i)).collect();
+        for k in 0..n {
+            a[k * n + k] = C64::new(1.0, 0.0) / a[k * n + k];
+        }
         // L U, then undo the interchanges in reverse order
         let mut lu = vec![C64::new(0.0, 0.0); n * n];
         for i in 0..n {
