@@ -75,6 +75,19 @@ fn check_model(model: &Model, mach: f64, density: Option<f64>, what: &str, pertu
     }
     if perturb > 0 {
         assert!(frames > 0, "{what}: no point was continued from the previous frame");
+        // the mouse's walk on the page: k_max of one row across every tabular k, down to just
+        // above its k_min and back up, one tabular k a frame (wide windows move the roots below
+        // the real axis far between frames, where the lists lose the frame's order)
+        let row = rnd(model.n());
+        let lo = w[row].0;
+        let up: Vec<f64> = ks.iter().copied().filter(|&k| k > lo).skip(1).collect();
+        for &hi in up.iter().rev().chain(up.iter()) {
+            w[row].1 = hi;
+            let sys = fit_for(model, bi, &w);
+            let a = full.sweep(&st, &sys, &s.sweep, &params).unwrap();
+            let b = eng.sweep(&st, &sys, &s.sweep, &params).unwrap();
+            same_roots(&a, &b, st.omega_scale, &format!("{what}, walk of row {row}, window {:?}", w[row]));
+        }
     }
 }
 

@@ -188,7 +188,8 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
     let band = LOWER_BAND * st.omega_scale;
     let mut stats = EngineStats::default();
     let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
-    // the list at j - 1 was continued from the previous frame (index-aligned with it)
+    // the list at j - 1 is in the previous frame's order at j - 1 (index-aligned with it: continued
+    // from it, or from or paired with a list that was)
     let mut framed = false;
     let mut framed_before = false;
     // the workspace of the segment: the quadratic of the point, the continuations' starts
@@ -207,70 +208,36 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
         // per frame is (the audit point), the others are continued
         let full_here = if frame.is_empty() { j == 0 } else { audit == Some(j) };
         if !full_here {
-            if let Some(fr) = frame.get(j) {
-                // the previous frame's root here, moved by what this frame changed at the
-                // previous point (the lists are kept in one order along the sweep)
-                let shift = j > 0 && was_framed && carried[j - 1].len() == fr.len() && frame[j - 1].len() == fr.len();
-                let shift2 = shift && j > 1 && was_framed2 && carried[j - 2].len() == fr.len() && frame[j - 2].len() == fr.len();
-                preds.clear();
-                preds.extend(fr.iter().enumerate().map(|(i, r)| {
-                    if shift2 {
-                        r.p + (carried[j - 1][i].p - frame[j - 1][i].p) * 2.0 - (carried[j - 2][i].p - frame[j - 2][i].p)
-                    } else if shift {
-                        r.p + carried[j - 1][i].p - frame[j - 1][i].p
-                    } else {
-                        r.p
-                    }
-                }));
-                // the eigenvectors moved the same way, carried over in this point's phase (into
-                // the segment's buffers)
-                if shift {
-                    while start_buf.len() < fr.len() {
-                        start_buf.push(DVector::zeros(n));
-                    }
-                    for (i, (r, x)) in fr.iter().zip(start_buf.iter_mut()).enumerate() {
-                        // (the difference at a neighbour and its phase factor to this point;
-                        // summed in place, in the order of the vector expression
-                        // r.x + 2 moved(j - 1) - moved(j - 2))
-                        let phase = |k: usize| {
-                            let c = frame[k][i].x.dotc(&r.x);
-                            if cabs(c) > 0.0 { c / cabs(c) } else { C64::new(1.0, 0.0) }
-                        };
-                        if x.len() != r.x.len() {
-                            *x = DVector::zeros(r.x.len());
-                        }
-                        x.copy_from(&r.x);
-                        let (a1, b1, f1) = (&frame[j - 1][i].x, &carried[j - 1][i].x, phase(j - 1));
-                        if shift2 {
-                            let (a2, b2, f2) = (&frame[j - 2][i].x, &carried[j - 2][i].x, phase(j - 2));
-                            for t in 0..x.len() {
-                                x[t] = (x[t] + (b1[t] - a1[t]) * f1 * C64::new(2.0, 0.0)) - (b2[t] - a2[t]) * f2;
-                            }
-                        } else {
-                            for t in 0..x.len() {
-                                x[t] += (b1[t] - a1[t]) * f1;
-                            }
-                        }
-                        let nx = x.norm();
-                        if nx > 0.0 {
-                            x.iter_mut().for_each(|e| *e /= C64::new(nx, 0.0));
-                        } else {
-                            x.copy_from(&r.x);
-                        }
-                    }
-                }
-                got = continue_roots(newton, &quad, &preds, shift.then(|| &start_buf[..fr.len()]), fr, st.omega_scale);
+            let fr = frame.get(j);
+            // the previous frame's root here, moved by what this frame changed at the previous
+            // point (the lists are kept in one order along the sweep)
+            let shift = fr.is_some_and(|fr| j > 0 && was_framed && carried[j - 1].len() == fr.len() && frame[j - 1].len() == fr.len());
+            let shift2 = shift && j > 1 && was_framed2 && carried[j - 2].len() == frame[j].len() && frame[j - 2].len() == frame[j].len();
+            // the frame first when its prediction is moved by this frame's change (or at the
+            // segment's start); once the lists are out of the frame's order (a root entered or
+            // left the band, or a full solve could not pair them), the previous point first,
+            // whose extrapolation along the sweep then predicts better than the unmoved frame
+            let frame_first = j == 0 || shift;
+            for attempt in 0..2 {
                 if got.is_some() {
-                    stats.from_frame += 1;
-                    framed = true;
+                    break;
                 }
-            }
-            if got.is_none() && j > 0 {
-                let prev = &carried[j - 1];
-                let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None });
-                got = continue_roots(newton, &quad, &preds, None, prev, st.omega_scale);
-                if got.is_some() {
-                    stats.continued += 1;
+                if (attempt == 0) == frame_first {
+                    let Some(fr) = fr else { continue };
+                    got = from_frame(newton, &quad, st, frame, &carried, fr, j, shift, shift2, &mut preds, &mut start_buf);
+                    if got.is_some() {
+                        stats.from_frame += 1;
+                        framed = true;
+                    }
+                } else if j > 0 {
+                    let prev = &carried[j - 1];
+                    let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None });
+                    got = continue_roots(newton, &quad, &preds, None, prev, st.omega_scale);
+                    if got.is_some() {
+                        stats.continued += 1;
+                        // (continued root by root from a list in the frame's order: still in it)
+                        framed = was_framed;
+                    }
                 }
             }
         }
@@ -286,8 +253,9 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
                 if let Some(order) = before.and_then(|prev| pairing(prev, &roots)) {
                     let mut taken: Vec<Option<Root>> = roots.into_iter().map(Some).collect();
                     roots = order.into_iter().filter_map(|i| taken[i].take()).collect();
-                    // the start now lists the roots in the previous frame's order
-                    framed = j == 0;
+                    // the list is now in the previous frame's order when the one it was paired
+                    // with was (at the segment's start, the frame's own)
+                    framed = j == 0 || was_framed;
                 }
                 roots
             }
@@ -295,6 +263,63 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
         carried.push(roots);
     }
     Ok((carried, stats))
+}
+
+/// The roots at point `j` continued from the previous frame's list `fr` there: predictions and
+/// starting eigenvectors moved by what this frame changed at the previous points (`shift`: at
+/// j - 1, `shift2`: at j - 2 too, quadratic extrapolation of the change), into the segment's
+/// buffers.
+#[allow(clippy::too_many_arguments)]
+fn from_frame(newton: &mut Newton, quad: &Quadratic, st: &Structure, frame: &[Vec<Root>], carried: &[Vec<Root>], fr: &[Root], j: usize, shift: bool, shift2: bool, preds: &mut Vec<C64>, start_buf: &mut Vec<DVector<C64>>) -> Option<Vec<Root>> {
+    let n = st.m.nrows();
+    preds.clear();
+    preds.extend(fr.iter().enumerate().map(|(i, r)| {
+        if shift2 {
+            r.p + (carried[j - 1][i].p - frame[j - 1][i].p) * 2.0 - (carried[j - 2][i].p - frame[j - 2][i].p)
+        } else if shift {
+            r.p + carried[j - 1][i].p - frame[j - 1][i].p
+        } else {
+            r.p
+        }
+    }));
+    // the eigenvectors moved the same way, carried over in this point's phase (into
+    // the segment's buffers)
+    if shift {
+        while start_buf.len() < fr.len() {
+            start_buf.push(DVector::zeros(n));
+        }
+        for (i, (r, x)) in fr.iter().zip(start_buf.iter_mut()).enumerate() {
+            // (the difference at a neighbour and its phase factor to this point;
+            // summed in place, in the order of the vector expression
+            // r.x + 2 moved(j - 1) - moved(j - 2))
+            let phase = |k: usize| {
+                let c = frame[k][i].x.dotc(&r.x);
+                if cabs(c) > 0.0 { c / cabs(c) } else { C64::new(1.0, 0.0) }
+            };
+            if x.len() != r.x.len() {
+                *x = DVector::zeros(r.x.len());
+            }
+            x.copy_from(&r.x);
+            let (a1, b1, f1) = (&frame[j - 1][i].x, &carried[j - 1][i].x, phase(j - 1));
+            if shift2 {
+                let (a2, b2, f2) = (&frame[j - 2][i].x, &carried[j - 2][i].x, phase(j - 2));
+                for t in 0..x.len() {
+                    x[t] = (x[t] + (b1[t] - a1[t]) * f1 * C64::new(2.0, 0.0)) - (b2[t] - a2[t]) * f2;
+                }
+            } else {
+                for t in 0..x.len() {
+                    x[t] += (b1[t] - a1[t]) * f1;
+                }
+            }
+            let nx = x.norm();
+            if nx > 0.0 {
+                x.iter_mut().for_each(|e| *e /= C64::new(nx, 0.0));
+            } else {
+                x.copy_from(&r.x);
+            }
+        }
+    }
+    continue_roots(newton, quad, preds, shift.then(|| &start_buf[..fr.len()]), fr, st.omega_scale)
 }
 
 /// Continue every reference root from its prediction; None when any check fails (see the
