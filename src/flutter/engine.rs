@@ -28,7 +28,9 @@
 //!    (a sweep continued from the previous frame) one point per frame is, in turn (the audit:
 //!    frame f solves point f modulo the number of points), so that over as many frames as there
 //!    are points every point has been checked by the full eigenproblem. The segments between them are independent, and run on
-//!    several threads on a native build for models of [`PARALLEL_MIN_ROWS`] rows or more.
+//!    several threads on a native build for models of [`PARALLEL_MIN_ROWS`] rows or more; a
+//!    drag on a smaller model (one thread) is one segment, so that a point whose continuation
+//!    from the frame fails falls back on the previous point rather than on a full solve.
 //!
 //! The continued roots equal the full solve's to Newton's tolerance (tests/engine.rs compares
 //! the two at every sweep point and over random window perturbations, to 1e-9).
@@ -126,7 +128,10 @@ impl Engine {
         // of each other: on a native build with several cores and a model large enough to pay
         // for a thread they run in parallel (the result does not depend on the split)
         // equal segments of at most SAFETY_INTERVAL points (so that threads share them evenly)
-        let nseg = params.len().div_ceil(SAFETY_INTERVAL).max(1);
+        // (a drag's segments start from the frame, not with a full solve: below
+        // PARALLEL_MIN_ROWS rows, where no thread takes a segment, the drag is one segment, so
+        // that only the sweep's first point has no previous point to fall back on)
+        let nseg = if !frame.is_empty() && n < PARALLEL_MIN_ROWS { 1 } else { params.len().div_ceil(SAFETY_INTERVAL).max(1) };
         let len = params.len().div_ceil(nseg).max(1);
         let segs: Vec<(usize, usize)> = (0..params.len()).step_by(len).map(|a| (a, (a + len).min(params.len()))).collect();
         let threads = if cfg!(target_arch = "wasm32") || n < PARALLEL_MIN_ROWS { 1 } else { self.threads_available() }.min(segs.len()).max(1);
@@ -192,6 +197,8 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
     // from it, or from or paired with a list that was)
     let mut framed = false;
     let mut framed_before = false;
+    // the last continuation tried from the frame failed its checks
+    let mut frame_failed = false;
     // the workspace of the segment: the quadratic of the point, the continuations' starts
     let n = st.m.nrows();
     let mut quad = Quadratic { m: DMatrix::zeros(n, n), b: DMatrix::zeros(n, n), k: DMatrix::zeros(n, n) };
@@ -217,7 +224,7 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
             // segment's start); once the lists are out of the frame's order (a root entered or
             // left the band, or a full solve could not pair them), the previous point first,
             // whose extrapolation along the sweep then predicts better than the unmoved frame
-            let frame_first = j == 0 || shift;
+            let frame_first = (j == 0 || shift) && !frame_failed;
             for attempt in 0..2 {
                 if got.is_some() {
                     break;
@@ -229,6 +236,7 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
                         stats.from_frame += 1;
                         framed = true;
                     }
+                    frame_failed = got.is_none();
                 } else if j > 0 {
                     let prev = &carried[j - 1];
                     let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None });
