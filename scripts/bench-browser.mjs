@@ -7,7 +7,8 @@
 //    into the middle of the load; LOAD_WAIT=selector measures that way).
 // 2. The live drag with the mouse: the flutter mode's strip (data-testid=window-strip-<i>) is
 //    grabbed right of its window, which moves k_max there, then dragged left and right across
-//    the tabular k; each frame that moved the window runs the page's one update (refit of that
+//    the tabular k, four times (REPS; about 48 updates, for a steadier median than two gave);
+//    each frame that moved the window runs the page's one update (refit of that
 //    row, the sweep continued from the previous frame, tracking, crossings, summary, plots, the
 //    live table row); data-testid=update-ms shows the round trip of each intent to the live
 //    worker and back (the apply in wasm, both structured clones, the wait for the worker).
@@ -82,7 +83,7 @@ let last = await readMs();
 await page.mouse.move(box.x + box.width - 8, y);
 await page.mouse.down();
 const steps = Number(process.env.STEPS || 40);
-for (let rep = 0; rep < 2; rep++) {
+for (let rep = 0; rep < Number(process.env.REPS || 4); rep++) {
   for (let j = 0; j <= steps; j++) {
     const u = rep % 2 === 0 ? 1 - j / steps : j / steps;
     await page.mouse.move(box.x + box.width * (0.45 + 0.55 * u) - 8, y);
