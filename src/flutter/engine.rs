@@ -11,7 +11,7 @@
 //! 1. **Convergence**: every carried root converges within [`CONTINUE_STEPS`] Newton steps.
 //! 2. **Reach**: each root lands nearer its prediction than [`CONTINUE_REACH`] of the distance
 //!    from the prediction to any root it could be taken for: the other carried roots'
-//!    predictions, and the band's lower edge below which roots are not carried. Predictions are
+//!    predictions (every root is carried, see 5). Predictions are
 //!    linear extrapolations over the last two points (roots paired by proximity), or in a drag
 //!    the previous frame's root at the same point moved by what this frame changed at the two
 //!    previous points (quadratic extrapolation of that change; p, and the eigenvector in this
@@ -19,10 +19,14 @@
 //! 3. **Eigenvector**: each root's eigenvector correlates with the one it continues (MAC at
 //!    least [`CONTINUE_MAC`]).
 //! 4. **Distinct roots**: no two carried roots converge onto one (within 1e-7 of their size).
-//! 5. **The count**: the engine carries every root above `-LOWER_BAND omega_scale` (the
-//!    physical roots, Im p > -1e-6 omega_scale, and those just below the real axis that could
-//!    rise into them); a continuation in which a root's Im p moves more than half that band
-//!    from the root it continues is too coarse for the count to be trusted.
+//! 5. **The count**: the engine carries every root of the quadratic, not only the physical
+//!    ones (Im p > -1e-6 omega_scale, the ones it reports), so that no root can enter the
+//!    physical half-plane unseen between two full solves: a band of roots just below the real
+//!    axis (0.1 omega_scale, as before 2026-12-17) missed a root of a typical section (a = 0.1,
+//!    mu = 60) that rose 1.5 to 1.8 rad/s a point from under the band to Re p = +41 between two
+//!    segment starts. Roots well below the axis (Im p under `-WATCH_BAND omega_scale`) are
+//!    followed to [`WATCH_TOL`]: they are watched, never reported, and a root that rises
+//!    above that line is continued to [`CONTINUE_TOL`] from there on.
 //! 6. **Safety interval**: the sweep is cut into equal segments of at most [`SAFETY_INTERVAL`]
 //!    points, and the first point of each is solved in full whatever the checks say. In a drag
 //!    (a sweep continued from the previous frame) one point per frame is, in turn (the audit:
@@ -47,8 +51,11 @@ pub const CONTINUE_STEPS: usize = 8;
 pub const CONTINUE_REACH: f64 = 0.25;
 /// The least MAC between a continued root's eigenvector and the one it continues.
 pub const CONTINUE_MAC: f64 = 0.9;
-/// Roots with Im p above `-LOWER_BAND omega_scale` are carried.
-pub const LOWER_BAND: f64 = 0.1;
+/// Roots predicted below `-WATCH_BAND omega_scale` are followed to [`WATCH_TOL`] only.
+pub const WATCH_BAND: f64 = 0.1;
+/// Relative tolerance of the roots well below the real axis (see [`WATCH_BAND`]): they are
+/// followed so that none rises unseen, and are not reported.
+pub const WATCH_TOL: f64 = 1e-8;
 /// At most this many sweep points between two where the full eigenproblem runs regardless of
 /// the checks.
 pub const SAFETY_INTERVAL: usize = 16;
@@ -190,7 +197,6 @@ impl Engine {
 /// One segment of the sweep: a full solve at its first point (in the order of the previous
 /// frame's roots there, when they pair up), then continuation (see the module's checks).
 fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: &[Vec<Root>], audit: Option<usize>) -> Result<Segment> {
-    let band = LOWER_BAND * st.omega_scale;
     let mut stats = EngineStats::default();
     let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
     // the list at j - 1 is in the previous frame's order at j - 1 (index-aligned with it: continued
@@ -221,8 +227,8 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
             let shift = fr.is_some_and(|fr| j > 0 && was_framed && carried[j - 1].len() == fr.len() && frame[j - 1].len() == fr.len());
             let shift2 = shift && j > 1 && was_framed2 && carried[j - 2].len() == frame[j].len() && frame[j - 2].len() == frame[j].len();
             // the frame first when its prediction is moved by this frame's change (or at the
-            // segment's start); once the lists are out of the frame's order (a root entered or
-            // left the band, or a full solve could not pair them), the previous point first,
+            // segment's start); once the lists are out of the frame's order (the count of finite
+            // roots changed, or a full solve could not pair them), the previous point first,
             // whose extrapolation along the sweep then predicts better than the unmoved frame
             let frame_first = (j == 0 || shift) && !frame_failed;
             for attempt in 0..2 {
@@ -254,7 +260,8 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
             None => {
                 stats.full += 1;
                 let ps = quad.eigenvalues()?;
-                let mut roots: Vec<Root> = ps.into_iter().filter(|p| p.im > -band).map(|p| Root { p, x: quad.eigenvector(p) }).collect();
+                // (every finite root: see the module's check 5)
+                let mut roots: Vec<Root> = ps.into_iter().filter(|p| p.re.is_finite() && p.im.is_finite()).map(|p| Root { p, x: quad.eigenvector(p) }).collect();
                 // in the order of the previous point's list (or at the segment's start, of the
                 // previous frame's), when the roots pair up
                 let before = if j > 0 { carried.last() } else { frame.first() };
@@ -333,21 +340,24 @@ fn from_frame(newton: &mut Newton, quad: &Quadratic, st: &Structure, frame: &[Ve
 /// Continue every reference root from its prediction; None when any check fails (see the
 /// module's list).
 fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: Option<&[DVector<C64>]>, refs: &[Root], scale: f64) -> Option<Vec<Root>> {
-    let band = LOWER_BAND * scale;
+    let watch = -WATCH_BAND * scale;
     let mut out: Vec<Root> = Vec::with_capacity(refs.len());
     newton.load(quad);
     for (i, (pred, r)) in preds.iter().zip(refs).enumerate() {
-        let (p, x, _) = newton.root_loaded(*pred, starts.map_or(&r.x, |s| &s[i]), CONTINUE_TOL, CONTINUE_STEPS)?;
-        // nearer the prediction than a quarter of the way to any root it could be taken for:
-        // the other predictions, and the roots below the band that are not carried
-        let others = preds.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| cabs(q - pred)).fold(pred.im + band, |a, b| if b < a { b } else { a });
+        let tol = if pred.im < watch && r.p.im < watch { WATCH_TOL } else { CONTINUE_TOL };
+        let (mut p, mut x, _) = newton.root_loaded(*pred, starts.map_or(&r.x, |s| &s[i]), tol, CONTINUE_STEPS)?;
+        // a watched root that converged above the line is taken on to full tolerance
+        if tol == WATCH_TOL && p.im >= watch {
+            (p, x, _) = newton.root_loaded(p, &x, CONTINUE_TOL, CONTINUE_STEPS)?;
+        }
+        // nearer the prediction than a quarter of the way to any other root's prediction (every
+        // root is carried)
+        let others = preds.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| cabs(q - pred)).fold(f64::INFINITY, |a, b| if b < a { b } else { a });
         if cabs(p - pred) > CONTINUE_REACH * others || mac(&x, &r.x) < CONTINUE_MAC {
             return None;
         }
-        if (p.im - r.p.im).abs() > 0.5 * band || {
-            let near = 1e-7 * (cabs(p) + 1e-3 * scale);
-            out.iter().any(|o| cabs(o.p - p) <= near)
-        } {
+        let near = 1e-7 * (cabs(p) + 1e-3 * scale);
+        if out.iter().any(|o| cabs(o.p - p) <= near) {
             return None;
         }
         out.push(Root { p, x });
