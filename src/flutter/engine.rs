@@ -286,7 +286,6 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
 /// buffers.
 #[allow(clippy::too_many_arguments)]
 fn from_frame(newton: &mut Newton, quad: &Quadratic, st: &Structure, frame: &[Vec<Root>], carried: &[Vec<Root>], fr: &[Root], j: usize, shift: bool, shift2: bool, preds: &mut Vec<C64>, start_buf: &mut Vec<DVector<C64>>) -> Option<Vec<Root>> {
-    let n = st.m.nrows();
     preds.clear();
     preds.extend(fr.iter().enumerate().map(|(i, r)| {
         if shift2 {
@@ -300,8 +299,9 @@ fn from_frame(newton: &mut Newton, quad: &Quadratic, st: &Structure, frame: &[Ve
     // the eigenvectors moved the same way, carried over in this point's phase (into
     // the segment's buffers)
     if shift {
+        // (sized to each reference root's eigenvector below)
         while start_buf.len() < fr.len() {
-            start_buf.push(DVector::zeros(n));
+            start_buf.push(DVector::zeros(0));
         }
         for (i, (r, x)) in fr.iter().zip(start_buf.iter_mut()).enumerate() {
             // (the difference at a neighbour and its phase factor to this point;
@@ -344,10 +344,10 @@ fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: 
     let mut out: Vec<Root> = Vec::with_capacity(refs.len());
     newton.load(quad);
     for (i, (pred, r)) in preds.iter().zip(refs).enumerate() {
-        let tol = if pred.im < watch && r.p.im < watch { WATCH_TOL } else { CONTINUE_TOL };
-        let (mut p, mut x, _) = newton.root_loaded(*pred, starts.map_or(&r.x, |s| &s[i]), tol, CONTINUE_STEPS)?;
+        let watched = pred.im < watch && r.p.im < watch;
+        let (mut p, mut x, _) = newton.root_loaded(*pred, starts.map_or(&r.x, |s| &s[i]), if watched { WATCH_TOL } else { CONTINUE_TOL }, CONTINUE_STEPS)?;
         // a watched root that converged above the line is taken on to full tolerance
-        if tol == WATCH_TOL && p.im >= watch {
+        if watched && p.im >= watch {
             (p, x, _) = newton.root_loaded(p, &x, CONTINUE_TOL, CONTINUE_STEPS)?;
         }
         // nearer the prediction than a quarter of the way to any other root's prediction (every
