@@ -33,10 +33,12 @@ export class Settle {
       this.staleSensitivity();
     }
     if (this.held()) { this.after = ms; return; }
-    this.timer = setTimeout(() => this.settled(), ms);
+    this.timer = setTimeout(() => this.settled(ms), ms);
   }
 
-  settled() {
+  settled(ms) {
+    // a strip grabbed while the timer ran: the rows wait for its release
+    if (this.held()) { this.after = ms; return; }
     const rows = this.rows(this.resume, this.resume.has('sensitivity'));
     this.resume.clear();
     this.request(rows);
@@ -46,7 +48,8 @@ export class Settle {
   released() {
     if (!this.after) return;
     clearTimeout(this.timer);
-    this.timer = setTimeout(() => this.settled(), this.after);
+    const ms = this.after;
+    this.timer = setTimeout(() => this.settled(ms), ms);
     this.after = 0;
   }
 }
