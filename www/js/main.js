@@ -50,6 +50,8 @@ const settler = new Settle({
 });
 const live = new Live(rpc, onResult, onRefused, (kinds) => fit.want(kinds));
 window.flutterlab = store; // for tests and the console: the store (info, view, result)
+// (for the benchmark: intents applied in the live worker without the page, their times)
+store.replay = (intents, gap = 0) => rpc.call('replay', intents, gap);
 store.slowest = slowest;
 
 function busy() { document.body.dataset.live = live.idle ? 'idle' : 'busy'; }

@@ -60,6 +60,24 @@ const ops = {
     r.worker_ms = performance.now() - t0;
     return r;
   },
+  // (for the benchmark: these intents applied in turn, back to back or `gap` ms apart, in this
+  // worker; the apply times in ms. The state is put back afterwards.)
+  replay: async (intents, gap) => {
+    const s = need();
+    const state = s.view().state;
+    const times = [];
+    try {
+      for (const intent of intents) {
+        if (gap) await new Promise((r) => setTimeout(r, gap));
+        const t0 = performance.now();
+        s.apply(intent);
+        times.push(performance.now() - t0);
+      }
+    } finally {
+      s.apply({ type: 'state', state });
+    }
+    return times;
+  },
   // a table row at a given state (the live worker's): the state is applied first when it differs
   method: (name, closed, state) => at(state).analyzeMethod(name, closed),
   fit: (i, j, points) => need().fitCurves(i, j, points),
@@ -84,15 +102,19 @@ function moved(v) {
   return b && b.re && b.re.buffer instanceof ArrayBuffer ? [b.re.buffer] : [];
 }
 
-self.onmessage = async (e) => {
+// one call at a time, in the order sent (`replay` waits between its applies)
+let queue = Promise.resolve();
+self.onmessage = (e) => {
   const { id, op, args } = e.data;
   if (op === 'boot') ready = init({ module_or_path: args[0] });
-  try {
-    if (!ready) throw new Error(`${op} before the worker was booted`);
-    await ready;
-    const value = op === 'boot' ? true : ops[op](...args);
-    self.postMessage({ id, ok: true, value }, moved(value));
-  } catch (err) {
-    self.postMessage({ id, ok: false, error: describe(err) });
-  }
+  queue = queue.then(async () => {
+    try {
+      if (!ready) throw new Error(`${op} before the worker was booted`);
+      await ready;
+      const value = op === 'boot' ? true : await ops[op](...args);
+      self.postMessage({ id, ok: true, value }, moved(value));
+    } catch (err) {
+      self.postMessage({ id, ok: false, error: describe(err) });
+    }
+  });
 };
