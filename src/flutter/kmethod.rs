@@ -148,9 +148,11 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
     let interp = Interpolant::new(&block.k, &block.q, settings.spline);
     let n = model.n();
     let windows = full_windows(model, block);
-    match sweep.kind {
+    let params = sweep.values();
+    let divergence = static_divergence(model, &st, &interp, sweep, &params)?;
+    // the crossings, and in a velocity sweep the branches with each root's k
+    let (branches, branch_params, flutter) = match sweep.kind {
         SweepKind::Velocity => {
-            let divergence = static_divergence(model, &st, &interp, sweep, &sweep.values())?;
             let ks = KSolver { st: &st, interp, density: sweep.density };
             let res = ksweep(&ks, block)?;
             let mut flutter: Vec<FlutterPoint> = res
@@ -165,27 +167,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
                 .iter()
                 .map(|br| br.roots.iter().enumerate().map(|(j, r)| r.p.im * st.bref / res.grid[br.start + j]).collect())
                 .collect();
-            Ok(Analysis {
-                closed_loop: st.control.is_some(),
-                method: Method::K,
-                spline: settings.spline,
-                mach: block.mach,
-                order: n,
-                windows,
-                sweep: sweep.clone(),
-                params: sweep.values(),
-                branches: res.branches,
-                branch_params,
-                flutter,
-                divergence,
-                root_divergence: vec![],
-                notes: vec![],
-                window_passes: 1,
-                pade_range: None,
-                exact_k: vec![],
-                fit_info: None,
-                unstable_start: None,
-            })
+            (res.branches, branch_params, flutter)
         }
         SweepKind::DynamicPressure => {
             let v = sweep.velocity;
@@ -199,7 +181,6 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
                     .map(|(k, r, kind, b)| point(&st, rho, *k, r, *kind, *b))
                     .min_by(|a, b| a.velocity.partial_cmp(&b.velocity).unwrap_or(std::cmp::Ordering::Equal)))
             };
-            let params = sweep.values();
             let mut flutter = Vec::new();
             let h = |fp: &Option<FlutterPoint>| fp.as_ref().map(|f| f.velocity - v);
             let mut prev: Option<(f64, f64)> = None;
@@ -217,28 +198,28 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
                 }
                 prev = hv.map(|x| (q, x));
             }
-            let divergence = static_divergence(model, &st, &interp, sweep, &params)?;
-            Ok(Analysis {
-                closed_loop: st.control.is_some(),
-                method: Method::K,
-                spline: settings.spline,
-                mach: block.mach,
-                order: n,
-                windows,
-                sweep: sweep.clone(),
-                params,
-                branches: vec![],
-                branch_params: vec![],
-                divergence,
-                flutter,
-                root_divergence: vec![],
-                notes: vec![],
-                window_passes: 1,
-                pade_range: None,
-                exact_k: vec![],
-                fit_info: None,
-                unstable_start: None,
-            })
+            (vec![], vec![], flutter)
         }
-    }
+    };
+    Ok(Analysis {
+        closed_loop: st.control.is_some(),
+        method: Method::K,
+        spline: settings.spline,
+        mach: block.mach,
+        order: n,
+        windows,
+        sweep: sweep.clone(),
+        params,
+        branches,
+        branch_params,
+        flutter,
+        divergence,
+        root_divergence: vec![],
+        notes: vec![],
+        window_passes: 1,
+        pade_range: None,
+        exact_k: vec![],
+        fit_info: None,
+        unstable_start: None,
+    })
 }
