@@ -79,6 +79,7 @@ const y = box.y + box.height / 2;
 const drag = [];
 const fulls = [];
 const inWorker = [];
+const windows = [];
 let last = await readMs();
 await page.mouse.move(box.x + box.width - 8, y);
 await page.mouse.down();
@@ -88,26 +89,27 @@ for (let rep = 0; rep < Number(process.env.REPS || 4); rep++) {
     const u = rep % 2 === 0 ? 1 - j / steps : j / steps;
     await page.mouse.move(box.x + box.width * (0.45 + 0.55 * u) - 8, y);
     const ms = await readMs();
-    if (ms !== last) { drag.push(parseFloat(ms)); fulls.push(Number(ms.split('|')[1])); inWorker.push(Number(ms.split('|')[2])); }
+    if (ms !== last) {
+      drag.push(parseFloat(ms)); fulls.push(Number(ms.split('|')[1])); inWorker.push(Number(ms.split('|')[2]));
+      // (the window this update computed, for the replay below)
+      windows.push(await page.evaluate((i) => window.flutterlab.view.state.windows[i], mode));
+    }
     last = ms;
   }
 }
 await page.mouse.up();
 
-// 2b. the drag's applies in the page's live worker without the round trip or the page's
-// drawing: k_max of the flutter row across the tabular k (the Node part's walk, 5.), back to
-// back and 20 ms apart (a drag's pace: the worker sleeps between frames), once the rows the
-// drag held back are computed (the table's worker would share the cores)
+// 2b. the drag's own intents (the windows of its updates, in order) applied again in the page's
+// live worker without the round trip or the page's drawing, back to back and 20 ms apart (a
+// drag's pace: the worker sleeps between frames), once the rows the drag held back are
+// computed (the table's worker would share the cores)
 await page.waitForFunction(() => !document.querySelector('#table-status').textContent && document.body.dataset.live === 'idle', null, { timeout: 300000 });
-const inPage = await page.evaluate(async (mode) => {
+const inPage = await page.evaluate(async ({ mode, windows }) => {
   const st = window.flutterlab;
-  const kmin = st.view.state.windows[mode][0];
-  const tab = st.view.k.filter((k) => k > kmin).slice(1);
-  const walk = [...tab, ...[...tab].reverse()];
-  const intents = (n) => Array.from({ length: n }, (_, i) => ({ type: 'window', row: mode, kmin, kmax: walk[i % walk.length] }));
-  await st.replay(intents(100), 0);
-  return { b2b: await st.replay(intents(200), 0), paced: await st.replay(intents(60), 20) };
-}, mode);
+  const intents = windows.map(([kmin, kmax]) => ({ type: 'window', row: mode, kmin, kmax }));
+  await st.replay(intents, 0);
+  return { b2b: [...(await st.replay(intents, 0)), ...(await st.replay(intents, 0))], paced: await st.replay(intents, 20) };
+}, { mode, windows });
 await page.waitForFunction(() => document.body.dataset.live === 'idle');
 
 // 3. number inputs
@@ -155,7 +157,7 @@ const lab = await page.evaluate(async () => {
 console.log(`\nflutterlab browser benchmark (Chromium ${browser.version()}): BAH plane, ${n} modes, ${points} sweep points`);
 console.log(`page load to the first flutter point, ${loads.length} fresh contexts${process.env.LOAD_WAIT === 'selector' ? ' (waitForSelector)' : ''}: median ${median(loads).toFixed(0)} ms (p25 ${pct(loads, 0.25).toFixed(0)}, min ${Math.min(...loads).toFixed(0)}, max ${Math.max(...loads).toFixed(0)}; the open in the worker median ${median(opens).toFixed(0)} ms); goal <= 400 ms`);
 console.log(`live update, mouse drag on window-strip-${mode}, ${drag.length} updates: median ${median(drag).toFixed(2)} ms, p10 ${pct(drag, 0.1).toFixed(2)} ms, p90 ${pct(drag, 0.9).toFixed(2)} ms, median ${median(fulls)} of ${points} sweep points solved in full; goal <= 4 ms (round trip; ${median(inWorker).toFixed(2)} ms of it is the apply in the worker)`);
-console.log(`  the drag's apply in the page's live worker (no round trip, no drawing; k_max of row ${mode} across the tabular k as in the Node part below): median ${median(inPage.b2b).toFixed(2)} ms back to back, ${median(inPage.paced).toFixed(2)} ms with 20 ms between applies`);
+console.log(`  the drag's ${windows.length} intents applied again in the page's live worker (no round trip, no drawing): median ${median(inPage.b2b).toFixed(2)} ms back to back, ${median(inPage.paced).toFixed(2)} ms with 20 ms between applies`);
 console.log(`live update, k_max of row ${mode} through its input, ${inputs.length} updates: median ${median(inputs).toFixed(2)} ms, p10 ${pct(inputs, 0.1).toFixed(2)} ms, p90 ${pct(inputs, 0.9).toFixed(2)} ms`);
 console.log(`lab (2-DOF typical section), ${lab.shown.length} changes of mu: input to the new data set's result in the page median ${median(lab.ready).toFixed(2)} ms (p90 ${pct(lab.ready, 0.9).toFixed(2)}), to the frame that draws it median ${median(lab.shown).toFixed(2)} ms (p90 ${pct(lab.shown, 0.9).toFixed(2)}; the frame waits for the display's next refresh), to the exact solve's line median ${median(lab.exact).toFixed(2)} ms; one frame is 16.7 ms`);
 await ctx.close();
