@@ -71,10 +71,11 @@ const strip = page.locator(`[data-testid=window-strip-${mode}]`);
 await strip.scrollIntoViewIfNeeded();
 const box = await strip.boundingBox();
 // the page computes in a worker: wait until it answered every intent, then one frame
-const readMs = () => page.evaluate(() => new Promise((r) => {
-  const poll = () => (document.body.dataset.live === 'idle' ? requestAnimationFrame(() => { const u = document.querySelector('[data-testid=update-ms]'); r(`${u.dataset.value}|${u.dataset.full}|${u.dataset.worker}`); }) : requestAnimationFrame(poll));
+// (with the window that update computed, for the replay below)
+const readMs = () => page.evaluate((mode) => new Promise((r) => {
+  const poll = () => (document.body.dataset.live === 'idle' ? requestAnimationFrame(() => { const u = document.querySelector('[data-testid=update-ms]'); r(`${u.dataset.value}|${u.dataset.full}|${u.dataset.worker}|${JSON.stringify(window.flutterlab.view.state.windows[mode])}`); }) : requestAnimationFrame(poll));
   poll();
-}));
+}), mode);
 const y = box.y + box.height / 2;
 const drag = [];
 const fulls = [];
@@ -90,9 +91,8 @@ for (let rep = 0; rep < Number(process.env.REPS || 4); rep++) {
     await page.mouse.move(box.x + box.width * (0.45 + 0.55 * u) - 8, y);
     const ms = await readMs();
     if (ms !== last) {
-      drag.push(parseFloat(ms)); fulls.push(Number(ms.split('|')[1])); inWorker.push(Number(ms.split('|')[2]));
-      // (the window this update computed, for the replay below)
-      windows.push(await page.evaluate((i) => window.flutterlab.view.state.windows[i], mode));
+      const f = ms.split('|');
+      drag.push(parseFloat(f[0])); fulls.push(Number(f[1])); inWorker.push(Number(f[2])); windows.push(JSON.parse(f[3]));
     }
     last = ms;
   }
