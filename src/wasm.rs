@@ -186,6 +186,29 @@ impl Session {
         Ok(Session { inner: session::Session::new(model).map_err(|e| err(e.in_file(name)))? })
     }
 
+    /// An independent copy of the session (the worker applies a guessed next intent to one
+    /// while it waits, and keeps it when that intent comes).
+    pub fn fork(&self) -> Session {
+        Session { inner: self.inner.clone() }
+    }
+
+    /// The window intent that would continue the last one (`{type: "window", row, kmin,
+    /// kmax}`), or null ([`session::Session::next_window`]).
+    #[wasm_bindgen(js_name = nextIntent)]
+    pub fn next_intent(&self) -> JsValue {
+        match self.inner.next_window() {
+            Some(session::Intent::Window { row, kmin, kmax }) => {
+                let o = Object::new();
+                set(&o, "type", &JsValue::from_str("window"));
+                set(&o, "row", &JsValue::from(row as u32));
+                set(&o, "kmin", &JsValue::from(kmin));
+                set(&o, "kmax", &JsValue::from(kmax));
+                o.into()
+            }
+            _ => JsValue::NULL,
+        }
+    }
+
     /// Names, kinds, units, blocks and frequencies of the data set.
     pub fn info(&self) -> Result<JsValue, JsError> {
         to_js(&crate::report::model_info(&self.inner.model))

@@ -206,3 +206,78 @@ fn the_interpolation_follows_the_sweep_intent_and_a_failed_batch_changes_nothing
     // (the fit is made again after the restore: the same point to rounding)
     assert!(rel(s.analyze().unwrap().flutter_point().unwrap().velocity, live.flutter_point().unwrap().velocity) < 1e-12);
 }
+
+/// The guess of a drag's next window: each end moves on by the tabular k it just moved, and
+/// only while the last intent moved one window.
+#[test]
+fn the_next_window_continues_the_last_move_along_the_tabular_k() {
+    use flutterlab::session::Intent;
+    let model = bah_model();
+    let mut s = Session::new(model.clone()).unwrap();
+    let k = model.aero[s.block_index().unwrap()].k.clone();
+    assert!(s.next_window().is_none(), "nothing moved yet");
+    let row = s.analyze().unwrap().flutter_point().unwrap().mode;
+    let win = |lo: usize, hi: usize| Intent::Window { row, kmin: k[lo], kmax: k[hi] };
+    let guess = |s: &Session| match s.next_window() {
+        Some(Intent::Window { row: r, kmin, kmax }) => {
+            assert_eq!(r, row);
+            Some((k.iter().position(|&t| t == kmin).unwrap(), k.iter().position(|&t| t == kmax).unwrap()))
+        }
+        None => None,
+        Some(other) => panic!("not a window: {other:?}"),
+    };
+    s.apply(win(2, 8)).unwrap();
+    s.apply(win(2, 9)).unwrap();
+    assert_eq!(guess(&s), Some((2, 10)), "k_max one tabular k on");
+    s.apply(win(2, 7)).unwrap();
+    assert_eq!(guess(&s), Some((2, 5)), "k_max back two");
+    s.apply(win(3, 8)).unwrap();
+    assert_eq!(guess(&s), Some((4, 9)), "the whole window shifted");
+    // at the table's end, and below three points, no guess
+    let last = k.len() - 1;
+    s.apply(win(2, last - 1)).unwrap();
+    s.apply(win(2, last)).unwrap();
+    assert_eq!(guess(&s), None);
+    s.apply(win(2, 6)).unwrap();
+    s.apply(win(2, 5)).unwrap();
+    assert_eq!(guess(&s), Some((2, 4)), "three points");
+    s.apply(win(2, 4)).unwrap();
+    assert_eq!(guess(&s), None, "two points would be left");
+    // a refused window, any other intent, and ends between tabular k give none
+    s.apply(win(2, 8)).unwrap();
+    s.apply(win(2, 9)).unwrap();
+    assert!(s.apply(win(9, 2)).is_err());
+    assert_eq!(guess(&s), None);
+    s.apply(win(2, 8)).unwrap();
+    s.apply(win(2, 9)).unwrap();
+    s.apply(Intent::Rule { rule: "auto".into() }).unwrap();
+    assert_eq!(guess(&s), None);
+    s.apply(Intent::Window { row, kmin: k[2], kmax: 0.5 * (k[8] + k[9]) }).unwrap();
+    assert_eq!(guess(&s), None);
+}
+
+/// A clone computes what the session itself would, to the last bit, and leaves it alone (the
+/// page's worker adopts the clone's result when the guessed intent comes).
+#[test]
+fn a_clone_applies_an_intent_as_the_session_does_and_leaves_it_unchanged() {
+    use flutterlab::session::Intent;
+    let model = bah_model();
+    let mut s = Session::new(model.clone()).unwrap();
+    let k = model.aero[s.block_index().unwrap()].k.clone();
+    let row = s.analyze().unwrap().flutter_point().unwrap().mode;
+    let report = |s: &mut Session, i: Intent| flutterlab::report::to_json(&s.apply_and_analyze(i).unwrap().unwrap(), &model).to_string();
+    // a drag of a few frames, so that the engine continues from a frame
+    for hi in [8, 9, 10] {
+        report(&mut s, Intent::Window { row, kmin: k[2], kmax: k[hi] });
+    }
+    let next = s.next_window().unwrap();
+    let view = |s: &Session| serde_json::to_string(&s.view().unwrap()).unwrap();
+    let here = view(&s);
+    let mut c = s.clone();
+    let ahead = report(&mut c, next.clone());
+    assert_eq!(view(&s), here, "the clone's apply changed the session");
+    assert_ne!(view(&c), here);
+    assert_eq!(report(&mut s, next), ahead, "the clone's result differs from the session's own");
+    // and the frames after it too (the clone carries the engine's frame and audit)
+    assert_eq!(report(&mut c, Intent::Window { row, kmin: k[2], kmax: k[12] }), report(&mut s, Intent::Window { row, kmin: k[2], kmax: k[12] }));
+}

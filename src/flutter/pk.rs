@@ -19,6 +19,13 @@ pub struct PkSystem {
     pub unsettled: std::sync::Mutex<Vec<String>>,
 }
 
+impl Clone for PkSystem {
+    fn clone(&self) -> PkSystem {
+        let unsettled = self.unsettled.lock().map(|v| v.clone()).unwrap_or_default();
+        PkSystem { interp: self.interp.clone(), kfloor: self.kfloor, unsettled: std::sync::Mutex::new(unsettled) }
+    }
+}
+
 impl FlutterSystem for PkSystem {
     fn order(&self, n: usize) -> usize {
         2 * n

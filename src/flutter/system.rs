@@ -19,6 +19,7 @@ pub fn damping(p: C64) -> f64 {
 }
 
 /// The system at a flight condition for one method.
+#[derive(Clone)]
 pub enum System {
     /// Non-Padé (complex or real coefficients).
     NonPade {
@@ -77,6 +78,7 @@ pub trait FlutterSystem {
 }
 
 /// Structural matrices and reference length shared by all systems.
+#[derive(Clone)]
 pub struct Structure {
     /// Mass.
     pub m: DMatrix<f64>,

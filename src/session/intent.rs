@@ -217,15 +217,42 @@ impl Session {
     pub fn apply(&mut self, intent: Intent) -> Result<()> {
         // a window (the drag's intent, every frame) puts itself back on error; every other
         // intent runs on a snapshot of what it may change
-        if matches!(intent, Intent::Window { .. }) {
-            return self.carry_out(intent);
+        if let Intent::Window { row, kmin, kmax } = intent {
+            let before = self.windows.get(row).copied();
+            let r = self.carry_out(intent);
+            self.last_move = match (&r, before) {
+                (Ok(()), Some(w)) => Some((row, w, (kmin, kmax))),
+                _ => None,
+            };
+            return r;
         }
+        self.last_move = None;
         let before = self.snapshot();
         let r = self.carry_out(intent);
         if r.is_err() {
             self.restore(before);
         }
         r
+    }
+
+    /// The window intent that continues the last one, when the last intent moved one row's
+    /// window between tabular k: each end moved on by as many tabular k as it just moved (a
+    /// drag goes on the way it goes), kept when both ends stay in the table, in order, with
+    /// at least [`fit::MIN_WINDOW_POINTS`] points between them. None after any other intent,
+    /// or for windows whose ends are not tabular k. The page's worker computes it ahead on a
+    /// clone while it waits for the next intent.
+    pub fn next_window(&self) -> Option<Intent> {
+        let (row, before, after) = self.last_move?;
+        let k = &self.model.aero[self.block_index().ok()?].k;
+        // (k is strictly increasing: checked when the model is read)
+        let at = |x: f64| k.iter().position(|&t| t == x);
+        let step = |a: f64, b: f64| -> Option<usize> { (2 * at(b)? as isize - at(a)? as isize).try_into().ok() };
+        let (lo, hi) = (step(before.0, after.0)?, step(before.1, after.1)?);
+        if (lo, hi) == (at(after.0)?, at(after.1)?) || lo >= hi || hi >= k.len() {
+            return None;
+        }
+        let w = (k[lo], k[hi]);
+        (fit::count_in_window(k, w) >= fit::MIN_WINDOW_POINTS).then_some(Intent::Window { row, kmin: w.0, kmax: w.1 })
     }
 
     fn carry_out(&mut self, intent: Intent) -> Result<()> {

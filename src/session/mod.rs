@@ -12,7 +12,9 @@ use num_complex::Complex64 as C64;
 mod intent;
 pub use intent::{Intent, State, SweepState, View};
 
-/// One data set under analysis.
+/// One data set under analysis. A clone is independent of the original (the page's worker
+/// computes a guessed next intent on one, [`Session::next_window`]).
+#[derive(Clone)]
 pub struct Session {
     /// The data.
     pub model: Model,
@@ -44,6 +46,9 @@ pub struct Session {
     /// The sweep engine of the live result, continuing each frame from the last.
     engine: flutter::Engine,
     st: Structure,
+    /// The last intent when it moved one window: its row, the window before and after (the
+    /// next window of a drag is guessed from it, [`Session::next_window`]).
+    last_move: Option<(usize, Window, Window)>,
 }
 
 /// A session's state before an intent ([`Session::snapshot`]).
@@ -85,7 +90,7 @@ impl Session {
     pub fn new(model: Model) -> Result<Session> {
         let settings = Settings::defaults(&model);
         let st = Structure::new(&model);
-        let mut s = Session { windows: vec![], auto: vec![], seed: None, auto_analysis: None, pade_plot: None, auto_k: None, auto_exact: None, sys: None, engine: flutter::Engine::new(), st, settings, model };
+        let mut s = Session { windows: vec![], auto: vec![], seed: None, auto_analysis: None, pade_plot: None, auto_k: None, auto_exact: None, sys: None, engine: flutter::Engine::new(), st, settings, model, last_move: None };
         s.refresh_rules()?;
         s.windows = s.auto.clone();
         // data that cannot be analyzed at all is refused here, so that a page keeps what it
