@@ -186,6 +186,56 @@ test('moving the flutter mode\'s window updates the point to the command line\'s
   await page.screenshot({ path: path.join(artifacts, 'after-window-change.png'), fullPage: true });
 });
 
+test('a drag that goes on is computed ahead by the worker, and its point is the command line\'s', async () => {
+  const mode = onset(cli(['analyze', 'www/data/bah-plane.json', '--json'])).mode;
+  await page.click('[data-testid=windows-auto]');
+  await page.waitForFunction(() => !document.querySelector('#table-status').textContent && document.body.dataset.live === 'idle', null, { timeout: 120000 });
+  // (without the time limit, which a slow machine's apply may exceed)
+  await page.evaluate(() => window.flutterlab.ahead(true, Infinity));
+  const table = JSON.parse(fs.readFileSync(path.join(root, 'www/data/bah-plane.json'), 'utf8')).aero[1].k;
+  const strip = page.locator(`[data-testid=window-strip-${mode}]`);
+  await strip.scrollIntoViewIfNeeded();
+  await strip.focus();
+  const n = await page.$$eval('#strips .strip', (s) => s.length);
+  // one arrow press, then the update it brought: its window, whether it was computed ahead,
+  // and the command line's point for the page's windows then
+  const press = async (key) => {
+    const seq = await page.evaluate(() => window.flutterlab.seq);
+    await page.keyboard.press(key);
+    await page.waitForFunction((s) => window.flutterlab.seq > s && document.body.dataset.live === 'idle', seq, { timeout: 20000 });
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    // (time for the worker to compute the next step ahead)
+    await page.waitForTimeout(200);
+    const ws = [];
+    for (let i = 0; i < n; i++) ws.push([parseFloat(await page.inputValue(`[data-testid=window-kmin-${i}]`)), parseFloat(await page.inputValue(`[data-testid=window-kmax-${i}]`))]);
+    const wfile = path.join(tmp, 'ahead-windows.json');
+    fs.writeFileSync(wfile, JSON.stringify(ws));
+    const want = onset(cli(['analyze', 'www/data/bah-plane.json', '--windows', wfile, '--json']));
+    const v = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+    if (want) assert.ok(rel(parseFloat(v), want.velocity) < 1e-6, `${key}: V ${v} vs ${want.velocity}`);
+    else assert.equal(v, '', `${key}: no flutter on the command line, none on the page`);
+    return { w: ws[mode], ahead: await page.getAttribute('[data-testid=update-ms]', 'data-ahead') };
+  };
+  try {
+    // the active end up one tabular k, then on: the second step was computed ahead
+    const a = await press('ArrowRight');
+    const b = await press('ArrowRight');
+    const moved = (x, y) => [0, 1].filter((e) => x[e] !== y[e]);
+    assert.equal(moved(a.w, b.w).length, 1, `one end moved: ${a.w} -> ${b.w}`);
+    const e = moved(a.w, b.w)[0];
+    assert.equal(table.indexOf(b.w[e]) - table.indexOf(a.w[e]), 1, `${a.w} -> ${b.w}`);
+    assert.notEqual(b.ahead, '', 'the step that went on was computed ahead');
+    const c = await press('ArrowRight');
+    assert.notEqual(c.ahead, '');
+    // back the other way: computed on arrival, and the point is still the command line's
+    const d = await press('ArrowLeft');
+    assert.deepEqual(d.w, b.w);
+    assert.equal(d.ahead, '', 'a reversal was not guessed');
+  } finally {
+    await page.evaluate(() => window.flutterlab.ahead(true));
+  }
+});
+
 test('a held drag keeps the table\'s worker idle until the strip is released; the rows follow the release', async () => {
   const mode = onset(cli(['analyze', 'www/data/bah-plane.json', '--json'])).mode;
   await page.waitForFunction(() => !document.querySelector('#table-status').textContent && document.body.dataset.live === 'idle', null, { timeout: 120000 });

@@ -52,6 +52,7 @@ const live = new Live(rpc, onResult, onRefused, (kinds) => fit.want(kinds));
 window.flutterlab = store; // for tests and the console: the store (info, view, result)
 // (for the benchmark: intents applied in the live worker without the page, their times)
 store.replay = (intents, gap = 0) => rpc.call('replay', intents, gap);
+store.ahead = (on, maxMs) => rpc.call('ahead', on, maxMs);
 store.slowest = slowest;
 
 function busy() { document.body.dataset.live = live.idle ? 'idle' : 'busy'; }
@@ -77,6 +78,7 @@ function handle(res, ms, kinds) {
   if (res.analysis) { store.result = res.analysis; store.error = ''; } else store.error = res.error;
   store.ms = ms;
   store.workerMs = res.worker_ms;
+  store.aheadMs = res.ahead_ms;
   store.stats = res.stats;
   showError(store.error);
   const has = (...k) => k.some((x) => kinds.has(x));
@@ -162,6 +164,7 @@ async function open(source, sample, posted = null) {
     adopt(res, source);
     store.ms = performance.now() - at;
     store.workerMs = NaN;
+    store.aheadMs = NaN;
     store.openMs = res.worker_ms;
     store.sample = sample;
     store.dataText = null;

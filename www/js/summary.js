@@ -72,8 +72,10 @@ export function makeSummary($, strips) {
     }
     const es = store.stats;
     if (es) {
-      um.title = `round trip to the live worker${Number.isFinite(store.workerMs) ? ` (${store.workerMs.toFixed(1)} ms of it in the worker)` : ''}; sweep points: ${es.full} solved in full, ${es.continued} continued along the sweep, ${es.from_frame} from the last frame`;
+      const ahead = Number.isFinite(store.aheadMs) ? `; computed ahead (the drag's next tabular k, ${store.aheadMs.toFixed(1)} ms while the worker waited for it)` : '';
+      um.title = `round trip to the live worker${Number.isFinite(store.workerMs) ? ` (${store.workerMs.toFixed(1)} ms of it in the worker)` : ''}${ahead}; sweep points: ${es.full} solved in full, ${es.continued} continued along the sweep, ${es.from_frame} from the last frame`;
       um.dataset.full = String(es.full);
+      um.dataset.ahead = Number.isFinite(store.aheadMs) ? String(store.aheadMs) : '';
       um.dataset.worker = Number.isFinite(store.workerMs) ? String(store.workerMs) : '';
     }
   });

@@ -41,25 +41,77 @@ function at(state) {
   return s;
 }
 
+// The drag's next intent, computed ahead. Once the worker has answered a window intent, it
+// applies the intent that would continue the drag (Rust's `Session.nextIntent`: each end of
+// the window on by the tabular k it just moved) to a copy of the session while it waits; when
+// that intent comes next, the copy becomes the session and its result is the answer (the same
+// numbers: the same state and intent, computed earlier). Any other call, or another intent,
+// drops the copy. Only while an apply is short beside a frame: a long one computed ahead would
+// hold up an intent that does not continue the drag.
+const AHEAD_MAX_MS = 8;
+let ahead = null;
+let aheadOn = true;
+let aheadMaxMs = AHEAD_MAX_MS;
+// (every message counts: a copy scheduled before a later call is not computed)
+let calls = 0;
+function dropAhead() { if (ahead) { ahead.session.free(); ahead = null; } }
+const sameWindow = (a, b) => a.type === 'window' && b.type === 'window' && a.row === b.row && a.kmin === b.kmin && a.kmax === b.kmax;
+const sameFit = (a, b) => (!a && !b) || (!!a && !!b && a.length === b.length && a.every((x, i) => x === b[i]));
+
+// the intent's result, with the fit plot's curves of entry fit = [i, j, points] when the page
+// asks (one message and one frame a change)
+function applyTo(s, intent, fit) {
+  const r = s.apply(intent);
+  if (fit) {
+    r.fit_of = fit;
+    try { r.fit = s.fitCurves(...fit); } catch (e) { r.fit_error = describe(e); }
+  }
+  return r;
+}
+
+function computeAhead(seen, fit) {
+  if (seen !== calls || !session || !aheadOn) return;
+  const next = session.nextIntent();
+  if (!next) return;
+  const t0 = performance.now();
+  const copy = session.fork();
+  try {
+    ahead = { intent: next, fit, session: copy, value: applyTo(copy, next, fit) };
+    ahead.value.ahead_ms = performance.now() - t0;
+  } catch {
+    // (a refused guess: the intent, if it comes, is refused by the session itself)
+    copy.free();
+    ahead = null;
+  }
+}
+
 const ops = {
   hello: () => ({ version: version(), maxFileBytes: maxFileBytes() }),
   open: (src) => open(() => (src.kind === 'json' ? Session.fromJson(src.text, src.name) : src.kind === 'lab' ? Session.fromLab(src.params) : Session.fromNastran(src.map, src.bdf, src.op4, src.f06))),
   // the time of the apply in the worker travels with its result (the page shows it beside the
-  // round trip)
-  // (with the fit plot's curves of entry fit = [i, j, points] when the page asks: one message
-  // and one frame a change)
+  // round trip; `ahead_ms` when it was computed ahead)
   apply: (intent, fit) => {
     applied = '';
     const t0 = performance.now();
-    const s = need();
-    const r = s.apply(intent);
-    if (fit) {
-      r.fit_of = fit;
-      try { r.fit = s.fitCurves(...fit); } catch (e) { r.fit_error = describe(e); }
+    let r;
+    if (ahead && sameWindow(ahead.intent, intent) && sameFit(ahead.fit, fit)) {
+      need().free();
+      ({ session, value: r } = ahead);
+      ahead = null;
+    } else {
+      dropAhead();
+      r = applyTo(need(), intent, fit);
     }
     r.worker_ms = performance.now() - t0;
+    if (intent.type === 'window' && (r.ahead_ms ?? r.worker_ms) < aheadMaxMs) {
+      const seen = calls;
+      setTimeout(() => computeAhead(seen, fit), 0);
+    }
     return r;
   },
+  // (computing ahead on or off, and below which apply time: the benchmark measures both, a
+  // test lifts the time limit)
+  ahead: (on, maxMs = AHEAD_MAX_MS) => { aheadOn = !!on; aheadMaxMs = maxMs; dropAhead(); return aheadOn; },
   // (for the benchmark: these intents applied in turn, back to back or `gap` ms apart, in this
   // worker; the apply times in ms. The state is put back afterwards.)
   replay: async (intents, gap) => {
@@ -106,6 +158,8 @@ function moved(v) {
 let queue = Promise.resolve();
 self.onmessage = (e) => {
   const { id, op, args } = e.data;
+  calls++;
+  if (op !== 'apply') dropAhead();
   if (op === 'boot') ready = init({ module_or_path: args[0] });
   queue = queue.then(async () => {
     try {
