@@ -12,6 +12,9 @@
 //    row, the sweep continued from the previous frame, tracking, crossings, summary, plots, the
 //    live table row); data-testid=update-ms shows the round trip of each intent to the live
 //    worker and back (the apply in wasm, both structured clones, the wait for the worker).
+//    The page's worker computes the drag's next tabular k ahead while it waits (js/worker.js);
+//    the figures are split into the updates it had computed ahead and the others, and the same
+//    drag is measured again with that off.
 // 3. The same through the number inputs (k_max between two tabular k), as before.
 // 4. The lab (2-DOF typical section): from an input event of mu to the frame that shows the
 //    new flutter point (the data made again by the generator, opened, analyzed, drawn), and to
@@ -73,31 +76,43 @@ const box = await strip.boundingBox();
 // the page computes in a worker: wait until it answered every intent, then one frame
 // (with the window that update computed, for the replay below)
 const readMs = () => page.evaluate((mode) => new Promise((r) => {
-  const poll = () => (document.body.dataset.live === 'idle' ? requestAnimationFrame(() => { const u = document.querySelector('[data-testid=update-ms]'); r(`${u.dataset.value}|${u.dataset.full}|${u.dataset.worker}|${JSON.stringify(window.flutterlab.view.state.windows[mode])}`); }) : requestAnimationFrame(poll));
+  const poll = () => (document.body.dataset.live === 'idle' ? requestAnimationFrame(() => { const u = document.querySelector('[data-testid=update-ms]'); r(`${u.dataset.value}|${u.dataset.full}|${u.dataset.worker}|${u.dataset.ahead}|${JSON.stringify(window.flutterlab.view.state.windows[mode])}|${window.flutterlab.seq}`); }) : requestAnimationFrame(poll));
   poll();
 }), mode);
 const y = box.y + box.height / 2;
-const drag = [];
-const fulls = [];
-const inWorker = [];
-const windows = [];
-let last = await readMs();
-await page.mouse.move(box.x + box.width - 8, y);
-await page.mouse.down();
-const steps = Number(process.env.STEPS || 40);
-for (let rep = 0; rep < Number(process.env.REPS || 4); rep++) {
-  for (let j = 0; j <= steps; j++) {
-    const u = rep % 2 === 0 ? 1 - j / steps : j / steps;
-    await page.mouse.move(box.x + box.width * (0.45 + 0.55 * u) - 8, y);
-    const ms = await readMs();
-    if (ms !== last) {
-      const f = ms.split('|');
-      drag.push(parseFloat(f[0])); fulls.push(Number(f[1])); inWorker.push(Number(f[2])); windows.push(JSON.parse(f[3]));
+// one drag: the strip grabbed right of its window, then REPS passes left and right; each update's
+// round trip, full solves, time in the worker, time computed ahead (NaN: computed on arrival)
+// and window
+async function mouseDrag() {
+  const d = { ms: [], fulls: [], inWorker: [], ahead: [], windows: [] };
+  let last = await readMs();
+  await page.mouse.move(box.x + box.width - 8, y);
+  await page.mouse.down();
+  const steps = Number(process.env.STEPS || 40);
+  for (let rep = 0; rep < Number(process.env.REPS || 4); rep++) {
+    for (let j = 0; j <= steps; j++) {
+      const u = rep % 2 === 0 ? 1 - j / steps : j / steps;
+      await page.mouse.move(box.x + box.width * (0.45 + 0.55 * u) - 8, y);
+      const ms = await readMs();
+      if (ms !== last) {
+        const f = ms.split('|');
+        d.ms.push(parseFloat(f[0])); d.fulls.push(Number(f[1])); d.inWorker.push(Number(f[2])); d.ahead.push(f[3] === '' ? NaN : Number(f[3])); d.windows.push(JSON.parse(f[4]));
+      }
+      last = ms;
     }
-    last = ms;
   }
+  await page.mouse.up();
+  await page.waitForFunction(() => !document.querySelector('#table-status').textContent && document.body.dataset.live === 'idle', null, { timeout: 300000 });
+  return d;
 }
-await page.mouse.up();
+// the page as it is (the worker computes the drag's next tabular k ahead), then the same drag
+// with that off (every update computed when its intent arrives)
+const shipped = await mouseDrag();
+await page.evaluate(() => window.flutterlab.ahead(false));
+const onArrival = await mouseDrag();
+await page.evaluate(() => window.flutterlab.ahead(true));
+const { ms: drag, fulls, inWorker, windows } = shipped;
+const hit = (d, yes) => d.ms.filter((_, i) => Number.isFinite(d.ahead[i]) === yes);
 
 // 2b. the drag's own intents (the windows of its updates, in order) applied again in the page's
 // live worker without the round trip or the page's drawing, back to back and 20 ms apart (a
@@ -156,7 +171,11 @@ const lab = await page.evaluate(async () => {
 
 console.log(`\nflutterlab browser benchmark (Chromium ${browser.version()}): BAH plane, ${n} modes, ${points} sweep points`);
 console.log(`page load to the first flutter point, ${loads.length} fresh contexts${process.env.LOAD_WAIT === 'selector' ? ' (waitForSelector)' : ''}: median ${median(loads).toFixed(0)} ms (p25 ${pct(loads, 0.25).toFixed(0)}, min ${Math.min(...loads).toFixed(0)}, max ${Math.max(...loads).toFixed(0)}; the open in the worker median ${median(opens).toFixed(0)} ms); goal <= 400 ms`);
-console.log(`live update, mouse drag on window-strip-${mode}, ${drag.length} updates: median ${median(drag).toFixed(2)} ms, p10 ${pct(drag, 0.1).toFixed(2)} ms, p90 ${pct(drag, 0.9).toFixed(2)} ms, median ${median(fulls)} of ${points} sweep points solved in full; goal <= 4 ms (round trip; ${median(inWorker).toFixed(2)} ms of it is the apply in the worker)`);
+const hits = hit(shipped, true), misses = hit(shipped, false);
+const aheadMs = shipped.ahead.filter(Number.isFinite);
+console.log(`live update, mouse drag on window-strip-${mode}, ${drag.length} updates: median ${median(drag).toFixed(2)} ms, p10 ${pct(drag, 0.1).toFixed(2)} ms, p90 ${pct(drag, 0.9).toFixed(2)} ms, median ${median(fulls)} of ${points} sweep points solved in full; goal <= 4 ms (round trip; ${median(inWorker).toFixed(2)} ms of it in the worker)`);
+console.log(`  ${hits.length} of the ${drag.length} updates were computed ahead (the drag's next tabular k, median ${aheadMs.length ? median(aheadMs).toFixed(2) : '-'} ms of apply while the worker waited): their round trip median ${hits.length ? median(hits).toFixed(2) : '-'} ms; the other ${misses.length}: ${misses.length ? median(misses).toFixed(2) : '-'} ms (p90 ${misses.length ? pct(misses, 0.9).toFixed(2) : '-'})`);
+console.log(`  the same drag with computing ahead off, ${onArrival.ms.length} updates: median ${median(onArrival.ms).toFixed(2)} ms (p90 ${pct(onArrival.ms, 0.9).toFixed(2)}; ${median(onArrival.inWorker).toFixed(2)} ms of it the apply in the worker)`);
 console.log(`  the drag's ${windows.length} intents applied again in the page's live worker (no round trip, no drawing): median ${median(inPage.b2b).toFixed(2)} ms back to back, ${median(inPage.paced).toFixed(2)} ms with 20 ms between applies`);
 console.log(`live update, k_max of row ${mode} through its input, ${inputs.length} updates: median ${median(inputs).toFixed(2)} ms, p10 ${pct(inputs, 0.1).toFixed(2)} ms, p90 ${pct(inputs, 0.9).toFixed(2)} ms`);
 console.log(`lab (2-DOF typical section), ${lab.shown.length} changes of mu: input to the new data set's result in the page median ${median(lab.ready).toFixed(2)} ms (p90 ${pct(lab.ready, 0.9).toFixed(2)}), to the frame that draws it median ${median(lab.shown).toFixed(2)} ms (p90 ${pct(lab.shown, 0.9).toFixed(2)}; the frame waits for the display's next refresh), to the exact solve's line median ${median(lab.exact).toFixed(2)} ms; one frame is 16.7 ms`);
