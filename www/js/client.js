@@ -79,13 +79,13 @@ export class Rpc {
 }
 
 /** Merge an intent into the waiting list: the latest window of a row, the latest gain. */
-function merge(list, intent, kind) {
+function merge(list, intent, kind, moving) {
   const same = (a) => a.intent.type === intent.type && (intent.type !== 'window' || a.intent.row === intent.row);
   if (intent.type === 'window' || intent.type === 'gain') {
     const i = list.findIndex(same);
-    if (i >= 0) { list[i] = { intent, kind }; return; }
+    if (i >= 0) { list[i] = { intent, kind, moving }; return; }
   }
-  list.push({ intent, kind });
+  list.push({ intent, kind, moving });
 }
 
 export class Live {
@@ -102,8 +102,10 @@ export class Live {
     this.waiting = [];
     this.flying = false;
   }
-  send(intent, kind = intent.type) {
-    merge(this.waiting, intent, kind);
+  /** moving: the intent is a step of a move that may go on (a drag): the worker then computes
+   *  the next step ahead while it waits (js/worker.js). */
+  send(intent, kind = intent.type, moving = false) {
+    merge(this.waiting, intent, kind, moving);
     if (!this.flying) this.flush();
   }
   get idle() { return !this.flying && this.waiting.length === 0; }
@@ -116,7 +118,7 @@ export class Live {
     const kinds = new Set(batch.map((b) => b.kind));
     const t0 = performance.now();
     try {
-      const res = await this.rpc.call('apply', intent, this.fitOf(kinds));
+      const res = await this.rpc.call('apply', intent, this.fitOf(kinds), batch.length === 1 && !!batch[0].moving);
       this.flying = false;
       this.onResult(res, performance.now() - t0, kinds);
     } catch (e) {

@@ -59,9 +59,9 @@ function busy() { document.body.dataset.live = live.idle ? 'idle' : 'busy'; }
 setWaiting(() => !live.idle);
 
 /** Send an intent to the live worker; `kind` says what follows its result. */
-function send(intent, kind) {
+function send(intent, kind, moving = false) {
   if (kind === 'window' || kind === 'gain') settler.add(table.cancel());
-  live.send(intent, kind);
+  live.send(intent, kind, moving);
   busy();
 }
 
@@ -239,7 +239,8 @@ function wire() {
     onRelease: () => settler.released(),
   }, { prefix: 'pade-range', zeroC0: false, label: () => 'the Padé and minimum-state fit range' });
   strips = new Strips($('strips'), {
-    onWindow: (i, lo, hi) => send({ type: 'window', row: i, kmin: lo, kmax: hi }, 'window'),
+    // (a drag's or an arrow key's move may go on: the worker computes the next one ahead)
+    onWindow: (i, lo, hi, moving) => send({ type: 'window', row: i, kmin: lo, kmax: hi }, 'window', moving),
     onZeroC0: (i, on) => send({ type: 'zero-c0', col: i, on }, 'zero'),
     onReset: (i) => send({ type: 'reset', row: i }, 'window'),
     onRelease: () => settler.released(),

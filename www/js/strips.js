@@ -5,7 +5,8 @@ import { axis, snap, step, nearestIndex, shiftWindow } from './windows.js';
 import { schedule } from './store.js';
 
 export class Strips {
-  /** handlers: {onWindow(i, lo, hi), onZeroC0(i, on), onReset(i), onRelease(i): a drag ended};
+  /** handlers: {onWindow(i, lo, hi, moving): moving when a drag or an arrow key moved it (the
+   *  move may go on), onZeroC0(i, on), onReset(i), onRelease(i): a drag ended};
    *  options: {prefix: test-id prefix ('window'), zeroC0: show the C0 = 0 box (true),
    *  label(i): the aria label of row i's strip} */
   constructor(container, handlers, options = {}) {
@@ -129,13 +130,13 @@ export class Strips {
     this.rows.forEach((_, i) => this.sync(i));
   }
 
-  set(i, lo, hi) {
+  set(i, lo, hi, moving = false) {
     const row = this.rows[i];
     row.lo = lo; row.hi = hi;
     // while a pointer holds the strip its row is drawn with the result of the intent (`drawHeld`),
     // so that the page's thread leaves the cores to the live worker meanwhile
     if (this.dragging) row.held = true; else this.sync(i);
-    this.h.onWindow(i, lo, hi);
+    this.h.onWindow(i, lo, hi, moving);
   }
 
   /** Draw the rows moved by a drag since the last result. */
@@ -184,13 +185,13 @@ export class Strips {
       const { k } = kAt(e);
       if (drag.end === 'body') {
         const [lo, hi] = shiftWindow(this.ks, drag.lo, drag.hi, nearestIndex(this.ks, k) - drag.k0);
-        if (lo !== row.lo || hi !== row.hi) this.set(i, lo, hi);
+        if (lo !== row.lo || hi !== row.hi) this.set(i, lo, hi, true);
         return;
       }
       const ks = snap(this.ks, k);
       let lo = row.lo, hi = row.hi;
       if (drag.end === 'lo') lo = Math.min(ks, row.hi); else hi = Math.max(ks, row.lo);
-      if (lo !== row.lo || hi !== row.hi) this.set(i, lo, hi);
+      if (lo !== row.lo || hi !== row.hi) this.set(i, lo, hi, true);
     };
     c.addEventListener('pointermove', move);
     const end = () => {
@@ -217,7 +218,7 @@ export class Strips {
       let lo = row.lo, hi = row.hi;
       if (row.active === 'lo') lo = Math.min(step(this.ks, row.lo, dir), row.hi);
       else hi = Math.max(step(this.ks, row.hi, dir), row.lo);
-      this.set(i, lo, hi);
+      this.set(i, lo, hi, true);
     });
     new ResizeObserver((entries) => {
       const r = entries[entries.length - 1].contentRect;

@@ -41,8 +41,9 @@ function at(state) {
   return s;
 }
 
-// The drag's next intent, computed ahead. Once the worker has answered a window intent, it
-// applies the intent that would continue the drag (Rust's `Session.nextIntent`: each end of
+// The drag's next intent, computed ahead. Once the worker has answered a window intent that
+// the page sent as a step of a move (a drag or an arrow key: `moving`; not a typed value), it
+// applies the intent that would continue the move (Rust's `Session.nextIntent`: each end of
 // the window on by the tabular k it just moved) to a copy of the session while it waits; when
 // that intent comes next, the copy becomes the session and its result is the answer (the same
 // numbers: the same state and intent, computed earlier). Any other call, or another intent,
@@ -90,7 +91,7 @@ const ops = {
   open: (src) => open(() => (src.kind === 'json' ? Session.fromJson(src.text, src.name) : src.kind === 'lab' ? Session.fromLab(src.params) : Session.fromNastran(src.map, src.bdf, src.op4, src.f06))),
   // the time of the apply in the worker travels with its result (the page shows it beside the
   // round trip; `ahead_ms` when it was computed ahead)
-  apply: (intent, fit) => {
+  apply: (intent, fit, moving) => {
     applied = '';
     const t0 = performance.now();
     let r;
@@ -103,7 +104,7 @@ const ops = {
       r = applyTo(need(), intent, fit);
     }
     r.worker_ms = performance.now() - t0;
-    if (intent.type === 'window' && (r.ahead_ms ?? r.worker_ms) < aheadMaxMs) {
+    if (moving && intent.type === 'window' && (r.ahead_ms ?? r.worker_ms) < aheadMaxMs) {
       const seen = calls;
       setTimeout(() => computeAhead(seen, fit), 0);
     }
