@@ -188,11 +188,17 @@ test('moving the flutter mode\'s window updates the point to the command line\'s
 
 test('a drag that goes on is computed ahead by the worker, and its point is the command line\'s', async () => {
   const mode = onset(cli(['analyze', 'www/data/bah-plane.json', '--json'])).mode;
-  await page.click('[data-testid=windows-auto]');
+  const table = JSON.parse(fs.readFileSync(path.join(root, 'www/data/bah-plane.json'), 'utf8')).aero[1].k;
+  // a window wide enough for three steps of either end (typed: not computed ahead)
+  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
+  await page.fill(`[data-testid=window-kmin-${mode}]`, String(table[1]));
+  await page.fill(`[data-testid=window-kmax-${mode}]`, String(table[Math.floor(table.length / 2)]));
+  await page.dispatchEvent(`[data-testid=window-kmax-${mode}]`, 'change');
+  await flutterChange(before);
+  assert.equal(await page.getAttribute('[data-testid=update-ms]', 'data-ahead'), '', 'a typed window is computed on arrival');
   await page.waitForFunction(() => !document.querySelector('#table-status').textContent && document.body.dataset.live === 'idle', null, { timeout: 120000 });
   // (without the time limit, which a slow machine's apply may exceed)
   await page.evaluate(() => window.flutterlab.ahead(true, Infinity));
-  const table = JSON.parse(fs.readFileSync(path.join(root, 'www/data/bah-plane.json'), 'utf8')).aero[1].k;
   const strip = page.locator(`[data-testid=window-strip-${mode}]`);
   await strip.scrollIntoViewIfNeeded();
   await strip.focus();
