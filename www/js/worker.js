@@ -53,9 +53,19 @@ const AHEAD_MAX_MS = 8;
 let ahead = null;
 let aheadOn = true;
 let aheadMaxMs = AHEAD_MAX_MS;
-// (every message counts: a copy scheduled before a later call is not computed)
+// (every message counts, when it arrives: a copy scheduled by a call that a later message
+// followed is not computed; `current` is the number of the call being carried out)
 let calls = 0;
-function dropAhead() { if (ahead) { ahead.session.free(); ahead = null; } }
+let current = 0;
+// a panic in the solver while computing ahead (WebAssembly.RuntimeError): the next call says
+// so, as a panic of its own would
+let broken = null;
+function dropAhead() {
+  const a = ahead;
+  ahead = null;
+  // (after a panic freeing may fail too)
+  try { if (a) a.session.free(); } catch { /* the instance is broken: `broken` says so */ }
+}
 const sameWindow = (a, b) => a.type === 'window' && b.type === 'window' && a.row === b.row && a.kmin === b.kmin && a.kmax === b.kmax;
 const sameFit = (a, b) => (!a && !b) || (!!a && !!b && a.length === b.length && a.every((x, i) => x === b[i]));
 
@@ -71,18 +81,21 @@ function applyTo(s, intent, fit) {
 }
 
 function computeAhead(seen, fit) {
-  if (seen !== calls || !session || !aheadOn) return;
-  const next = session.nextIntent();
-  if (!next) return;
-  const t0 = performance.now();
-  const copy = session.fork();
+  if (seen !== calls || !session || !aheadOn || broken) return;
+  dropAhead();
+  let copy = null;
   try {
-    ahead = { intent: next, fit, session: copy, value: applyTo(copy, next, fit) };
-    ahead.value.ahead_ms = performance.now() - t0;
-  } catch {
-    // (a refused guess: the intent, if it comes, is refused by the session itself)
-    copy.free();
-    ahead = null;
+    const next = session.nextIntent();
+    if (!next) return;
+    const t0 = performance.now();
+    copy = session.fork();
+    const value = applyTo(copy, next, fit);
+    value.ahead_ms = performance.now() - t0;
+    ahead = { intent: next, fit, session: copy, value };
+  } catch (e) {
+    // a refused guess (the intent, if it comes, is refused by the session itself), or a panic
+    if (e instanceof WebAssembly.RuntimeError) { broken = describe(e); aheadOn = false; return; }
+    try { if (copy) copy.free(); } catch { /* (as in dropAhead) */ }
   }
 }
 
@@ -93,6 +106,7 @@ const ops = {
   // round trip; `ahead_ms` when it was computed ahead)
   apply: (intent, fit, moving) => {
     applied = '';
+    if (broken) throw new Error(broken);
     const t0 = performance.now();
     let r;
     if (ahead && sameWindow(ahead.intent, intent) && sameFit(ahead.fit, fit)) {
@@ -105,7 +119,7 @@ const ops = {
     }
     r.worker_ms = performance.now() - t0;
     if (moving && intent.type === 'window' && (r.ahead_ms ?? r.worker_ms) < aheadMaxMs) {
-      const seen = calls;
+      const seen = current;
       setTimeout(() => computeAhead(seen, fit), 0);
     }
     return r;
@@ -159,13 +173,14 @@ function moved(v) {
 let queue = Promise.resolve();
 self.onmessage = (e) => {
   const { id, op, args } = e.data;
-  calls++;
+  const mine = ++calls;
   if (op !== 'apply') dropAhead();
   if (op === 'boot') ready = init({ module_or_path: args[0] });
   queue = queue.then(async () => {
     try {
       if (!ready) throw new Error(`${op} before the worker was booted`);
       await ready;
+      current = mine;
       const value = op === 'boot' ? true : await ops[op](...args);
       self.postMessage({ id, ok: true, value }, moved(value));
     } catch (err) {
