@@ -144,15 +144,17 @@ export class Strips {
     this.rows.forEach((row, i) => { if (row.held) { row.held = false; this.sync(i); } });
   }
 
-  /** The core's windows (after each result, while no intent is waiting). */
+  /** The core's windows (after each result, while no intent is waiting; an end being typed
+   *  keeps what the user typed until its change). */
   setWindows(windows) {
-    windows.forEach((w, i) => { if (this.rows[i]) { this.rows[i].core = w; this.rows[i].lo = w[0]; this.rows[i].hi = w[1]; this.rows[i].refused = false; this.sync(i); } });
+    windows.forEach((w, i) => { if (this.rows[i]) { this.rows[i].core = w; this.rows[i].lo = w[0]; this.rows[i].hi = w[1]; this.rows[i].refused = false; this.sync(i, true); } });
   }
 
-  sync(i) {
+  sync(i, keepTyped = false) {
     const row = this.rows[i];
-    row.kmin.value = +row.lo.toPrecision(12);
-    row.kmax.value = +row.hi.toPrecision(12);
+    const focus = keepTyped ? document.activeElement : null;
+    if (row.kmin !== focus) row.kmin.value = +row.lo.toPrecision(12);
+    if (row.kmax !== focus) row.kmax.value = +row.hi.toPrecision(12);
     this.syncCount(i);
     this.drawRow(i);
   }
@@ -178,20 +180,21 @@ export class Strips {
       else drag = { end: k < row.lo ? 'lo' : 'hi' };
       if (drag.end !== 'body') row.active = drag.end;
       this.holding.add(i);
-      move(e);
+      // (the grab itself may jump the end several tabular k: not a step that goes on)
+      move(e, false);
     });
-    const move = (e) => {
+    const move = (e, moving = true) => {
       if (!drag) return;
       const { k } = kAt(e);
       if (drag.end === 'body') {
         const [lo, hi] = shiftWindow(this.ks, drag.lo, drag.hi, nearestIndex(this.ks, k) - drag.k0);
-        if (lo !== row.lo || hi !== row.hi) this.set(i, lo, hi, true);
+        if (lo !== row.lo || hi !== row.hi) this.set(i, lo, hi, moving);
         return;
       }
       const ks = snap(this.ks, k);
       let lo = row.lo, hi = row.hi;
       if (drag.end === 'lo') lo = Math.min(ks, row.hi); else hi = Math.max(ks, row.lo);
-      if (lo !== row.lo || hi !== row.hi) this.set(i, lo, hi, true);
+      if (lo !== row.lo || hi !== row.hi) this.set(i, lo, hi, moving);
     };
     c.addEventListener('pointermove', move);
     const end = () => {
