@@ -190,11 +190,12 @@ test('a drag that goes on is computed ahead by the worker, and its point is the 
   const mode = onset(cli(['analyze', 'www/data/bah-plane.json', '--json'])).mode;
   const table = JSON.parse(fs.readFileSync(path.join(root, 'www/data/bah-plane.json'), 'utf8')).aero[1].k;
   // a window wide enough for three steps of either end (typed: not computed ahead)
-  const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
   await page.fill(`[data-testid=window-kmin-${mode}]`, String(table[1]));
+  const seq0 = await page.evaluate(() => window.flutterlab.seq);
   await page.fill(`[data-testid=window-kmax-${mode}]`, String(table[Math.floor(table.length / 2)]));
   await page.dispatchEvent(`[data-testid=window-kmax-${mode}]`, 'change');
-  await flutterChange(before);
+  const wide = [table[1], table[Math.floor(table.length / 2)]];
+  await page.waitForFunction(([s, m, w]) => { const st = window.flutterlab; return st.seq > s && document.body.dataset.live === 'idle' && st.view.state.windows[m][0] === w[0] && st.view.state.windows[m][1] === w[1]; }, [seq0, mode, wide], { timeout: 20000 });
   assert.equal(await page.getAttribute('[data-testid=update-ms]', 'data-ahead'), '', 'a typed window is computed on arrival');
   await page.waitForFunction(() => !document.querySelector('#table-status').textContent && document.body.dataset.live === 'idle', null, { timeout: 120000 });
   // (without the time limit, which a slow machine's apply may exceed)
