@@ -1,6 +1,7 @@
 // The numbers, in a module worker: one wasm session per worker. The page posts {id, op, args}
 // and receives {id, ok: true, value} or {id, ok: false, error}. Every rule lives in Rust; this
-// file only passes intents in and results out.
+// file passes intents in and results out, and decides when a drag's next step is computed
+// ahead (below).
 import init, { Session, lastPanic, version, maxFileBytes, labDefaults, labExact, labStudy } from '../pkg/flutterlab.js';
 
 // the compiled module: the page compiles it once (js/boot.js) and boots every worker
