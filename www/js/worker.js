@@ -61,11 +61,14 @@ let current = 0;
 // a panic in the solver while computing ahead (WebAssembly.RuntimeError): the next call says
 // so, as a panic of its own would
 let broken = null;
+// (after a panic freeing may fail too: the instance is broken, and `broken` says so)
+function release(s) {
+  try { if (s) s.free(); } catch { /* see above */ }
+}
 function dropAhead() {
   const a = ahead;
   ahead = null;
-  // (after a panic freeing may fail too)
-  try { if (a) a.session.free(); } catch { /* the instance is broken: `broken` says so */ }
+  if (a) release(a.session);
 }
 const sameWindow = (a, b) => a.type === 'window' && b.type === 'window' && a.row === b.row && a.kmin === b.kmin && a.kmax === b.kmax;
 const sameFit = (a, b) => (!a && !b) || (!!a && !!b && a.length === b.length && a.every((x, i) => x === b[i]));
@@ -96,7 +99,7 @@ function computeAhead(seen, fit) {
   } catch (e) {
     // a refused guess (the intent, if it comes, is refused by the session itself), or a panic
     if (e instanceof WebAssembly.RuntimeError) { broken = describe(e); aheadOn = false; return; }
-    try { if (copy) copy.free(); } catch { /* (as in dropAhead) */ }
+    release(copy);
   }
 }
 
