@@ -22,13 +22,18 @@ pub fn svd_capped(a: DMatrix<f64>, u: bool, v: bool) -> std::result::Result<nalg
     a.try_svd(u, v, f64::EPSILON, cap).ok_or_else(|| format!("the singular value decomposition did not converge in {cap} iterations"))
 }
 
-/// Real least squares `min |A x - B|` by SVD, failing on rank deficiency.
+/// Real least squares `min |A x - B|` by SVD (one-sided Jacobi, [`crate::eigen::jacobi`]),
+/// failing on rank deficiency.
 pub fn lstsq(a: &DMatrix<f64>, b: &DMatrix<f64>) -> std::result::Result<DMatrix<f64>, String> {
-    if a.nrows() < a.ncols() {
-        return Err(format!("{} equations for {} unknowns", a.nrows(), a.ncols()));
+    let (m, p) = (a.nrows(), a.ncols());
+    if m < p {
+        return Err(format!("{m} equations for {p} unknowns"));
+    }
+    if a.iter().chain(b.iter()).any(|x| !x.is_finite()) {
+        return Err("the least-squares system has a non-finite entry (a reduced frequency or a force too large for its powers)".into());
     }
     // column scaling for conditioning
-    let scale: Vec<f64> = (0..a.ncols())
+    let scale: Vec<f64> = (0..p)
         .map(|c| {
             let n = a.column(c).norm();
             if n > 0.0 { n } else { 1.0 }
@@ -38,13 +43,12 @@ pub fn lstsq(a: &DMatrix<f64>, b: &DMatrix<f64>) -> std::result::Result<DMatrix<
     for (c, s) in scale.iter().enumerate() {
         an.column_mut(c).scale_mut(1.0 / s);
     }
-    let svd = svd_capped(an, true, true)?;
-    let smax = svd.singular_values.max();
-    let smin = svd.singular_values.min();
+    let svd = crate::eigen::jacobi::svd(an.as_slice(), m, p)?;
+    let (smax, smin) = svd.extremes();
     if !(smin > 1e-12 * smax) {
         return Err("the least-squares system is rank deficient (points too few or too close)".into());
     }
-    let mut x = svd.solve(b, 0.0)?;
+    let mut x = DMatrix::from_vec(p, b.ncols(), svd.solve(b.as_slice(), b.ncols()));
     for (c, s) in scale.iter().enumerate() {
         x.row_mut(c).scale_mut(1.0 / s);
     }

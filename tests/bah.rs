@@ -72,22 +72,31 @@ fn pk_damping_at_the_f06_velocities() {
 #[test]
 fn pade_roots_satisfy_the_transfer_function_form() {
     // every state-space root p of the Padé system makes P(p) = M p^2 + B p + K - q_D Q(pb/V)
-    // singular: check the smallest singular value relative to the matrix size
+    // singular: check the smallest singular value relative to the matrix size. A root at a
+    // lag's pole p = -beta V / b (a lag state that no mode excites) is a root of the state
+    // space where the transfer form has a pole, not a zero: it is counted apart.
     let m = bah_model();
     let block = &m.aero[1];
     let st = flutter::Structure::new(&m);
     let fitp = flutterlab::fit::pade(&m, block, 4, None, None).unwrap();
-    let sys = flutter::System::Pade { fit: fitp };
     let c = flutter::Condition { velocity: 300.0, density: 1.225 };
+    let poles: Vec<f64> = fitp.betas.iter().map(|b| -b * c.velocity / st.bref).collect();
+    let sys = flutter::System::Pade { fit: fitp };
     let roots = sys.roots(&st, &c, None).unwrap();
     assert_eq!(sys.order(m.n()), 60);
     assert!(roots.len() >= 10);
+    let (mut checked, mut at_poles) = (0, 0);
     for r in roots.iter().filter(|r| r.p.norm() > 1e-6 && r.p.norm() < 400.0) {
+        if poles.iter().any(|&q| (r.p - q).norm() <= 1e-9 * q.abs()) {
+            at_poles += 1;
+            continue;
+        }
         let p = sys.transfer(&st, &c, r.p);
-        let sv = p.clone().svd(false, false).singular_values;
-        let ratio = sv.min() / sv.max();
+        let ratio = common::singular_ratio(&p);
         assert!(ratio < 1e-9, "p = {}: sigma_min / sigma_max = {ratio:e}", r.p);
+        checked += 1;
     }
+    assert!(checked >= 10 && at_poles <= poles.len() * m.n(), "{checked} roots checked, {at_poles} at the lag poles");
 }
 
 #[test]
@@ -135,8 +144,8 @@ fn every_pk_root_is_a_converged_root_of_its_own_pk_equation() {
                 let kk = C64::new(m.stiffness[(a, c)] - 0.5 * rho * v * v * z.re, 0.0);
                 mm * p * p + bb * p + kk
             });
-            let sv = mat.svd(false, false).singular_values;
-            assert!(sv.min() <= 1e-8 * sv.max(), "branch {b} at V = {v}: p = {p}, sigma_min / sigma_max = {:e}", sv.min() / sv.max());
+            let ratio = common::singular_ratio(&mat);
+            assert!(ratio <= 1e-8, "branch {b} at V = {v}: p = {p}, sigma_min / sigma_max = {ratio:e}");
             checked += 1;
         }
     }

@@ -174,8 +174,7 @@ fn closed_loop_roots_satisfy_the_transfer_function_form_and_the_seed_order() {
     let mut checked = 0;
     for p in roots.iter().filter(|p| p.im > 1.0 && p.norm() < 600.0) {
         let pcl = sys.transfer(&st, &cond, *p);
-        let sv = pcl.clone().svd(false, false).singular_values;
-        let ratio = sv[sv.len() - 1] / sv[0];
+        let ratio = common::singular_ratio(&pcl);
         assert!(ratio < 1e-9, "p = {p}: smallest/largest singular value {ratio:e}");
         checked += 1;
     }

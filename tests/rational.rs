@@ -115,8 +115,8 @@ fn minimum_state_roots_satisfy_the_transfer_function_form() {
     assert!(roots.len() >= 10);
     for r in roots.iter().filter(|r| r.p.norm() > 1e-6 && r.p.norm() < 400.0) {
         let p = sys.transfer(&st, &c, r.p);
-        let sv = p.clone().svd(false, false).singular_values;
-        assert!(sv.min() / sv.max() < 1e-9, "p = {}: {:e}", r.p, sv.min() / sv.max());
+        let ratio = common::singular_ratio(&p);
+        assert!(ratio < 1e-9, "p = {}: {ratio:e}", r.p);
     }
 }
 

@@ -5,6 +5,7 @@
 //! and eigenvectors of the roots they ask for. The inside (linearization, scaling, Schur,
 //! inverse iteration) can change without touching them.
 
+pub mod jacobi;
 pub mod lu;
 pub mod schur;
 pub(crate) mod simd;

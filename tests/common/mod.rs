@@ -69,3 +69,26 @@ pub fn ha145b(test: &str) -> Option<Model> {
     let opts = flutterlab::nastran::ImportOptions { refc: Some(131.232), rhoref: Some(1.1468e-7), mach_k: Some(ks.iter().map(|&k| (0.0, k)).collect()), units: Some(flutterlab::model::Units::US), ..Default::default() };
     Some(flutterlab::nastran::import(None, "ha145b.op4", None, &files, &opts).unwrap())
 }
+
+/// sigma_min / sigma_max of a complex matrix, from its real 2n x 2n form [[Re, -Im], [Im, Re]]
+/// (whose singular values are the matrix's, each twice) by the one-sided Jacobi SVD of
+/// `flutterlab::eigen::jacobi`. nalgebra's complex `svd` iterates without bound, and on some
+/// of these nearly singular matrices it does not converge.
+#[allow(dead_code)]
+pub fn singular_ratio(a: &nalgebra::DMatrix<num_complex::Complex64>) -> f64 {
+    let (r, c) = (a.nrows(), a.ncols());
+    let (m, p) = (2 * r, 2 * c);
+    let mut real = vec![0.0; m * p];
+    for j in 0..c {
+        for i in 0..r {
+            let z = a[(i, j)];
+            real[j * m + i] = z.re;
+            real[j * m + r + i] = z.im;
+            real[(c + j) * m + i] = -z.im;
+            real[(c + j) * m + r + i] = z.re;
+        }
+    }
+    let d = flutterlab::eigen::jacobi::svd(&real, m, p).expect("the one-sided Jacobi SVD converges");
+    let (max, min) = d.extremes();
+    min / max
+}
