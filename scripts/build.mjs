@@ -2,15 +2,18 @@
 // any static host serves it as is).
 import fs from 'node:fs';
 import path from 'node:path';
-import { root, run, ensureWasmTools, targetDir } from './lib.mjs';
+import { createRequire } from 'node:module';
+import { root, run, ensureWasmTools, ensureNpm, targetDir } from './lib.mjs';
 
 export function build() {
+  ensureNpm();
   const bindgen = ensureWasmTools();
   run('cargo', ['build', '--release', '--lib', '--target', 'wasm32-unknown-unknown']);
   const dist = path.join(root, 'dist');
   fs.rmSync(dist, { recursive: true, force: true });
   fs.cpSync(path.join(root, 'www'), dist, { recursive: true });
   run(bindgen, ['--target', 'web', '--no-typescript', '--out-dir', path.join(dist, 'pkg'), path.join(targetDir, 'wasm32-unknown-unknown', 'release', 'flutterlab.wasm')]);
+  bundle(dist);
   // the default sample (named once, in data/samples.json) is preloaded while the page parses,
   // so it is there when the worker is ready to open it
   const { default: first } = JSON.parse(fs.readFileSync(path.join(dist, 'data', 'samples.json'), 'utf8'));
@@ -21,6 +24,25 @@ export function build() {
   fs.writeFileSync(html, text.replace(marker, `<link rel="preload" href="data/${encodeURI(first)}" as="fetch" type="application/json" crossorigin>`));
   console.log(`\nflutterlab: built ${path.relative(process.cwd(), dist) || 'dist'}/ (open index.html through any static server)`);
   return dist;
+}
+
+/** The page's modules (www/js: small ES modules, one concept each) become two files in dist/js:
+ *  main.js (the page, every module it imports) and worker.js (the worker with the wasm-bindgen
+ *  glue), by esbuild, unminified. A page of 24 modules costs 24 requests, each with its work in
+ *  the browser's processes and the worker's glue queued behind the page's modules: measured on
+ *  a fresh load of the BAH page, about 300 ms of CPU on the two cores (1220 against 920 ms) and
+ *  a later first flutter point (docs/benchmarks.md, session 19). boot.js stays a classic script. */
+function bundle(dist) {
+  const esbuild = createRequire(import.meta.url)('esbuild');
+  const js = path.join(dist, 'js');
+  const bundled = new Set();
+  for (const entry of ['main.js', 'worker.js']) {
+    const file = path.join(js, entry);
+    const r = esbuild.buildSync({ entryPoints: [file], bundle: true, format: 'esm', outfile: file, allowOverwrite: true, charset: 'utf8', metafile: true, logLevel: 'warning' });
+    for (const input of Object.keys(r.metafile.inputs)) bundled.add(path.resolve(input));
+  }
+  // (the modules now inside the two bundles; the wasm-bindgen glue stays in pkg/ beside the wasm)
+  for (const f of bundled) if (path.dirname(f) === js && !['main.js', 'worker.js'].includes(path.basename(f))) fs.rmSync(f);
 }
 
 if (import.meta.url === `file://${process.argv[1]}`) build();

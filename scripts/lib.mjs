@@ -71,7 +71,7 @@ export function ensureWasmTools() {
 
 /** npm packages from package.json (npm ci when a lock file exists). */
 export function ensureNpm() {
-  const need = ['playwright-core', 'axe-core'];
+  const need = ['playwright-core', 'axe-core', 'esbuild'];
   if (need.every((p) => fs.existsSync(path.join(root, 'node_modules', p, 'package.json')))) return;
   const lock = fs.existsSync(path.join(root, 'package-lock.json'));
   run('npm', [lock ? 'ci' : 'install', '--no-audit', '--no-fund']);
