@@ -220,7 +220,10 @@ export class Plot {
   }
 
   draw() {
-    if (!this.dirty) return;
+    // (a plot without data is not drawn: while a page loads, the canvases' first contexts and
+    // rasters would take the two cores from the worker's first analysis; it is drawn, dirty,
+    // once its data comes)
+    if (!this.dirty || !this.all) return;
     this.dirty = false;
     this.layout();
     const { w, h, dpr, y0, y1, pad } = this.frame;

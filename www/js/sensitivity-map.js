@@ -47,8 +47,8 @@ export function makeMap($, { onUse }) {
   }
 
   function draw() {
-    const c = canvas.getContext('2d');
     if (!map) { canvas.width = canvas.height = 0; return; }
+    const c = canvas.getContext('2d');
     const n = map.k.length;
     const dpr = window.devicePixelRatio || 1;
     const pad = { l: 54, b: 40, t: 8, r: 8 };
