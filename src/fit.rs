@@ -11,13 +11,19 @@ pub mod minstate;
 /// A reduced-frequency window `[k_min, k_max]`, inclusive.
 pub type Window = (f64, f64);
 
+/// A least-squares system's entries are all finite, or the error that says it.
+fn all_finite<'a>(mut entries: impl Iterator<Item = &'a f64>) -> std::result::Result<(), String> {
+    if entries.any(|x| !x.is_finite()) {
+        return Err("the least-squares system has a non-finite entry (a reduced frequency or a force too large for its powers)".into());
+    }
+    Ok(())
+}
+
 /// The singular value decomposition with an iteration cap: non-finite entries are refused
 /// before it starts, and an SVD that does not converge is an error, never a hang (nalgebra's
 /// plain `svd` iterates without bound).
 pub fn svd_capped(a: DMatrix<f64>, u: bool, v: bool) -> std::result::Result<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, String> {
-    if a.iter().any(|x| !x.is_finite()) {
-        return Err("the least-squares system has a non-finite entry (a reduced frequency or a force too large for its powers)".into());
-    }
+    all_finite(a.iter())?;
     let cap = 1000 + 100 * a.nrows().max(a.ncols());
     a.try_svd(u, v, f64::EPSILON, cap).ok_or_else(|| format!("the singular value decomposition did not converge in {cap} iterations"))
 }
@@ -29,9 +35,7 @@ pub fn lstsq(a: &DMatrix<f64>, b: &DMatrix<f64>) -> std::result::Result<DMatrix<
     if m < p {
         return Err(format!("{m} equations for {p} unknowns"));
     }
-    if a.iter().chain(b.iter()).any(|x| !x.is_finite()) {
-        return Err("the least-squares system has a non-finite entry (a reduced frequency or a force too large for its powers)".into());
-    }
+    all_finite(a.iter().chain(b.iter()))?;
     // column scaling for conditioning
     let scale: Vec<f64> = (0..p)
         .map(|c| {
