@@ -195,17 +195,10 @@ impl Session {
     /// The window intent that would continue the last one (`{type: "window", row, kmin,
     /// kmax}`), or null ([`session::Session::next_window`]).
     #[wasm_bindgen(js_name = nextIntent)]
-    pub fn next_intent(&self) -> JsValue {
+    pub fn next_intent(&self) -> Result<JsValue, JsError> {
         match self.inner.next_window() {
-            Some(session::Intent::Window { row, kmin, kmax }) => {
-                let o = Object::new();
-                set(&o, "type", &JsValue::from_str("window"));
-                set(&o, "row", &JsValue::from(row as u32));
-                set(&o, "kmin", &JsValue::from(kmin));
-                set(&o, "kmax", &JsValue::from(kmax));
-                o.into()
-            }
-            _ => JsValue::NULL,
+            Some(intent) => to_js(&serde_json::to_value(intent).map_err(|e| JsError::new(&e.to_string()))?),
+            None => Ok(JsValue::NULL),
         }
     }
 

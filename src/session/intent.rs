@@ -60,8 +60,9 @@ fn cubic() -> String {
     crate::interp::Spline::Cubic.as_str().into()
 }
 
-/// One change asked of a session.
-#[derive(Debug, Clone, Deserialize)]
+/// One change asked of a session (its JSON form is what the page sends, and what
+/// [`Session::next_window`] gives back to it).
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "kebab-case")]
 pub enum Intent {
     /// Move one row's window (only that row is refitted).
