@@ -8,11 +8,12 @@ import { root, run, ensureWasmTools, ensureNpm, targetDir } from './lib.mjs';
 export function build() {
   ensureNpm();
   const bindgen = ensureWasmTools();
-  run('cargo', ['build', '--release', '--lib', '--target', 'wasm32-unknown-unknown']);
+  // (the `wasm` profile of Cargo.toml: `release` at opt-level "s")
+  run('cargo', ['build', '--profile', 'wasm', '--lib', '--target', 'wasm32-unknown-unknown']);
   const dist = path.join(root, 'dist');
   fs.rmSync(dist, { recursive: true, force: true });
   fs.cpSync(path.join(root, 'www'), dist, { recursive: true });
-  run(bindgen, ['--target', 'web', '--no-typescript', '--out-dir', path.join(dist, 'pkg'), path.join(targetDir, 'wasm32-unknown-unknown', 'release', 'flutterlab.wasm')]);
+  run(bindgen, ['--target', 'web', '--no-typescript', '--out-dir', path.join(dist, 'pkg'), path.join(targetDir, 'wasm32-unknown-unknown', 'wasm', 'flutterlab.wasm')]);
   bundle(dist);
   // the default sample (named once, in data/samples.json) is preloaded while the page parses,
   // so it is there when the worker is ready to open it
