@@ -14,6 +14,9 @@ const www = path.resolve(import.meta.dirname, '../../www');
 function graph(root, file, seen = new Set()) {
   if (seen.has(file)) return seen;
   seen.add(file);
+  // (a file not under root, such as the worker's wasm-bindgen glue in www/, ends its branch: it
+  // is named, not read)
+  if (!fs.existsSync(path.join(root, file))) return seen;
   const text = fs.readFileSync(path.join(root, file), 'utf8');
   // static imports and re-exports (with or without bindings, either quote) and dynamic ones
   const specs = [...text.matchAll(/^\s*(?:import|export)\s(?:[^'"]*?\sfrom\s*)?['"](\.{1,2}\/[^'"]+)['"]/gm), ...text.matchAll(/\bimport\(\s*['"](\.{1,2}\/[^'"]+)['"]\s*\)/g)];
@@ -21,18 +24,28 @@ function graph(root, file, seen = new Set()) {
   return seen;
 }
 
-test('the built page preloads every module it imports, and the worker imports none (both bundled)', () => {
+test('the built page names its one module script in the head, and the worker imports none (both bundled)', () => {
   assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is missing: run npm run build (npm test builds it first)');
   const html = fs.readFileSync(path.join(dist, 'index.html'), 'utf8');
-  const preloaded = new Set([...html.matchAll(/<link rel="modulepreload" href="([^"]+)">/g)].map((m) => m[1]));
-  const used = graph(dist, 'js/main.js');
-  assert.deepEqual([...used].filter((f) => !preloaded.has(f)), [], 'imported but not preloaded');
-  assert.deepEqual([...preloaded].filter((f) => !used.has(f)), [], 'preloaded but not imported');
+  const head = html.slice(0, html.indexOf('</head>'));
+  // the page's module script is in the head (found as the parser starts), render-blocking: the
+  // first frame is the wired page
+  const scripts = [...html.matchAll(/<script type="module" src="([^"]+)"([^>]*)>/g)];
+  assert.deepEqual(scripts.map((m) => m[1]), ['js/main.js'], "the page's module scripts");
+  assert.ok(head.includes(scripts[0][0]), 'js/main.js is named in the head');
+  assert.match(scripts[0][2], /\bblocking="render"/, 'js/main.js blocks the first frame');
+  // what it and the worker import: nothing (everything is in the bundles)
+  assert.deepEqual([...graph(dist, 'js/main.js')], ['js/main.js'], "the page's imports");
   assert.deepEqual([...graph(dist, 'js/worker.js')], ['js/worker.js'], "the worker's imports (its glue is bundled in)");
-  // the source stays small modules: the bundle holds the page's whole graph
-  const sources = graph(www, 'js/main.js');
-  assert.ok(sources.size > 10, `the page's source graph has ${sources.size} modules`);
-  const bundle = fs.readFileSync(path.join(dist, 'js/main.js'), 'utf8');
-  // (esbuild heads each module's code with a comment naming its file)
-  for (const f of sources) assert.match(bundle, new RegExp(`^// \\S*\\b${f.replace(/[.]/g, '\\.')}$`, 'm'), `${f} is in the bundle`);
+  // the source stays small modules: each bundle holds its source's whole graph (its source map
+  // names them); the page's starts with V8's compile hint (scripts/build.mjs)
+  for (const [entry, min] of [['js/main.js', 10], ['js/worker.js', 1]]) {
+    const sources = graph(www, entry);
+    assert.ok(sources.size > min, `${entry}'s source graph has ${sources.size} modules`);
+    const bundle = fs.readFileSync(path.join(dist, entry), 'utf8');
+    assert.equal(bundle.startsWith('//# allFunctionsCalledOnLoad\n'), entry === 'js/main.js', `${entry} starts with the compile hint`);
+    const map = JSON.parse(fs.readFileSync(path.join(dist, `${entry}.map`), 'utf8'));
+    const inMap = new Set(map.sources.map((f) => path.posix.join(path.posix.dirname(entry), f)));
+    for (const f of sources) if (f.startsWith('js/')) assert.ok(inMap.has(f), `${f} is in ${entry}`);
+  }
 });
