@@ -1,7 +1,8 @@
 // `npm run bench` (browser part), in headless Chromium. A benchmark, not a test: it prints
 // medians and never fails on speed.
 // 1. Page load: from navigation to the first flutter point on screen (body[data-ready-ms]), BAH
-//    plane, in fresh browser contexts (nothing cached). The wait does not touch the page while
+//    plane, in fresh browser contexts (nothing cached); and to the frame after the one that drew
+//    it, which lays out what shows results below the strips (body[data-shown-ms]). The wait does not touch the page while
 //    it loads: one DevTools evaluation of a promise on body[data-ready] (Playwright's
 //    waitForSelector injects its selector engine, about 30 ms of parsing on the page's thread,
 //    into the middle of the load; LOAD_WAIT=selector measures that way).
@@ -43,6 +44,7 @@ const pct = (a, p) => { const t = [...a].sort((x, y) => x - y); return t[Math.mi
 // 1. page load
 const loads = [];
 const opens = [];
+const shown = [];
 for (let i = 0; i < Number(process.env.LOADS || 9); i++) {
   const ctx = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
   const page = await ctx.newPage();
@@ -54,9 +56,12 @@ for (let i = 0; i < Number(process.env.LOADS || 9); i++) {
     const r = await cdp.send('Runtime.evaluate', { awaitPromise: true, expression: "new Promise((r, no) => { const b = document.body; const ok = () => b.dataset.ready === 'true'; if (ok()) r(1); else new MutationObserver(() => ok() && r(1)).observe(b, { attributes: true }); setTimeout(() => no(new Error('the page was not ready after 60 s')), 60000); })" });
     if (r.exceptionDetails) throw new Error(`page load ${i}: ${r.exceptionDetails.exception?.description || r.exceptionDetails.text}`);
   }
-  const t = await page.evaluate(() => [Number(document.body.dataset.readyMs), window.flutterlab.openMs]);
+  // (and the frame after it, which lays out what shows results below the strips: style.css,
+  // .with-result)
+  const t = await page.evaluate(() => new Promise((r) => { const b = document.body; const go = () => r([Number(b.dataset.readyMs), window.flutterlab.openMs, Number(b.dataset.shownMs)]); if (b.dataset.shownMs) go(); else new MutationObserver(() => b.dataset.shownMs && go()).observe(b, { attributes: true }); }));
   loads.push(t[0]);
   opens.push(t[1]);
+  shown.push(t[2]);
   await ctx.close();
 }
 
@@ -170,7 +175,7 @@ const lab = await page.evaluate(async () => {
 });
 
 console.log(`\nflutterlab browser benchmark (Chromium ${browser.version()}): BAH plane, ${n} modes, ${points} sweep points`);
-console.log(`page load to the first flutter point, ${loads.length} fresh contexts${process.env.LOAD_WAIT === 'selector' ? ' (waitForSelector)' : ''}: median ${median(loads).toFixed(0)} ms (p25 ${pct(loads, 0.25).toFixed(0)}, min ${Math.min(...loads).toFixed(0)}, max ${Math.max(...loads).toFixed(0)}; the open in the worker median ${median(opens).toFixed(0)} ms); goal <= 400 ms`);
+console.log(`page load to the first flutter point, ${loads.length} fresh contexts${process.env.LOAD_WAIT === 'selector' ? ' (waitForSelector)' : ''}: median ${median(loads).toFixed(0)} ms (p25 ${pct(loads, 0.25).toFixed(0)}, min ${Math.min(...loads).toFixed(0)}, max ${Math.max(...loads).toFixed(0)}; the open in the worker median ${median(opens).toFixed(0)} ms; the rest of the page, below the strips, drawn in the frames after it: median ${median(shown).toFixed(0)} ms); goal <= 400 ms`);
 const hits = hit(shipped, true), misses = hit(shipped, false);
 const aheadMs = shipped.ahead.filter(Number.isFinite);
 console.log(`live update, mouse drag on window-strip-${mode}, ${drag.length} updates: median ${median(drag).toFixed(2)} ms, p10 ${pct(drag, 0.1).toFixed(2)} ms, p90 ${pct(drag, 0.9).toFixed(2)} ms, median ${median(fulls)} of ${points} sweep points solved in full; goal <= 4 ms (round trip; ${median(inWorker).toFixed(2)} ms of it in the worker)`);

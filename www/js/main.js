@@ -344,6 +344,13 @@ async function main() {
   await new Promise((r) => requestAnimationFrame(() => r()));
   document.body.dataset.readyMs = String(performance.now());
   document.body.dataset.ready = 'true';
+  // what shows results below the strips is laid out from the next frame on (style.css,
+  // .with-result), once this one has drawn the first point; and when that was (the benchmark
+  // prints it beside the first point)
+  requestAnimationFrame(() => {
+    document.body.dataset.shown = '';
+    requestAnimationFrame(() => { document.body.dataset.shownMs = String(performance.now()); });
+  });
   if ('serviceWorker' in navigator && location.protocol !== 'file:') navigator.serviceWorker.register('sw.js').catch(() => {});
 }
 
