@@ -344,14 +344,21 @@ async function main() {
   await new Promise((r) => requestAnimationFrame(() => r()));
   document.body.dataset.readyMs = String(performance.now());
   document.body.dataset.ready = 'true';
-  // what shows results below the strips is laid out from the next frame on (style.css,
-  // .with-result), once this one has drawn the first point; and when that was (the benchmark
-  // prints it beside the first point)
+  reveal();
+  if ('serviceWorker' in navigator && location.protocol !== 'file:') navigator.serviceWorker.register('sw.js').catch(() => {});
+}
+
+// What shows results below the strips is laid out from the frame after the one that drew the
+// first point (style.css, .with-result), and when that was (the benchmark prints it beside the
+// first point); at once when the page could not start.
+let revealed = false;
+function reveal() {
+  if (revealed) return;
+  revealed = true;
   requestAnimationFrame(() => {
     document.body.dataset.shown = '';
     requestAnimationFrame(() => { document.body.dataset.shownMs = String(performance.now()); });
   });
-  if ('serviceWorker' in navigator && location.protocol !== 'file:') navigator.serviceWorker.register('sw.js').catch(() => {});
 }
 
-main().catch((e) => showError(e.message));
+main().catch((e) => showError(e.message)).finally(reveal);
