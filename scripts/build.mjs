@@ -33,19 +33,16 @@ export function build() {
  *  A page of 24 modules costs 24 requests, each with its work in the browser's processes and the
  *  worker's glue queued behind the page's modules: measured on a fresh load of the BAH page,
  *  about 300 ms of CPU on the two cores (1220 against 920 ms) and a later first flutter point
- *  (docs/benchmarks.md, session 19). The page's bundle starts with V8's explicit compile hint
- *  (`//# allFunctionsCalledOnLoad`: its functions are compiled while the file streams in, off
- *  the page's thread, instead of one by one as they are first called); the worker's does not (a
- *  worker's script is not streamed: the hint would compile it all on the worker's own thread,
- *  13 ms in a trace, before it can take its first message). With the minifying, 15 to 75 ms less
- *  CPU a load (session 20). boot.js stays a classic script. */
+ *  (docs/benchmarks.md, session 19). Minified, the page's load takes 15 to 75 ms less CPU
+ *  (session 20; V8's explicit compile hint on the page's bundle was tried beside it: no
+ *  difference). boot.js stays a classic script. */
 function bundle(dist) {
   const esbuild = createRequire(import.meta.url)('esbuild');
   const js = path.join(dist, 'js');
   const bundled = new Set();
   for (const entry of ['main.js', 'worker.js']) {
     const file = path.join(js, entry);
-    const r = esbuild.buildSync({ entryPoints: [file], bundle: true, format: 'esm', outfile: file, allowOverwrite: true, charset: 'utf8', minify: true, sourcemap: true, banner: entry === 'main.js' ? { js: '//# allFunctionsCalledOnLoad' } : {}, metafile: true, logLevel: 'warning' });
+    const r = esbuild.buildSync({ entryPoints: [file], bundle: true, format: 'esm', outfile: file, allowOverwrite: true, charset: 'utf8', minify: true, sourcemap: true, metafile: true, logLevel: 'warning' });
     for (const input of Object.keys(r.metafile.inputs)) bundled.add(path.resolve(input));
   }
   // (the modules now inside the two bundles; the wasm-bindgen glue stays in pkg/ beside the wasm)

@@ -38,12 +38,10 @@ test('the built page names its one module script in the head, and the worker imp
   assert.deepEqual([...graph(dist, 'js/main.js')], ['js/main.js'], "the page's imports");
   assert.deepEqual([...graph(dist, 'js/worker.js')], ['js/worker.js'], "the worker's imports (its glue is bundled in)");
   // the source stays small modules: each bundle holds its source's whole graph (its source map
-  // names them); the page's starts with V8's compile hint (scripts/build.mjs)
+  // names them)
   for (const [entry, min] of [['js/main.js', 10], ['js/worker.js', 1]]) {
     const sources = graph(www, entry);
     assert.ok(sources.size > min, `${entry}'s source graph has ${sources.size} modules`);
-    const bundle = fs.readFileSync(path.join(dist, entry), 'utf8');
-    assert.equal(bundle.startsWith('//# allFunctionsCalledOnLoad\n'), entry === 'js/main.js', `${entry} starts with the compile hint`);
     const map = JSON.parse(fs.readFileSync(path.join(dist, `${entry}.map`), 'utf8'));
     const inMap = new Set(map.sources.map((f) => path.posix.join(path.posix.dirname(entry), f)));
     for (const f of sources) if (f.startsWith('js/')) assert.ok(inMap.has(f), `${f} is in ${entry}`);
