@@ -24,16 +24,14 @@ function graph(root, file, seen = new Set()) {
   return seen;
 }
 
-test('the built page names its one module script in the head, and the worker imports none (both bundled)', () => {
+test('the built page preloads its one module script, and the worker imports nothing (both bundled)', () => {
   assert.ok(fs.existsSync(path.join(dist, 'index.html')), 'dist/ is missing: run npm run build (npm test builds it first)');
   const html = fs.readFileSync(path.join(dist, 'index.html'), 'utf8');
   const head = html.slice(0, html.indexOf('</head>'));
-  // the page's module script is in the head (found as the parser starts), render-blocking: the
-  // first frame is the wired page
-  const scripts = [...html.matchAll(/<script type="module" src="([^"]+)"([^>]*)>/g)];
-  assert.deepEqual(scripts.map((m) => m[1]), ['js/main.js'], "the page's module scripts");
-  assert.ok(head.includes(scripts[0][0]), 'js/main.js is named in the head');
-  assert.match(scripts[0][2], /\bblocking="render"/, 'js/main.js blocks the first frame');
+  // the page's module script is preloaded from the head (found as the parser starts)
+  const scripts = [...html.matchAll(/<script type="module" src="([^"]+)"/g)].map((m) => m[1]);
+  assert.deepEqual(scripts, ['js/main.js'], "the page's module scripts");
+  assert.deepEqual([...head.matchAll(/<link rel="modulepreload" href="([^"]+)">/g)].map((m) => m[1]), ['js/main.js'], 'preloaded in the head');
   // what it and the worker import: nothing (everything is in the bundles)
   assert.deepEqual([...graph(dist, 'js/main.js')], ['js/main.js'], "the page's imports");
   assert.deepEqual([...graph(dist, 'js/worker.js')], ['js/worker.js'], "the worker's imports (its glue is bundled in)");
