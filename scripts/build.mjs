@@ -33,9 +33,9 @@ export function build() {
  *  A page of 24 modules costs 24 requests, each with its work in the browser's processes and the
  *  worker's glue queued behind the page's modules: measured on a fresh load of the BAH page,
  *  about 300 ms of CPU on the two cores (1220 against 920 ms) and a later first flutter point
- *  (docs/benchmarks.md, session 19). Minified, the page's load takes 15 to 75 ms less CPU
- *  (session 20; V8's explicit compile hint on the page's bundle was tried beside it: no
- *  difference). boot.js stays a classic script. */
+ *  (docs/benchmarks.md, session 19). Minified: about 40 ms less CPU a load in an A/B of 25
+ *  loads each (session 20; V8's explicit compile hint on the page's bundle, tried beside it:
+ *  no difference). boot.js stays a classic script. */
 function bundle(dist) {
   const esbuild = createRequire(import.meta.url)('esbuild');
   const js = path.join(dist, 'js');
