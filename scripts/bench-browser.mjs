@@ -2,10 +2,10 @@
 // medians and never fails on speed.
 // 1. Page load: from navigation to the first flutter point on screen (body[data-ready-ms]), BAH
 //    plane, in fresh browser contexts (nothing cached); and to the frame after the one that drew
-//    it, which lays out what shows results below the strips (body[data-shown-ms]). The wait does not touch the page while
-//    it loads: one DevTools evaluation of a promise on body[data-ready] (Playwright's
-//    waitForSelector injects its selector engine, about 30 ms of parsing on the page's thread,
-//    into the middle of the load; LOAD_WAIT=selector measures that way).
+//    it, which lays out what shows results below the strips (body[data-shown-ms]). The wait does
+//    not touch the page while it loads: one DevTools evaluation of a promise on body[data-ready]
+//    (Playwright's waitForSelector injects its selector engine, about 30 ms of parsing on the
+//    page's thread, into the middle of the load; LOAD_WAIT=selector measures that way).
 // 2. The live drag with the mouse: the flutter mode's strip (data-testid=window-strip-<i>) is
 //    grabbed right of its window, which moves k_max there, then dragged left and right across
 //    the tabular k, four times (REPS; about 48 updates, for a steadier median than two gave);
