@@ -344,17 +344,13 @@ async function main() {
   await new Promise((r) => requestAnimationFrame(() => r()));
   document.body.dataset.readyMs = String(performance.now());
   document.body.dataset.ready = 'true';
-  reveal();
   if ('serviceWorker' in navigator && location.protocol !== 'file:') navigator.serviceWorker.register('sw.js').catch(() => {});
 }
 
 // What shows results below the strips is laid out from the frame after the one that drew the
-// first point (style.css, .with-result), and when that was (the benchmark prints it beside the
-// first point); at once when the page could not start.
-let revealed = false;
+// first point (style.css, .with-result; main ends right after it), and when that was (the
+// benchmark prints it beside the first point); at once when the page could not start.
 function reveal() {
-  if (revealed) return;
-  revealed = true;
   requestAnimationFrame(() => {
     document.body.dataset.shown = '';
     requestAnimationFrame(() => { document.body.dataset.shownMs = String(performance.now()); });
