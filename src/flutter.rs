@@ -187,7 +187,7 @@ pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windo
         Method::Pade(_) | Method::MinState(_) => rational_system(model, block, settings, settings.pade_range.unwrap_or_else(|| default_pade_range(model, block, settings)), &[])?,
         Method::PK => {
             let kfloor = block.k.iter().cloned().find(|&k| k > 0.0).unwrap_or(1e-3);
-            System::PK(PkSystem { interp: Interpolant::new(&block.k, &block.q, settings.spline), kfloor, unsettled: Default::default() })
+            System::PK(PkSystem { interp: block.interpolant(settings.spline), kfloor, unsettled: Default::default() })
         }
         Method::K => return Err(Error::Settings("the k-method has no state system".into())),
     })
@@ -283,7 +283,7 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
             root_divergence.clear();
             static_divergence(model, st, &pk.interp, sweep, &params)?
         }
-        _ => static_divergence(model, st, &Interpolant::new(&block.k, &block.q, settings.spline), sweep, &params)?,
+        _ => static_divergence(model, st, &block.interpolant(settings.spline), sweep, &params)?,
     };
     Ok(Analysis {
         method: settings.method,

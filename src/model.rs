@@ -10,6 +10,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64 as C64;
 use serde_json::{json, Map, Value};
 
+use crate::interp::{Interpolant, Spline};
 use crate::limits::{MAX_BLOCKS, MAX_K, MAX_MODES, MAX_Q_ENTRIES, MAX_SWEEP_POINTS};
 
 /// Schema tag of the format.
@@ -92,6 +93,44 @@ pub struct AeroBlock {
     pub k: Vec<f64>,
     /// One `n x (n + nc + ng)` complex matrix per k.
     pub q: Vec<DMatrix<C64>>,
+    /// The table's interpolants, made at their first use (a block's k and q do not change once
+    /// it is made: [`AeroBlock::new`]).
+    interp: InterpCache,
+}
+
+impl AeroBlock {
+    /// A block of tabulated Q at `mach` (no check: [`Model::validate`] checks a model's blocks).
+    pub fn new(mach: f64, k: Vec<f64>, q: Vec<DMatrix<C64>>) -> AeroBlock {
+        AeroBlock { mach, k, q, interp: InterpCache::default() }
+    }
+
+    /// The table's interpolant by `spline`, made once per block and scheme (p-k, the k-method,
+    /// the exact points and the static divergence of every pass of an analysis share it).
+    pub fn interpolant(&self, spline: Spline) -> std::sync::Arc<Interpolant> {
+        let i = match spline {
+            Spline::Linear => 0,
+            Spline::Cubic => 1,
+            Spline::Nastran => 2,
+        };
+        self.interp.0[i].get_or_init(|| std::sync::Arc::new(Interpolant::new(&self.k, &self.q, spline))).clone()
+    }
+}
+
+/// The interpolants of a block, one per [`Spline`] (not data: two blocks with the same table
+/// are equal whatever their caches hold).
+#[derive(Clone, Default)]
+struct InterpCache([std::sync::OnceLock<std::sync::Arc<Interpolant>>; 3]);
+
+impl PartialEq for InterpCache {
+    fn eq(&self, _: &InterpCache) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for InterpCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("InterpCache")
+    }
 }
 
 /// Which quantity a sweep varies.
@@ -398,7 +437,7 @@ impl Model {
                 let fits = |tq: &Vec<FastQ>| tq.len() == k.len() && tq.iter().all(|m| rows_fit(&m.re, n, ncols) && rows_fit(&m.im, n, ncols));
                 let tq = t.get(b).filter(|tq| fits(tq)).ok_or_else(|| Error::invalid(format!("{path}.q"), "refused by the fast reading"))?;
                 let q = tq.iter().map(|m| DMatrix::from_fn(n, ncols, |r, c| C64::new(m.re[r][c], m.im[r][c]))).collect();
-                aero.push(AeroBlock { mach, k, q });
+                aero.push(AeroBlock::new(mach, k, q));
                 continue;
             }
             let qv = bo.get("q").and_then(Value::as_array).ok_or_else(|| Error::invalid(format!("{path}.q"), "expected an array of complex matrices"))?;
@@ -413,7 +452,7 @@ impl Model {
                 let im = real_matrix(mo.get("im"), &format!("{mp}.im"), n, ncols)?;
                 q.push(DMatrix::from_fn(n, ncols, |r, c| C64::new(re[(r, c)], im[(r, c)])));
             }
-            aero.push(AeroBlock { mach, k, q });
+            aero.push(AeroBlock::new(mach, k, q));
         }
         let sweep = match obj.get("sweep") {
             None | Some(Value::Null) => None,

@@ -640,7 +640,7 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
                 return Err(if *l > 0 { nerr(f, *l, message) } else { whole(message) });
             }
         }
-        blocks.push(AeroBlock { mach: m, k: entries.iter().map(|e| e.0).collect(), q: entries.into_iter().map(|e| e.1).collect() });
+        blocks.push(AeroBlock::new(m, entries.iter().map(|e| e.0).collect(), entries.into_iter().map(|e| e.1).collect()));
     }
     let mut description = format!("Imported from Nastran: {} (QHH), {}.", op4, [bdf, f06].iter().flatten().cloned().collect::<Vec<_>>().join(", "));
     if let Some(d) = &opts.description {

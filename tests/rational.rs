@@ -92,7 +92,7 @@ fn minimum_state_fit_reconstructs_a_minimum_state_table() {
     model.mass = DMatrix::identity(n, n);
     model.stiffness = DMatrix::identity(n, n);
     model.damping = DMatrix::zeros(n, n);
-    let block = flutterlab::model::AeroBlock { mach: 0.0, k: ks.clone(), q: ks.iter().map(|&k| truth.eval(k)).collect() };
+    let block = flutterlab::model::AeroBlock::new(0.0, ks.clone(), ks.iter().map(|&k| truth.eval(k)).collect());
     assert_eq!((model.n(), model.ncols()), (n, nc));
     let got = minstate::minstate(&model, &block, ns, Some(&gam), None).unwrap();
     assert!(got.error < 1e-6, "fit error {:e} after {} iterations", got.error, got.iterations);

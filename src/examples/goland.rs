@@ -407,7 +407,7 @@ impl Goland {
             mass: DMatrix::identity(nm, nm),
             stiffness: DMatrix::from_diagonal(&DVector::from_iterator(nm, bm.omega.iter().map(|w| w * w))),
             damping: DMatrix::zeros(nm, nm),
-            aero: vec![AeroBlock { mach: 0.0, k: self.k.clone(), q }],
+            aero: vec![AeroBlock::new(0.0, self.k.clone(), q)],
             sweep: Some(SweepSpec { kind: SweepKind::Velocity, from: vf / 4.5, to: vf * 1.5, points: 60, density: Some(rho), velocity: None, mach: None }),
             control: None,
         }, control, "goland")

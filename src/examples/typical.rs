@@ -295,7 +295,7 @@ impl TypicalSection {
             velocity: Some(uf_guess),
             mass: m,
             stiffness: k,
-            aero: vec![AeroBlock { mach: 0.0, k: self.k.clone(), q }],
+            aero: vec![AeroBlock::new(0.0, self.k.clone(), q)],
             sweep: Some(SweepSpec { kind: SweepKind::Velocity, from: 0.1 * uf_guess, to: 1.6 * uf_guess, points: 60, density: Some(self.density), velocity: None, mach: None }),
             control: None,
         }, control, "typical section")

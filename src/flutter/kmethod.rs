@@ -14,7 +14,7 @@ pub const K_GRID: usize = 240;
 
 struct KSolver<'a> {
     st: &'a Structure,
-    interp: Interpolant,
+    interp: std::sync::Arc<Interpolant>,
     density: f64,
 }
 
@@ -145,7 +145,7 @@ fn point(st: &Structure, density: f64, k: f64, r: &Root, kind: CrossingKind, bra
 pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<Analysis> {
     let st = Structure::for_settings(model, settings)?;
     let sweep = &settings.sweep;
-    let interp = Interpolant::new(&block.k, &block.q, settings.spline);
+    let interp = block.interpolant(settings.spline);
     let n = model.n();
     let windows = full_windows(model, block);
     let params = sweep.values();

@@ -82,7 +82,7 @@ pub fn exact_points(block: &AeroBlock, spline: Spline, ks: &[f64]) -> Vec<fit::E
     if ks.is_empty() {
         return vec![];
     }
-    let interp = Interpolant::new(&block.k, &block.q, spline);
+    let interp = block.interpolant(spline);
     ks.iter().map(|&k| (k, interp.eval(k))).collect()
 }
 
