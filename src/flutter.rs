@@ -456,11 +456,14 @@ fn static_divergence(model: &Model, st: &Structure, interp: &Interpolant, sweep:
         let qd = sweep.condition(s).dynamic_pressure();
         DMatrix::from_fn(el.len(), el.len(), |a, b| st.k[(el[a], el[b])] - qd * q0[(el[a], el[b])])
     };
-    // scale by the diagonal so the determinant stays in range
+    // the determinant's sign times the geometric mean of |det| over the stiffness diagonal's: a
+    // continuous function with the determinant's zeros that stays finite at any size (the
+    // determinant itself of 100 elastic rows overflows)
     let scale: f64 = el.iter().map(|&i| st.k[(i, i)].abs().max(1e-300).ln()).sum();
+    let m = el.len() as f64;
     let det = |s: f64| -> f64 {
-        let d = kbar(s).determinant();
-        d.signum() * (d.abs().ln() - scale).exp()
+        let (sign, log) = crate::eigen::sign_log_det(kbar(s));
+        if sign == 0.0 { 0.0 } else { sign * ((log - scale) / m).exp() }
     };
     let mut out = Vec::new();
     let mut prev: Option<(f64, f64)> = None;

@@ -118,3 +118,23 @@ pub fn real_state_eigenvalues(a: &DMatrix<f64>) -> Result<Vec<C64>> {
 pub fn complex_state_eigenvalues(a: &DMatrix<C64>) -> Result<Vec<C64>> {
     schur::eigenvalues(a.clone())
 }
+
+/// The sign (-1, 0 or 1) and the natural logarithm of the absolute value of a real square
+/// matrix's determinant, by LU with partial pivoting: finite at any size (the determinant itself
+/// of a 100 x 100 stiffness matrix overflows). A singular matrix gives (0, -inf).
+pub fn sign_log_det(a: DMatrix<f64>) -> (f64, f64) {
+    let n = a.nrows();
+    let lu = a.lu();
+    let u = lu.u();
+    let mut sign = lu.p().determinant::<f64>();
+    let mut log = 0.0;
+    for i in 0..n {
+        let d = u[(i, i)];
+        if d == 0.0 || !d.is_finite() {
+            return (0.0, f64::NEG_INFINITY);
+        }
+        sign *= d.signum();
+        log += d.abs().ln();
+    }
+    (sign, log)
+}
