@@ -492,7 +492,7 @@ fn static_divergence(model: &Model, st: &Structure, interp: &Interpolant, sweep:
 /// step instead of the whole eigenproblem); it is accepted only when it converges close to the
 /// prediction with an eigenvector correlated to the reference's, and otherwise the full
 /// eigenproblem decides.
-fn matched_root(st: &Structure, sys: &System, sweep: &Sweep, s: f64, pred: C64, reference: &Root) -> Result<Root> {
+pub(crate) fn matched_root(st: &Structure, sys: &System, sweep: &Sweep, s: f64, pred: C64, reference: &Root) -> Result<Root> {
     let c = sweep.condition(s);
     if let (System::NonPade { fit }, None) = (sys, &st.control) {
         let quad = System::nonpade_quadratic(st, fit, &c);
@@ -512,6 +512,42 @@ fn matched_root(st: &Structure, sys: &System, sweep: &Sweep, s: f64, pred: C64, 
         .max_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal))
         .map(|x| x.1)
         .ok_or_else(|| Error::Numeric(format!("no root found at sweep value {s}")))
+}
+
+/// A damping crossing of one root between two sweep values, refined by Brent's method on g to
+/// [`REFINE_TOL`], the root at each trial value continued from the nearer end's (`matched_root`
+/// from the linear interpolation of the two ends' roots).
+pub(crate) fn refine_crossing(st: &Structure, sys: &System, sweep: &Sweep, (sa, ra): (f64, &Root), (sb, rb): (f64, &Root), kind: CrossingKind, branch: usize) -> Result<FlutterPoint> {
+    let interp_p = |s: f64| ra.p + (rb.p - ra.p) * ((s - sa) / (sb - sa));
+    let (ga, gb) = (damping(ra.p), damping(rb.p));
+    let mut last = ra.clone();
+    let s = brent(
+        |s| {
+            let r = matched_root(st, sys, sweep, s, interp_p(s), if s - sa < sb - s { ra } else { rb })?;
+            let g = damping(r.p);
+            last = r;
+            Ok(g)
+        },
+        sa,
+        sb,
+        ga,
+        gb,
+        REFINE_TOL,
+    )?;
+    let r = matched_root(st, sys, sweep, s, interp_p(s), &last)?;
+    let c = sweep.condition(s);
+    Ok(FlutterPoint {
+        velocity: c.velocity,
+        density: c.density,
+        dynamic_pressure: c.dynamic_pressure(),
+        frequency: r.p.im,
+        k: r.p.im * st.bref / c.velocity,
+        mode: dominant_mode(st, &r.x),
+        kind,
+        branch,
+        p: r.p,
+        rigid: st.rigid_dominated(&r.x),
+    })
 }
 
 fn crossings(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64], branches: &[Branch]) -> Result<(Vec<FlutterPoint>, Vec<DivergencePoint>)> {
@@ -535,34 +571,7 @@ fn crossings(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64], branch
                 if kind == CrossingKind::Recovery && j == 0 && ga.abs() < UNLOADED_G {
                     continue;
                 }
-                let mut last = ra.clone();
-                let s = brent(
-                    |s| {
-                        let r = matched_root(st, sys, sweep, s, interp_p(s), if s - sa < sb - s { ra } else { rb })?;
-                        let g = damping(r.p);
-                        last = r;
-                        Ok(g)
-                    },
-                    sa,
-                    sb,
-                    ga,
-                    gb,
-                    REFINE_TOL,
-                )?;
-                let r = matched_root(st, sys, sweep, s, interp_p(s), &last)?;
-                let c = sweep.condition(s);
-                flutter.push(FlutterPoint {
-                    velocity: c.velocity,
-                    density: c.density,
-                    dynamic_pressure: c.dynamic_pressure(),
-                    frequency: r.p.im,
-                    k: r.p.im * st.bref / c.velocity,
-                    mode: dominant_mode(st, &r.x),
-                    kind,
-                    branch: bi,
-                    p: r.p,
-                    rigid: st.rigid_dominated(&r.x),
-                });
+                flutter.push(refine_crossing(st, sys, sweep, (sa, ra), (sb, rb), kind, bi)?);
             } else if ra.p.im.abs() <= 1e-3 * st.omega_scale && rb.p.im.abs() <= 1e-3 * st.omega_scale {
                 let (fa, fb) = (ra.p.re, rb.p.re);
                 if fa.abs() < UNLOADED_G * st.omega_scale && fb.abs() < UNLOADED_G * st.omega_scale {

@@ -59,6 +59,10 @@ pub fn seed_windows(model: &Model, block: &AeroBlock, vref: f64) -> Vec<Window> 
     out
 }
 
+/// The first pass of the automatic windows sweeps every this many sweep points (see
+/// [`auto_analysis`]).
+pub const FIRST_PASS_STRIDE: usize = 3;
+
 /// At most this many passes of the root-following window rule.
 pub const AUTO_PASSES: usize = 12;
 
@@ -123,15 +127,46 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
 /// The passes of [`auto_analysis`]. With rows in `exclude` (those of roots already unstable at
 /// the start, judged by earlier passes) such a root does not place the windows, and onsets on
 /// those rows outside their windows are left out (named in the notes).
+///
+/// A pass after one whose flutter point lies inside its own fit is local: the windows and the
+/// exact point move to that flutter root's k, which moves the flutter point but not, as a rule,
+/// the root that flutters, so the pass follows that root alone from the sweep interval where it
+/// crossed ([`local_onset`]: a few Newton solves and Brent's refinement instead of the whole
+/// sweep). Only the pass whose windows and exact point settle is swept in full, and its flutter
+/// point is the result only when it is the local passes' (the lowest onset of every root is then
+/// the one they followed); otherwise the passes go on from that sweep, all of them full.
 fn auto_passes(model: &Model, block: &AeroBlock, st: &Structure, settings: &Settings, exclude: &[usize]) -> Result<Analysis> {
     let ignore_start = !exclude.is_empty();
     let sw = &settings.sweep;
     let mut w = seed_windows(model, block, sw.reference_velocity());
     let mut sys = build_system(model, block, settings, &w)?;
-    // each pass continues the roots of the last (the windows move as in a drag)
+    // each full pass continues the roots of the last (the windows move as in a drag)
     let mut engine = Engine::new();
-    let mut an = run_sweep_with(&mut engine, model, block, st, &sys, settings, w.clone(), 1)?;
-    strip_refuted(&mut an, &[], exclude);
+    // the first pass only places the next pass's windows: on a grid of every FIRST_PASS_STRIDE-th
+    // sweep point when that gives a flutter point inside its fit (which the local passes then
+    // follow), else on the whole grid
+    let coarse = (sw.points > 2 * FIRST_PASS_STRIDE).then(|| {
+        let mut c = settings.clone();
+        c.sweep.points = (sw.points - 1).div_ceil(FIRST_PASS_STRIDE) + 1;
+        c
+    });
+    let first = match &coarse {
+        Some(c) => {
+            let mut a = run_sweep_with(&mut Engine::new(), model, block, st, &sys, c, w.clone(), 1)?;
+            strip_refuted(&mut a, &[], exclude);
+            let start = if ignore_start { None } else { unstable_root_at_start(&a, st, block) };
+            (self_consistent(&a) && start.is_none()).then_some(a)
+        }
+        None => None,
+    };
+    let mut an = match first {
+        Some(a) => a,
+        None => {
+            let mut a = run_sweep_with(&mut engine, model, block, st, &sys, settings, w.clone(), 1)?;
+            strip_refuted(&mut a, &[], exclude);
+            a
+        }
+    };
     // the exact point of the last pass (None: plain least squares)
     let mut exact: Option<f64> = None;
     // the last exact point with the flutter k it gave
@@ -141,12 +176,21 @@ fn auto_passes(model: &Model, block: &AeroBlock, st: &Structure, settings: &Sett
     // a bisection on the sweep for a root found unstable where its fit holds: (eigenvector,
     // stable end, unstable end)
     let mut search: Option<(DVector<C64>, f64, f64)> = None;
-    // the passes before the last (for a choice among them when the passes do not settle)
-    let mut earlier: Vec<Analysis> = Vec::new();
+    // the passes before the last (for a choice among them when the passes do not settle), each
+    // with the exact point it was fitted with
+    let mut earlier: Vec<(Analysis, Option<f64>)> = Vec::new();
     let mut settled = false;
     // onsets a pass tight at their k did not confirm: (row, k)
     let mut refuted: Vec<(usize, f64)> = Vec::new();
-    for pass in 2..=AUTO_PASSES {
+    // the sweep interval of the last pass's flutter point with the flutter root at its ends
+    // (local passes follow it); `an` is a local pass (its flutter point alone, no branches)
+    let mut bracket = onset_bracket(&an);
+    let mut local = false;
+    // local passes are allowed until a full sweep refutes them
+    let mut local_ok = true;
+    let mut pass = 1;
+    while pass < AUTO_PASSES {
+        pass += 1;
         let start = if ignore_start { None } else { unstable_root_at_start(&an, st, block) };
         let (cond, fp) = match (an.flutter_point(), start) {
             (Some(f), _) => (Condition { velocity: f.velocity, density: f.density }, Some(f.p)),
@@ -171,15 +215,54 @@ fn auto_passes(model: &Model, block: &AeroBlock, st: &Structure, settings: &Sett
             }
             _ => k,
         });
+        if next == w && next_exact == exact {
+            if !local {
+                settled = true;
+                break;
+            }
+            // the local passes settled: the same windows swept in full, whose flutter point is
+            // the result when it is theirs
+            let mut full = run_sweep_with(&mut engine, model, block, st, &sys, settings, w.clone(), pass - 1)?;
+            strip_refuted(&mut full, &refuted, exclude);
+            let same = match (full.flutter_point(), an.flutter_point()) {
+                (Some(a), Some(b)) => (a.velocity - b.velocity).abs() <= 1e-7 * b.velocity && (a.k - b.k).abs() <= 1e-7 * b.k,
+                _ => false,
+            };
+            bracket = onset_bracket(&full);
+            an = full;
+            local = false;
+            if same {
+                settled = true;
+                break;
+            }
+            // another root's onset lies lower: the passes go on from this sweep, in full
+            local_ok = false;
+            pass -= 1;
+            continue;
+        }
         if let (Some(e), Some(k)) = (exact, kf) {
             last_exact = Some((e, k));
         }
-        if next == w && next_exact == exact {
-            settled = true;
-            break;
-        }
         let mut next_exact = next_exact;
         let mut nsys = nonpade_exact_system(model, block, settings, &next, next_exact);
+        // a local pass after a flutter point inside its own fit
+        let followed = match (&nsys, &bracket) {
+            (Ok(sy), Some(br)) if local_ok && self_consistent(&an) => local_onset(st, sy, &settings.sweep, &an.params, br)?,
+            _ => None,
+        };
+        if let Some((f, br)) = followed {
+            let mut nan = local_analysis(&an, f, next.clone(), next_exact, pass);
+            strip_refuted(&mut nan, &refuted, exclude);
+            if nan.flutter_point().is_some() {
+                w = next;
+                sys = nsys?;
+                earlier.push((std::mem::replace(&mut an, nan), exact));
+                exact = next_exact;
+                bracket = Some(br);
+                local = true;
+                continue;
+            }
+        }
         let mut nan = match &nsys {
             Ok(sy) if next_exact.is_some() => run_sweep_with(&mut engine, model, block, st, sy, settings, next.clone(), pass).ok(),
             Ok(sy) => Some(run_sweep_with(&mut engine, model, block, st, sy, settings, next.clone(), pass)?),
@@ -208,11 +291,23 @@ fn auto_passes(model: &Model, block: &AeroBlock, st: &Structure, settings: &Sett
         strip_refuted(&mut nan, &refuted, exclude);
         w = next;
         sys = nsys;
-        earlier.push(std::mem::replace(&mut an, nan));
+        bracket = onset_bracket(&nan);
+        local = false;
+        earlier.push((std::mem::replace(&mut an, nan), exact));
         exact = next_exact;
     }
+    // (a local pass is swept in full before it is returned)
+    let full_of = |a: Analysis, e: Option<f64>, engine: &mut Engine| -> Result<Analysis> {
+        if !a.branches.is_empty() || a.params.is_empty() {
+            return Ok(a);
+        }
+        let sy = nonpade_exact_system(model, block, settings, &a.windows, e)?;
+        let mut full = run_sweep_with(engine, model, block, st, &sy, settings, a.windows.clone(), a.window_passes)?;
+        strip_refuted(&mut full, &refuted, exclude);
+        Ok(full)
+    };
     if settled || self_consistent(&an) {
-        return Ok(an);
+        return full_of(an, exact, &mut engine);
     }
     // the passes did not settle (they cycle, each pass's windows moving to a flutter point
     // that the next pass's fit, tight there, does not confirm) and the last pass's flutter point
@@ -220,15 +315,111 @@ fn auto_passes(model: &Model, block: &AeroBlock, st: &Structure, settings: &Sett
     // windows, else the latest pass without a flutter point (a crossing every tight fit around
     // it removed is the extrapolation of a fit tight elsewhere)
     let last = earlier.len() + 1;
-    let pick = earlier.iter().rposition(self_consistent).or_else(|| earlier.iter().rposition(|a| a.flutter_point().is_none()));
-    let Some(i) = pick else { return Ok(an) };
-    let mut chosen = earlier.swap_remove(i);
+    let pick = earlier.iter().rposition(|(a, _)| self_consistent(a)).or_else(|| earlier.iter().rposition(|(a, _)| a.flutter_point().is_none()));
+    let Some(i) = pick else { return full_of(an, exact, &mut engine) };
+    let (chosen, e) = earlier.swap_remove(i);
+    let mut chosen = full_of(chosen, e, &mut engine)?;
     chosen.notes.push(format!(
         "automatic windows: the passes did not settle in {AUTO_PASSES} and the last one's flutter point lies outside its windows; the result is pass {} of {last}, {}",
         i + 1,
         if chosen.flutter_point().is_some() { "whose flutter point lies inside its windows" } else { "which has no flutter point (every other pass's lay outside its own windows)" }
     ));
     Ok(chosen)
+}
+
+/// Where a pass's flutter point crossed: the sweep interval `[params[j], params[j + 1]]` of its
+/// branch and the branch's roots at both ends.
+#[derive(Debug, Clone)]
+pub(crate) struct Bracket {
+    j: usize,
+    a: Root,
+    b: Root,
+}
+
+/// The [`Bracket`] of a full pass's flutter point (None without one).
+fn onset_bracket(an: &Analysis) -> Option<Bracket> {
+    let f = an.flutter_point()?;
+    let br = an.branches.get(f.branch)?;
+    let s = match an.sweep.kind {
+        SweepKind::Velocity => f.velocity,
+        SweepKind::DynamicPressure => f.dynamic_pressure,
+    };
+    (0..br.roots.len().saturating_sub(1)).find_map(|j| {
+        let (sa, sb) = (an.params[br.start + j], an.params[br.start + j + 1]);
+        let onset = crossing_kind(damping(br.roots[j].p), damping(br.roots[j + 1].p)) == Some(CrossingKind::Onset);
+        (onset && s >= sa && s <= sb).then(|| Bracket { j: br.start + j, a: br.roots[j].clone(), b: br.roots[j + 1].clone() })
+    })
+}
+
+/// The onset of the root of `br` under another system: the roots at the bracket's ends are
+/// continued to that system (Newton's method from the old ones), the interval moves along the
+/// sweep grid until it holds the onset, which is refined as a full pass refines it
+/// ([`refine_crossing`]). None when the root becomes real, rigid-body dominated or leaves the
+/// sweep before it crosses: a full pass decides then.
+fn local_onset(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64], br: &Bracket) -> Result<Option<(FlutterPoint, Bracket)>> {
+    let at = |j: usize, pred: C64, r: &Root| matched_root(st, sys, sweep, params[j], pred, r);
+    let (mut j, mut a, mut b) = (br.j, at(br.j, br.a.p, &br.a)?, at(br.j + 1, br.b.p, &br.b)?);
+    if mac(&a.x, &br.a.x) < 0.9 || mac(&b.x, &br.b.x) < 0.9 {
+        return Ok(None);
+    }
+    for _ in 0..params.len() {
+        if real_root(a.p, st.omega_scale) || real_root(b.p, st.omega_scale) {
+            return Ok(None);
+        }
+        let (ga, gb) = (damping(a.p), damping(b.p));
+        match crossing_kind(ga, gb) {
+            Some(CrossingKind::Onset) => {
+                let f = refine_crossing(st, sys, sweep, (params[j], &a), (params[j + 1], &b), CrossingKind::Onset, 0)?;
+                if f.rigid {
+                    return Ok(None);
+                }
+                return Ok(Some((f, Bracket { j, a, b })));
+            }
+            _ if ga >= 0.0 => {
+                // unstable at the interval's start: the onset lies lower
+                if j == 0 {
+                    return Ok(None);
+                }
+                let na = at(j - 1, a.p * 2.0 - b.p, &a)?;
+                (j, b, a) = (j - 1, a, na);
+            }
+            _ => {
+                // stable at both ends (or not loaded): the onset lies higher
+                if j + 2 >= params.len() {
+                    return Ok(None);
+                }
+                let nb = at(j + 2, b.p * 2.0 - a.p, &b)?;
+                (j, a, b) = (j + 1, b, nb);
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// A local pass as an analysis: the last pass's sweep settings with this pass's windows, exact
+/// point and flutter point, and no roots (only its flutter point is known).
+fn local_analysis(prev: &Analysis, f: FlutterPoint, windows: Vec<Window>, exact: Option<f64>, pass: usize) -> Analysis {
+    Analysis {
+        method: prev.method,
+        mach: prev.mach,
+        order: prev.order,
+        windows,
+        sweep: prev.sweep.clone(),
+        params: prev.params.clone(),
+        branches: vec![],
+        branch_params: vec![],
+        flutter: vec![f],
+        divergence: vec![],
+        root_divergence: vec![],
+        window_passes: pass,
+        closed_loop: prev.closed_loop,
+        pade_range: None,
+        exact_k: exact.into_iter().collect(),
+        spline: prev.spline,
+        fit_info: None,
+        notes: vec![],
+        unstable_start: None,
+    }
 }
 
 /// A pass whose flutter point lies inside the window of the row that dominates its root (or at
