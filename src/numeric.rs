@@ -117,6 +117,28 @@ pub fn newton_root_to(q: &Quadratic, p0: C64, v: &DVector<C64>, tol: Option<f64>
     })
 }
 
+/// [`newton_root_to`] starting with chord steps on `factors` (a factorization of an earlier
+/// call for this root, at an earlier k iteration of p-k, say: [`Newton::root_reusing`]), which
+/// it leaves holding this call's last factorization.
+pub fn newton_root_reusing(q: &Quadratic, p0: C64, v: &DVector<C64>, tol: f64, factors: &mut Factors) -> Option<(C64, DVector<C64>)> {
+    thread_local! {
+        static WORK: std::cell::RefCell<Option<Newton>> = const { std::cell::RefCell::new(None) };
+    }
+    WORK.with(|w| {
+        let mut w = w.borrow_mut();
+        let n = q.m.nrows();
+        let work = match w.as_mut() {
+            Some(x) if x.size() == n => x,
+            _ => w.insert(Newton::new(n)),
+        };
+        work.load(q);
+        work.swap_factors(factors);
+        let r = work.root_reusing(p0, v, tol, 30).map(|(p, x, _)| (p, x));
+        work.swap_factors(factors);
+        r
+    })
+}
+
 /// Default relative tolerance of [`Newton::root`].
 pub const NEWTON_TOL: f64 = 1e-14;
 
@@ -141,13 +163,53 @@ pub struct Newton {
     // largest |re| + |im| of an entry of each matrix
     q: [Vec<f64>; 6],
     qmax: [f64; 3],
+    // the buffers jre, jim, piv, ure and uim hold the factors of some P(p_f) and u0 there
+    factored: bool,
+}
+
+/// The factors of one `P(p)` that a later Newton call may start its chord steps from (a root's
+/// factorization at the previous sweep point or k iteration, kept by the caller between calls:
+/// [`Newton::swap_factors`]).
+#[derive(Debug, Clone, Default)]
+pub struct Factors {
+    jre: Vec<f64>,
+    jim: Vec<f64>,
+    piv: Vec<usize>,
+    ure: Vec<f64>,
+    uim: Vec<f64>,
+    factored: bool,
+}
+
+impl Factors {
+    /// No factorization yet.
+    pub fn new() -> Factors {
+        Factors::default()
+    }
 }
 
 impl Newton {
     /// A workspace for n x n quadratics.
     pub fn new(n: usize) -> Newton {
         let z = || vec![0.0; n * n];
-        Newton { n, jre: z(), jim: z(), piv: vec![0; n], rre: vec![0.0; n], rim: vec![0.0; n], ure: vec![0.0; n], uim: vec![0.0; n], x: vec![C64::new(0.0, 0.0); n], q: [z(), z(), z(), z(), z(), z()], qmax: [0.0; 3] }
+        Newton { n, jre: z(), jim: z(), piv: vec![0; n], rre: vec![0.0; n], rim: vec![0.0; n], ure: vec![0.0; n], uim: vec![0.0; n], x: vec![C64::new(0.0, 0.0); n], q: [z(), z(), z(), z(), z(), z()], qmax: [0.0; 3], factored: false }
+    }
+
+    /// Exchange the workspace's factorization (of the last call's last Newton step) with `f`:
+    /// a caller that follows several roots keeps each root's own, so that the root's next call
+    /// ([`Newton::root_reusing`]) starts with chord steps on it. A `f` of another size is
+    /// taken as no factorization.
+    pub fn swap_factors(&mut self, f: &mut Factors) {
+        std::mem::swap(&mut self.jre, &mut f.jre);
+        std::mem::swap(&mut self.jim, &mut f.jim);
+        std::mem::swap(&mut self.piv, &mut f.piv);
+        std::mem::swap(&mut self.ure, &mut f.ure);
+        std::mem::swap(&mut self.uim, &mut f.uim);
+        std::mem::swap(&mut self.factored, &mut f.factored);
+        let n = self.n;
+        if self.jre.len() != n * n || self.jim.len() != n * n || self.piv.len() != n || self.ure.len() != n || self.uim.len() != n {
+            (self.jre, self.jim, self.piv, self.ure, self.uim) = (vec![0.0; n * n], vec![0.0; n * n], vec![0; n], vec![0.0; n], vec![0.0; n]);
+            self.factored = false;
+        }
     }
 
     /// Take the quadratic whose roots the next calls of [`Newton::root_loaded`] refine (the
@@ -206,6 +268,21 @@ impl Newton {
 
     /// [`Newton::root`] on the quadratic of the last [`Newton::load`].
     pub fn root_loaded(&mut self, p0: C64, v: &DVector<C64>, tol: f64, max_steps: usize) -> Option<(C64, DVector<C64>, usize)> {
+        self.root_from(p0, v, tol, max_steps, false)
+    }
+
+    /// [`Newton::root_loaded`] starting with chord steps on the factorization the workspace
+    /// holds (made for another iterate, and possibly another quadratic: a root's previous sweep
+    /// point or k iteration, see [`Newton::swap_factors`]), when it holds one. The chord steps
+    /// converge to the root of the loaded quadratic as Newton's steps do, at a rate of the
+    /// order of the change since that factorization; one that gains less than a factor of a
+    /// hundred is followed by a Newton step, which factors afresh. An O(n^2) step instead of
+    /// an O(n^3) factorization, where the root moved little.
+    pub fn root_reusing(&mut self, p0: C64, v: &DVector<C64>, tol: f64, max_steps: usize) -> Option<(C64, DVector<C64>, usize)> {
+        self.root_from(p0, v, tol, max_steps, true)
+    }
+
+    fn root_from(&mut self, p0: C64, v: &DVector<C64>, tol: f64, max_steps: usize, reuse: bool) -> Option<(C64, DVector<C64>, usize)> {
         let n = self.n;
         if v.len() != n {
             return None;
@@ -227,6 +304,10 @@ impl Newton {
         let mut vu0 = zero;
         // a chord step reuses the last factorization (P at an earlier iterate)
         let mut chord = false;
+        if reuse && self.factored {
+            vu0 = v.iter().zip(self.ure.iter().zip(&self.uim)).map(|(a, (r, i))| a.conj() * C64::new(*r, *i)).sum();
+            chord = (vu0.re != 0.0 || vu0.im != 0.0) && vu0.re.is_finite() && vu0.im.is_finite();
+        }
         for it in 0..max_steps {
             let step;
             if chord {
@@ -306,12 +387,14 @@ impl Newton {
                 if !scale.is_finite() {
                     return None;
                 }
+                self.factored = false;
                 crate::eigen::lu::factor_split(jre, jim, n, &mut self.piv, (f64::EPSILON * scale).max(f64::MIN_POSITIVE));
                 crate::eigen::lu::solve_split(&self.jre, &self.jim, n, &self.piv, &mut self.ure, &mut self.uim);
                 vu0 = v.iter().zip(self.ure.iter().zip(&self.uim)).map(|(a, (r, i))| a.conj() * C64::new(*r, *i)).sum();
                 if !((vu0.re != 0.0 || vu0.im != 0.0) && vu0.re.is_finite() && vu0.im.is_finite()) {
                     return None;
                 }
+                self.factored = self.ure.iter().chain(&self.uim).all(|u| u.is_finite());
                 let inv = C64::new(1.0, 0.0) / vu0;
                 step = -inv;
                 for (i, xi) in self.x.iter_mut().enumerate() {

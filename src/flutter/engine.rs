@@ -40,7 +40,7 @@
 //! the two at every sweep point and over random window perturbations, to 1e-9).
 
 use super::*;
-use crate::numeric::{cabs, Newton};
+use crate::numeric::{cabs, Factors, Newton};
 
 /// Relative tolerance of the continued roots' Newton iteration (see [`Newton::root`]).
 pub const CONTINUE_TOL: f64 = 1e-12;
@@ -210,6 +210,9 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
     let mut quad = Quadratic { m: DMatrix::zeros(n, n), b: DMatrix::zeros(n, n), k: DMatrix::zeros(n, n) };
     let mut start_buf: Vec<DVector<C64>> = Vec::new();
     let mut preds: Vec<C64> = Vec::new();
+    // each carried root's last factorization, index-aligned with the list at j - 1 when that list
+    // was continued along the sweep (else empty)
+    let mut along = Along::default();
     for (j, &s) in params.iter().enumerate() {
         let c = sweep.condition(s);
         super::nonpade::quadratic_into(st, fit, &c, &mut quad);
@@ -239,14 +242,19 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
                     let Some(fr) = fr else { continue };
                     got = from_frame(newton, &quad, st, frame, &carried, fr, j, shift, shift2, &mut preds, &mut start_buf);
                     if got.is_some() {
+                        along.clear();
                         stats.from_frame += 1;
                         framed = true;
                     }
                     frame_failed = got.is_none();
                 } else if j > 0 {
                     let prev = &carried[j - 1];
-                    let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None });
-                    got = continue_roots(newton, &quad, &preds, None, prev, st.omega_scale);
+                    let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None }, if j >= 3 { Some(&carried[j - 3]) } else { None });
+                    let starts = vector_predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None }, &mut start_buf);
+                    got = continue_roots(newton, &quad, &preds, starts.then(|| &start_buf[..prev.len()]), prev, st.omega_scale, Some((&mut along, j)));
+                    if got.is_none() {
+                        along.clear();
+                    }
                     if got.is_some() {
                         stats.continued += 1;
                         // (continued root by root from a list in the frame's order: still in it)
@@ -259,6 +267,7 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
             Some(r) => r,
             None => {
                 stats.full += 1;
+                along.clear();
                 let ps = quad.eigenvalues()?;
                 // (every finite root: see the module's check 5)
                 let mut roots: Vec<Root> = ps.into_iter().filter(|p| p.re.is_finite() && p.im.is_finite()).map(|p| Root { p, x: quad.eigenvector(p) }).collect();
@@ -334,18 +343,39 @@ fn from_frame(newton: &mut Newton, quad: &Quadratic, st: &Structure, frame: &[Ve
             }
         }
     }
-    continue_roots(newton, quad, preds, shift.then(|| &start_buf[..fr.len()]), fr, st.omega_scale)
+    continue_roots(newton, quad, preds, shift.then(|| &start_buf[..fr.len()]), fr, st.omega_scale, None)
 }
 
 /// Continue every reference root from its prediction; None when any check fails (see the
 /// module's list).
-fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: Option<&[DVector<C64>]>, refs: &[Root], scale: f64) -> Option<Vec<Root>> {
+fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: Option<&[DVector<C64>]>, refs: &[Root], scale: f64, mut along: Option<(&mut Along, usize)>) -> Option<Vec<Root>> {
     let watch = -WATCH_BAND * scale;
     let mut out: Vec<Root> = Vec::with_capacity(refs.len());
     newton.load(quad);
+    if let Some((a, _)) = along.as_mut() {
+        a.fit(refs.len());
+    }
     for (i, (pred, r)) in preds.iter().zip(refs).enumerate() {
         let watched = pred.im < watch && r.p.im < watch;
-        let (mut p, mut x, _) = newton.root_loaded(*pred, starts.map_or(&r.x, |s| &s[i]), if watched { WATCH_TOL } else { CONTINUE_TOL }, CONTINUE_STEPS)?;
+        // a watched root not due for its next solve is carried at its prediction
+        if let Some((a, j)) = along.as_ref() {
+            if watched && a.next[i] > *j {
+                out.push(Root { p: *pred, x: r.x.clone() });
+                continue;
+            }
+        }
+        let start = starts.map_or(&r.x, |s| &s[i]);
+        let tol = if watched { WATCH_TOL } else { CONTINUE_TOL };
+        let got = match along.as_mut() {
+            Some((a, _)) if refs[0].x.len() >= REUSE_FROM => {
+                newton.swap_factors(&mut a.facs[i]);
+                let got = newton.root_reusing(*pred, start, tol, CONTINUE_STEPS);
+                newton.swap_factors(&mut a.facs[i]);
+                got
+            }
+            _ => newton.root_loaded(*pred, start, tol, CONTINUE_STEPS),
+        };
+        let (mut p, mut x, _) = got?;
         // a watched root that converged above the line is taken on to full tolerance
         if watched && p.im >= watch {
             (p, x, _) = newton.root_loaded(p, &x, CONTINUE_TOL, CONTINUE_STEPS)?;
@@ -360,9 +390,67 @@ fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: 
         if out.iter().any(|o| cabs(o.p - p) <= near) {
             return None;
         }
+        if let Some((a, j)) = along.as_mut() {
+            a.solved(i, *j, p, watch);
+        }
         out.push(Root { p, x });
     }
     Some(out)
+}
+
+/// From this order up a root continued along the sweep starts with chord steps on its
+/// factorization at the previous point ([`Newton::root_reusing`]): there a chord step costs a
+/// fraction of a factorization (about 12 / n of it); below it the chord steps that a changed
+/// matrix needs cost more than the factorization they save.
+pub const REUSE_FROM: usize = 24;
+
+/// A watched root (below the band, see [`WATCH_BAND`]) is solved again after at most this many
+/// sweep points.
+pub const WATCH_SKIP_MAX: usize = 8;
+/// A watched root is solved again before it could, at this many times the speed it moved at
+/// since its last solve, reach the band.
+pub const WATCH_SKIP_SAFETY: f64 = 4.0;
+
+/// What the continuation along the sweep keeps of each carried root (index-aligned with the
+/// list at the previous point, while that list was continued along the sweep): its last
+/// factorization, where and when it was last solved, and the point of its next solve (a
+/// watched root moving slowly far below the band is carried at its prediction in between).
+#[derive(Debug, Default)]
+struct Along {
+    facs: Vec<Factors>,
+    last: Vec<Option<(usize, C64)>>,
+    next: Vec<usize>,
+}
+
+impl Along {
+    fn clear(&mut self) {
+        self.facs.clear();
+        self.last.clear();
+        self.next.clear();
+    }
+
+    fn fit(&mut self, n: usize) {
+        self.facs.resize_with(n, Factors::new);
+        self.last.resize(n, None);
+        self.next.resize(n, 0);
+    }
+
+    /// Root i was solved at point j: its next solve, at least the next point, and for a root
+    /// below the band (`watch`) as many points later as it takes, at [`WATCH_SKIP_SAFETY`] times
+    /// its speed since its last solve, to reach the band (at most [`WATCH_SKIP_MAX`]).
+    fn solved(&mut self, i: usize, j: usize, p: C64, watch: f64) {
+        let mut next = j + 1;
+        if let Some((j0, p0)) = self.last[i] {
+            let speed = cabs(p - p0) / (j - j0).max(1) as f64;
+            let depth = watch - p.im;
+            if depth > 0.0 && j > j0 {
+                let m = if speed > 0.0 { (depth / (WATCH_SKIP_SAFETY * speed)).floor() } else { WATCH_SKIP_MAX as f64 };
+                next = j + (m as usize).clamp(1, WATCH_SKIP_MAX);
+            }
+        }
+        self.last[i] = Some((j, p));
+        self.next[i] = next;
+    }
 }
 
 /// For each root of `prev`, the index of its counterpart in `next`: the nearest root, when each
@@ -395,11 +483,42 @@ fn pairing(prev: &[Root], next: &[Root]) -> Option<Vec<usize>> {
 /// Predictions at the next point from the last two: linear extrapolation of each root of
 /// `last` from its counterpart in `before` (the nearest root, when every root of `last` has a
 /// distinct one nearer than half the distance to the next nearest), else `last` itself.
-fn predictions(last: &[Root], before: Option<&[Root]>) -> Vec<C64> {
+fn predictions(last: &[Root], before: Option<&[Root]>, before2: Option<&[Root]>) -> Vec<C64> {
     match before.and_then(|b| pairing(last, b).map(|o| (b, o))) {
-        Some((b, order)) => last.iter().zip(order).map(|(r, i)| r.p * 2.0 - b[i].p).collect(),
+        Some((b, order)) => match before2.and_then(|c| pairing(b, c).map(|o2| (c, o2))) {
+            Some((c, order2)) => last.iter().zip(order).map(|(r, i)| r.p * 3.0 - b[i].p * 3.0 + c[order2[i]].p).collect(),
+            None => last.iter().zip(order).map(|(r, i)| r.p * 2.0 - b[i].p).collect(),
+        },
         None => last.iter().map(|r| r.p).collect(),
     }
+}
+
+/// Starting eigenvectors at the next point: each root's of `last` extrapolated linearly from its
+/// counterpart in `before` (paired as [`predictions`] pairs them), in `last`'s phase, into
+/// `buf`; false (nothing written) when the roots do not pair.
+fn vector_predictions(last: &[Root], before: Option<&[Root]>, buf: &mut Vec<DVector<C64>>) -> bool {
+    let Some((b, order)) = before.and_then(|b| pairing(last, b).map(|o| (b, o))) else { return false };
+    while buf.len() < last.len() {
+        buf.push(DVector::zeros(0));
+    }
+    for ((r, i), x) in last.iter().zip(order).zip(buf.iter_mut()) {
+        let old = &b[i].x;
+        if x.len() != r.x.len() {
+            *x = DVector::zeros(r.x.len());
+        }
+        let c = old.dotc(&r.x);
+        let f = if cabs(c) > 0.0 { c / cabs(c) } else { C64::new(1.0, 0.0) };
+        for t in 0..x.len() {
+            x[t] = r.x[t] * 2.0 - old[t] * f;
+        }
+        let nx = x.norm();
+        if nx > 0.0 && nx.is_finite() {
+            x.iter_mut().for_each(|e| *e /= C64::new(nx, 0.0));
+        } else {
+            x.copy_from(&r.x);
+        }
+    }
+    true
 }
 
 /// Every point by the system's own solve (p-k continues each root from the previous point: an

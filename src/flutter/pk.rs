@@ -11,7 +11,7 @@ pub const PK_NEWTON_REACH: f64 = 0.02;
 /// p-k on the interpolated table.
 pub struct PkSystem {
     /// Interpolant of the table.
-    pub interp: Interpolant,
+    pub interp: std::sync::Arc<Interpolant>,
     /// Smallest positive tabular k (floor of k in Q^I / k).
     pub kfloor: f64,
     /// Roots of the last sweep that did not settle (filled by [`FlutterSystem::open_roots`],
@@ -169,7 +169,7 @@ pub(crate) fn pk_iterate(st: &Structure, interp: &Interpolant, kfloor: f64, c: &
 /// [`pk_iterate`], with the shortcut of a cycling iteration (`cycles`) or every step taken.
 #[allow(clippy::too_many_arguments)]
 fn pk_iterate_steps(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, p0: C64, x0: Option<DVector<C64>>, exclude: &[C64], cycles: bool) -> Result<(Option<Root>, Option<Unsettled>)> {
-    let mut it = PkIterate { p: p0, x: x0, k: p0.im.max(0.0) * st.bref / c.velocity, last: None, dk: f64::NAN };
+    let mut it = PkIterate { p: p0, x: x0, k: p0.im.max(0.0) * st.bref / c.velocity, last: None, dk: f64::NAN, factors: crate::numeric::Factors::new() };
     // A step is a function of (p, k, x) alone: when the state at the top of a step is bit for bit
     // a state of the last CYCLE steps, the iteration cycles (a root that has no p-k solution,
     // passing between an oscillatory and a real root, does this, the sign of the real root's
@@ -235,6 +235,9 @@ struct PkIterate {
     k: f64,
     last: Option<Root>,
     dk: f64,
+    /// The last Newton factorization of this root (the next k iteration starts with chord steps
+    /// on it: k moves little from one iteration to the next).
+    factors: crate::numeric::Factors,
 }
 
 impl PkIterate {
@@ -250,7 +253,7 @@ impl PkIterate {
         if let Some(xv) = &self.x {
             // (a step of 1e-11 |p| is far inside the k iteration's 1e-8, and lets Newton finish
             // on the nearly double rigid-body roots, where it converges only linearly)
-            if let Some(r) = crate::numeric::newton_root_to(&quad, p, xv, Some(1e-11)).map(|(p, x)| Root { p, x }) {
+            if let Some(r) = crate::numeric::newton_root_reusing(&quad, p, xv, 1e-11, &mut self.factors).map(|(p, x)| Root { p, x }) {
                 let near = (r.p - p).norm() <= PK_NEWTON_REACH * p.norm() + 1e-6 * st.omega_scale;
                 if near && r.p.im >= -1e-9 * st.omega_scale && mac(&r.x, xv) >= 0.9 && !excluded(r.p) {
                     return Ok(self.accept(st, c, r));
