@@ -719,8 +719,8 @@ test('a share link opened in a fresh browser gives the same view and flutter poi
   const check = async (prepare, what) => {
     await prepare();
     await settled();
-    await page.evaluate(() => { delete document.body.dataset.share; });
-    await page.waitForFunction(() => document.body.dataset.share === 'ready', null, { timeout: 20000 });
+    // (the link of the latest view: body[data-share] numbers the view its link is for)
+    await page.waitForFunction(() => document.body.dataset.share === String(window.flutterlab.shareSeq) && document.body.dataset.live === 'idle', null, { timeout: 20000 });
     const href = await page.getAttribute('[data-testid=share-link]', 'href');
     const v = await value('flutter-velocity');
     const n = await page.$$eval('#strips .strip', (x) => x.length);
@@ -944,11 +944,11 @@ test('the lab makes the command line\'s typical section, its point follows a par
   assert.ok(st.exact_u[40] > st.exact_u[0]);
   await page.screenshot({ path: path.join(artifacts, 'lab.png'), fullPage: true });
   // the share link carries the lab's parameters with its data set
-  await page.evaluate(() => { delete document.body.dataset.share; });
   await page.fill('[data-testid=lab-sigma]', '0.5');
   await page.dispatchEvent('[data-testid=lab-sigma]', 'change');
-  // (the link is made 300 ms after the last change, which is the lab's parameters)
-  await page.waitForFunction(() => window.flutterlab.labParams && window.flutterlab.labParams.sigma === 0.5 && document.body.dataset.share === 'ready' && document.body.dataset.live === 'idle', null, { timeout: 20000 });
+  // (the link is made 300 ms after the last change, which is the lab's parameters: the one of
+  // the latest view)
+  await page.waitForFunction(() => window.flutterlab.labParams && window.flutterlab.labParams.sigma === 0.5 && document.body.dataset.share === String(window.flutterlab.shareSeq) && document.body.dataset.live === 'idle', null, { timeout: 20000 });
   const href = await page.getAttribute('[data-testid=share-link]', 'href');
   const v2 = await value('flutter-velocity');
   const { ctx: fresh, page: p2 } = await openFresh('lab-share', href);
@@ -1016,11 +1016,9 @@ test('the lab\'s flap adds a third mode through the command line\'s --flap, its 
   assert.ok(i >= 0 && rel(st.nonpade_u[i], v / (p.b * p.omega_theta)) < 1e-6, `study ${st.nonpade_u[i]} vs the page's ${v / (p.b * p.omega_theta)}`);
   assert.ok(rel(st.exact_u[i], exact / (p.b * p.omega_theta)) < 1e-9);
   // the share link carries the flap: a fresh browser reopens the three modes and the point
-  await page.waitForFunction(() => document.body.dataset.share === 'ready' && document.body.dataset.live === 'idle', null, { timeout: 20000 });
-  await page.evaluate(() => { delete document.body.dataset.share; });
   await page.fill('[data-testid=lab-x-beta]', String(p.x_beta));
   await page.dispatchEvent('[data-testid=lab-x-beta]', 'change');
-  await page.waitForFunction(() => document.body.dataset.share === 'ready' && document.body.dataset.live === 'idle', null, { timeout: 20000 });
+  await page.waitForFunction(() => window.flutterlab.labParams.flap === true && window.flutterlab.labParams.omega_beta === 120 && document.body.dataset.share === String(window.flutterlab.shareSeq) && document.body.dataset.live === 'idle', null, { timeout: 20000 });
   const href = await page.getAttribute('[data-testid=share-link]', 'href');
   const { ctx, page: q } = await openFresh('flap-link', href);
   try {

@@ -105,20 +105,31 @@ function handle(res, ms, kinds) {
   busy();
 }
 
-// the share link follows the view (made once the input rests: it deflates the state)
+// The share link follows the view: it is made once the input rests (it deflates the state),
+// and only for the latest view. Every change a link carries calls shareSoon, which numbers the
+// view (store.shareSeq); a making that is overtaken by a newer view writes nothing (the newer
+// view's own making follows). body[data-share] is the number of the view the link shows.
 let shareTimer = 0;
 function shareSoon() {
+  const seq = ++store.shareSeq;
   clearTimeout(shareTimer);
-  shareTimer = setTimeout(async () => {
-    if (!store.view) return;
-    // a user's data set travels in share links as the flutter-aero/1 text the core writes
-    if (!store.sample && store.dataText == null && store.source) store.dataText = await rpc.call('toJson');
-    const l = await makeLink({ state: store.view.state, units: store.system, sample: store.sample || null, data: store.dataText, name: store.source && (store.source.name || store.source.bdf || store.source.op4), lab: store.labParams });
-    const a = $('share-link');
-    a.href = l.href;
-    $('share-note').textContent = l.embedded ? '' : `your data set is over ${SHARE_DATA_LIMIT / 1024} KB deflated: the link names ${l.name}, which the reader opens to see this view`;
-    document.body.dataset.share = 'ready';
-  }, 300);
+  shareTimer = setTimeout(() => makeShareLink(seq), 300);
+}
+
+async function makeShareLink(seq) {
+  const latest = () => seq === store.shareSeq;
+  if (!store.view) return;
+  // a user's data set travels in share links as the flutter-aero/1 text the core writes
+  if (!store.sample && store.dataText == null && store.source) {
+    const text = await rpc.call('toJson');
+    if (!latest()) return;
+    store.dataText = text;
+  }
+  const l = await makeLink({ state: store.view.state, units: store.system, sample: store.sample || null, data: store.dataText, name: store.source && (store.source.name || store.source.bdf || store.source.op4), lab: store.labParams });
+  if (!latest()) return;
+  $('share-link').href = l.href;
+  $('share-note').textContent = l.embedded ? '' : `your data set is over ${SHARE_DATA_LIMIT / 1024} KB deflated: the link names ${l.name}, which the reader opens to see this view`;
+  document.body.dataset.share = String(seq);
 }
 
 function onRefused(message, kinds) {
@@ -167,8 +178,6 @@ async function open(source, sample, posted = null) {
     store.aheadMs = NaN;
     store.openMs = res.worker_ms;
     store.sample = sample;
-    store.dataText = null;
-    shareSoon();
     $('sample').value = sample;
     showError('');
   } catch (e) {
@@ -191,6 +200,8 @@ function adopt(res, source) {
   store.ms = NaN;
   store.error = '';
   store.source = source;
+  // (its text for share links is asked for when a link is made)
+  store.dataText = null;
   // the lab's parameters hold while its own data set is open
   if (!(source.name === 'typical-section (lab)')) store.labParams = null;
   store.pk = null;
@@ -229,6 +240,7 @@ function adopt(res, source) {
   table.halt();
   if (source.kind === 'lab') setTimeout(startTable, 200); else requestAnimationFrame(() => setTimeout(startTable, 0));
   invalidate('summary', 'plots', 'table');
+  shareSoon();
 }
 
 function wire() {

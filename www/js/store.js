@@ -24,6 +24,7 @@ export const store = {
   seq: 0, // counts the results received
   drawn: null, // {seq, at}: the last result drawn, and when
   receivedAt: NaN, // when the last result arrived
+  shareSeq: 0, // numbers the views a share link carries (main.js shareSoon)
 };
 
 const order = [];
