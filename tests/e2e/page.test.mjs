@@ -51,6 +51,16 @@ async function settled() {
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 }
 
+/** Wait until the lab's exact solve is of its current parameters, and these hold `want`'s
+ *  values (the parameters a test set), with the live worker idle. */
+async function labSolved(pg, want = {}) {
+  await pg.waitForFunction((w) => {
+    const p = window.flutterlab.labParams;
+    const e = document.querySelector('[data-testid=lab-exact]');
+    return p && e.dataset.u !== '' && e.dataset.params === JSON.stringify(p) && Object.entries(w).every(([k, v]) => p[k] === v) && document.body.dataset.live === 'idle';
+  }, want, { timeout: 20000 });
+}
+
 /** A fresh browser (its own profile folder, nothing cached), with extra context options. */
 function freshBrowser(tag, extra = {}) {
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), `flutterlab-${tag}-`));
@@ -210,13 +220,13 @@ test('a drag that goes on is computed ahead by the worker, and its point is the 
   const n = await page.$$eval('#strips .strip', (s) => s.length);
   // one arrow press, then the update it brought: its window, whether it was computed ahead,
   // and the command line's point for the page's windows then
-  const press = async (key) => {
+  const press = async (key, { ahead = false } = {}) => {
     const seq = await page.evaluate(() => window.flutterlab.seq);
     await page.keyboard.press(key);
     await page.waitForFunction((s) => window.flutterlab.seq > s && document.body.dataset.live === 'idle', seq, { timeout: 20000 });
     await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-    // (time for the worker to compute the next step ahead)
-    await page.waitForTimeout(200);
+    // (the worker has computed the step that would continue this one: the next press can use it)
+    if (ahead) await page.waitForFunction(() => window.flutterlab.computedAhead === window.flutterlab.seq, null, { timeout: 20000 });
     const ws = [];
     for (let i = 0; i < n; i++) ws.push([parseFloat(await page.inputValue(`[data-testid=window-kmin-${i}]`)), parseFloat(await page.inputValue(`[data-testid=window-kmax-${i}]`))]);
     const wfile = path.join(tmp, 'ahead-windows.json');
@@ -229,8 +239,8 @@ test('a drag that goes on is computed ahead by the worker, and its point is the 
   };
   try {
     // the active end up one tabular k, then on: the second step was computed ahead
-    const a = await press('ArrowRight');
-    const b = await press('ArrowRight');
+    const a = await press('ArrowRight', { ahead: true });
+    const b = await press('ArrowRight', { ahead: true });
     const moved = (x, y) => [0, 1].filter((e) => x[e] !== y[e]);
     assert.equal(moved(a.w, b.w).length, 1, `one end moved: ${a.w} -> ${b.w}`);
     const e = moved(a.w, b.w)[0];
@@ -777,7 +787,7 @@ test('axe-core finds no WCAG 2 A or AA violation on the opening view, with the c
     await p.waitForSelector('#control:not([hidden])');
     await audit('the control panel open');
     await p.click('[data-testid=lab-open]');
-    await p.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').textContent !== '', null, { timeout: 20000 });
+    await labSolved(p);
     await audit('the lab open');
   } finally { await ctx.close(); }
 });
@@ -913,13 +923,13 @@ test('the root locus is labelled along its branches by V or by q_D, where the co
 
 test('the lab makes the command line\'s typical section, its point follows a parameter, and the study meets the exact solve', async () => {
   await page.click('[data-testid=lab-open]');
-  await page.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').dataset.u !== '', null, { timeout: 20000 });
+  await labSolved(page);
   await settled();
   const before = await page.getAttribute('[data-testid=flutter-velocity]', 'data-value');
   await page.fill('[data-testid=lab-mu]', '40');
   await page.dispatchEvent('[data-testid=lab-mu]', 'change');
   await flutterChange(before);
-  await page.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').dataset.u !== '', null, { timeout: 20000 });
+  await labSolved(page, { mu: 40 });
   const file = path.join(tmp, 'lab-mu40.json');
   const g = spawnSync(bin, ['generate', 'typical-section', '--mu', '40', '-o', file], { encoding: 'utf8' });
   assert.equal(g.status, 0, g.stderr);
@@ -963,7 +973,7 @@ test('the lab makes the command line\'s typical section, its point follows a par
 test('the lab\'s flap adds a third mode through the command line\'s --flap, its parameters move the point, and the study runs over them', async () => {
   if (await page.getAttribute('[data-testid=lab-open]', 'aria-expanded') !== 'true') {
     await page.click('[data-testid=lab-open]');
-    await page.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').dataset.u !== '', null, { timeout: 20000 });
+    await labSolved(page);
   }
   await settled();
   const opt = { a: '--a', x_theta: '--x-theta', mu: '--mu', r2: '--r2', sigma: '--sigma', omega_theta: '--omega-theta', b: '--b', density: '--density', c: '--c', x_beta: '--x-beta', r2_beta: '--r2-beta', omega_beta: '--omega-beta' };
@@ -999,7 +1009,7 @@ test('the lab\'s flap adds a third mode through the command line\'s --flap, its 
   assert.ok(rel(v, want.velocity) < 1e-6, `omega_beta 120: ${v} vs ${want.velocity}`);
   assert.ok(rel(v, v0) > 1e-4, `the point moved: ${v0} -> ${v}`);
   // the non-Padé point meets the three-mode exact zero-damping solve
-  await page.waitForFunction(() => document.querySelector('[data-testid=lab-exact]').dataset.u !== '', null, { timeout: 20000 });
+  await labSolved(page, { flap: true, omega_beta: 120 });
   const exact = parseFloat(await page.getAttribute('[data-testid=lab-exact]', 'data-u'));
   assert.ok(rel(v, exact) < 1e-2, `non-Padé ${v} vs exact ${exact}`);
   // the study runs over a flap parameter and passes through the current point

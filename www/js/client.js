@@ -17,7 +17,7 @@ function wasmModule() {
 export class Rpc {
   /** lazy: start the worker on the first start(). adopt: the first start takes the worker that
    *  boot.js started (the live worker), when there is one. */
-  constructor(lazy = false, { adopt = false } = {}) { this.adopt = adopt; if (!lazy) this.start(); }
+  constructor(lazy = false, { adopt = false } = {}) { this.adopt = adopt; this.onNote = () => {}; if (!lazy) this.start(); }
   start() {
     const early = this.adopt && globalThis.flutterlabBoot ? globalThis.flutterlabBoot.adopt() : null;
     this.calls = new Map();
@@ -38,6 +38,8 @@ export class Rpc {
       const t0 = performance.now();
       queueMicrotask(() => note('message', performance.now() - t0));
       if (e.data.id === -1 && early) { early.deliver(e.data); return; }
+      // (a message that answers no call: the worker's note of what it did, {note})
+      if (e.data.note) { this.onNote(e.data); return; }
       const c = this.calls.get(e.data.id);
       if (!c) return;
       this.calls.delete(e.data.id);

@@ -70,18 +70,20 @@ export async function makeLab($, rpc, openLab, onParams) {
   async function apply() {
     if (flying) { again = true; return; }
     flying = true;
+    const p = params();
+    const out = $('lab-exact');
     try {
-      const p = params();
       await openLab(p);
       onParams(p);
       const ex = await rpc.call('labExact', p);
-      const out = $('lab-exact');
       out.dataset.u = String(ex.u); out.dataset.omega = String(ex.omega);
       out.textContent = `exact (zero-damping solve): U_F = ${fmt(ex.u, 6)} m/s = ${fmt(ex.u / (p.b * p.omega_theta), 5)} b ω_θ, ω_F = ${fmt(ex.omega, 6)} rad/s = ${fmt(ex.omega / p.omega_theta, 5)} ω_θ`;
     } catch (e) {
-      $('lab-exact').textContent = e.message;
-      $('lab-exact').dataset.u = '';
+      out.textContent = e.message;
+      out.dataset.u = '';
     } finally {
+      // the parameters the line is for (a test waits for the solve of the ones it set)
+      out.dataset.params = JSON.stringify(p);
       flying = false;
       if (again) { again = false; apply(); }
     }

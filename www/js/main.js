@@ -54,6 +54,9 @@ window.flutterlab = store; // for tests and the console: the store (info, view, 
 store.replay = (intents, gap = 0) => rpc.call('replay', intents, gap);
 store.ahead = (on, maxMs) => rpc.call('ahead', on, maxMs);
 store.slowest = slowest;
+// (the result, by store.seq, whose drag's next step the live worker has computed ahead)
+store.computedAhead = 0;
+rpc.onNote = (n) => { if (n.note === 'ahead') store.computedAhead = store.seq; };
 
 function busy() { document.body.dataset.live = live.idle ? 'idle' : 'busy'; }
 setWaiting(() => !live.idle);

@@ -96,6 +96,8 @@ function computeAhead(seen, fit) {
     const value = applyTo(copy, next, fit);
     value.ahead_ms = performance.now() - t0;
     ahead = { intent: next, fit, session: copy, value };
+    // (the page notes it: a test waits for the next step to be computed ahead before it moves)
+    self.postMessage({ note: 'ahead' });
   } catch (e) {
     // a refused guess (the intent, if it comes, is refused by the session itself), or a panic
     if (e instanceof WebAssembly.RuntimeError) { broken = describe(e); aheadOn = false; return; }
