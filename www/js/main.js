@@ -28,6 +28,8 @@ let strips, padeStrip, tableApi, control, lab, map, fit;
 // the rows that follow the windows' sensitivity: the four numbers a row, and the map's lines
 const sensKeys = () => ['sensitivity', ...map.keys()];
 let tableTok = 0;
+// the table's starts scheduled for a data set and not yet made
+let tableStarts = 0;
 
 const table = new Table(
   (key, row) => {
@@ -57,6 +59,8 @@ store.slowest = slowest;
 // (the result, by store.seq, whose drag's next step the live worker has computed ahead)
 store.computedAhead = 0;
 rpc.onNote = (n) => { if (n.note === 'ahead') store.computedAhead = store.seq; };
+// (no row of the table is computing, queued, waiting for the input to rest or for its start)
+store.tableIdle = () => !table.running && !settler.waiting && tableStarts === 0;
 
 function busy() { document.body.dataset.live = live.idle ? 'idle' : 'busy'; }
 setWaiting(() => !live.idle);
@@ -239,7 +243,8 @@ function adopt(res, source) {
   // otherwise it starts once the next frame has drawn this result (it shares two cores with the
   // live worker and the page's thread); a later data set replaces a start not yet made
   const tok = ++tableTok;
-  const startTable = () => { if (tok === tableTok) { table.open(source); tableApi.request([...tableKeys(), ...sensKeys()]); } };
+  tableStarts++;
+  const startTable = () => { tableStarts--; if (tok === tableTok) { table.open(source); tableApi.request([...tableKeys(), ...sensKeys()]); } };
   table.halt();
   if (source.kind === 'lab') setTimeout(startTable, 200); else requestAnimationFrame(() => setTimeout(startTable, 0));
   invalidate('summary', 'plots', 'table');

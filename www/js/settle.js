@@ -20,14 +20,21 @@ export class Settle {
   /** Rows to compute again at the next rest (a drag cancelled them). */
   add(keys) { for (const k of keys) this.resume.add(k); }
 
-  /** Forget the waiting rows (the table starts over, or its computation was cancelled). */
-  clear() { this.resume.clear(); }
+  /** Forget the waiting rows (the table starts over, or its computation was cancelled): none
+   *  follows at the next rest. */
+  clear() {
+    this.resume.clear();
+    clearTimeout(this.timer);
+    this.timer = 0;
+    this.after = 0;
+  }
 
   /** Once the input rests for `ms`, compute these rows and the waiting ones (and the windows'
    *  sensitivity, with `sensitivity`). */
   settle(keys, ms, sensitivity = true) {
     this.add(keys);
     clearTimeout(this.timer);
+    this.timer = 0;
     if (sensitivity) {
       this.resume.add('sensitivity');
       this.staleSensitivity();
@@ -37,12 +44,16 @@ export class Settle {
   }
 
   settled(ms) {
+    this.timer = 0;
     // a strip grabbed while the timer ran: the rows wait for its release
     if (this.held()) { this.after = ms; return; }
     const rows = this.rows(this.resume, this.resume.has('sensitivity'));
     this.resume.clear();
     this.request(rows);
   }
+
+  /** Rows wait for the input to rest (its timer runs, or a held strip's release). */
+  get waiting() { return this.timer !== 0 || this.after > 0; }
 
   /** A strip was released: the rows a drag held back follow once the input rests. */
   released() {
