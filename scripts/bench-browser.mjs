@@ -38,6 +38,13 @@ const exe = ensureChromium();
 const dist = process.env.NO_BUILD ? path.resolve('dist') : build();
 const s = await serve(dist, 0);
 const browser = await chromium.launch({ executablePath: exe, args: CHROMIUM_ARGS, headless: true });
+// a failure on the way still closes the browser (a browser killed with the process leaves its
+// profile's lock folder in the system's temporary folder)
+process.on('uncaughtException', async (e) => {
+  console.error(e);
+  await browser.close().catch(() => {});
+  process.exit(1);
+});
 const median = (a) => { const t = [...a].sort((x, y) => x - y); return t[Math.floor(t.length / 2)]; };
 const pct = (a, p) => { const t = [...a].sort((x, y) => x - y); return t[Math.min(t.length - 1, Math.floor(p * t.length))]; };
 

@@ -39,11 +39,11 @@ fn refused(args: &[&str], expect: &[&str]) {
     assert!(secs < 10.0, "{args:?}: took {secs} s");
 }
 
-/// An output path of its own for every call (tests run in parallel threads of one process).
-fn out() -> String {
-    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let i = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    std::env::temp_dir().join(format!("flutterlab-bad-{}-{i}.json", std::process::id())).to_string_lossy().into_owned()
+/// An output path of its own for every call (tests run in parallel threads of one process),
+/// removed with the value (a refused import writes nothing there; one that is not refused
+/// leaves nothing behind either).
+fn out() -> TempFile {
+    TempFile::new("bad", "out.json")
 }
 
 #[test]
@@ -72,16 +72,13 @@ fn includes_outside_the_decks_folder_are_refused_before_reading() {
 #[cfg(unix)]
 #[test]
 fn a_symbolic_link_out_of_the_folder_is_refused() {
-    let dir = std::env::temp_dir().join(format!("flutterlab-link-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TempDir::new("link");
     let link = dir.join("outside.inc");
-    let _ = std::fs::remove_file(&link);
     std::os::unix::fs::symlink("/etc/passwd", &link).unwrap();
     let deck = dir.join("deck.bdf");
     std::fs::write(&deck, "INCLUDE 'outside.inc'\nBEGIN BULK\nENDDATA\n").unwrap();
     let op4 = format!("{BAH}/bah_plane_qhh.op4");
     refused(&["import", "nastran", "--bdf", &deck.to_string_lossy(), "--op4", &op4, "-o", &out()], &["deck.bdf:1:", "INCLUDE 'outside.inc'", "link"]);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -96,7 +93,8 @@ fn op4_headers_are_checked_before_anything_is_allocated() {
 #[test]
 fn a_byte_order_mark_is_accepted() {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/example.json")).unwrap();
-    let p = std::env::temp_dir().join(format!("flutterlab-bom-{}.json", std::process::id()));
+    let dir = TempDir::new("bom");
+    let p = dir.join("bom.json");
     std::fs::write(&p, format!("\u{feff}{text}")).unwrap();
     let (code, err, _) = run(&["analyze", &p.to_string_lossy()]);
     assert_eq!(code, Some(0), "{err}");
@@ -104,7 +102,6 @@ fn a_byte_order_mark_is_accepted() {
     let bom = Command::new(env!("CARGO_BIN_EXE_flutterlab")).args(["analyze", &p.to_string_lossy(), "--json"]).output().unwrap();
     let (a, b): (serde_json::Value, serde_json::Value) = (serde_json::from_slice(&plain.stdout).unwrap(), serde_json::from_slice(&bom.stdout).unwrap());
     assert_eq!(a["flutter_point"], b["flutter_point"]);
-    std::fs::remove_file(&p).unwrap();
 }
 
 /// Options used wrongly are one clear line: a value given to a switch, `--lags` with a method
@@ -115,13 +112,13 @@ fn misused_options_are_refused() {
     refused(&["analyze", data, "--json=no"], &["--json", "takes no value"]);
     refused(&["analyze", data, "--lags", "0.1,0.2"], &["--lags", "nonpade"]);
     refused(&["analyze", data, "--method", "pk", "--lags", "0.1"], &["--lags", "pk"]);
-    let op4 = std::env::temp_dir().join(format!("flutterlab-same-{}.op4", std::process::id()));
+    let dir = TempDir::new("same");
+    let op4 = dir.join("same.op4");
     std::fs::copy(format!("{BAH}/bah_plane_qhh.op4"), &op4).unwrap();
     let before = std::fs::read(&op4).unwrap();
     let p = op4.to_string_lossy().into_owned();
     refused(&["import", "nastran", "--op4", &p, "--refc", "1", "--rhoref", "1", "--mach", "0", "--k", "0.1", "-o", &p], &["-o", "is the input file"]);
     assert_eq!(std::fs::read(&op4).unwrap(), before, "the input was not touched");
-    std::fs::remove_file(&op4).unwrap();
 }
 
 /// An FLFACT value that is not a finite number is an error naming the card's line (it was
@@ -129,8 +126,7 @@ fn misused_options_are_refused() {
 #[test]
 fn flfact_values_are_numbers_and_thru_is_bounded() {
     for (i, (card, what)) in [("FLFACT,4,NaN", "FLFACT 4: value 1 \"NaN\" is not a finite number"), ("FLFACT,4,0.5,THRU,1.5,999999999999", "over the limit of 10000")].into_iter().enumerate() {
-        let dir = std::env::temp_dir().join(format!("flutterlab-flfact-{}-{i}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = TempDir::new(&format!("flfact-{i}"));
         for f in ["bah_plane_qhh.op4", "aero_bah.inc", "structure_bah.inc", "interface_bah.inc"] {
             std::fs::copy(format!("{BAH}/{f}"), dir.join(f)).unwrap();
         }
@@ -141,15 +137,13 @@ fn flfact_values_are_numbers_and_thru_is_bounded() {
         std::fs::write(&bdf, deck).unwrap();
         let op4 = dir.join("bah_plane_qhh.op4");
         refused(&["import", "nastran", "--bdf", &bdf.to_string_lossy(), "--op4", &op4.to_string_lossy(), "-o", &out()], &[&format!("deck.bdf:{line}:"), what]);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
 
 /// A copy of the BAH Nastran set in a folder of its own, with `(file, from, to)` replacements
 /// made once each (the replaced text must be there): returns the folder.
-fn bah_copy(tag: &str, edits: &[(&str, &str, &str)]) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("flutterlab-bah-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+fn bah_copy(tag: &str, edits: &[(&str, &str, &str)]) -> TempDir {
+    let dir = TempDir::new(&format!("bah-{tag}"));
     for f in ["bah_plane_qhh.bdf", "bah_plane_qhh.op4", "bah_plane_qhh.f06", "aero_bah.inc", "structure_bah.inc", "interface_bah.inc"] {
         let mut text = std::fs::read_to_string(format!("{BAH}/{f}")).unwrap();
         for (file, from, to) in edits.iter().filter(|e| e.0 == f) {
@@ -170,7 +164,7 @@ fn import_args(dir: &std::path::Path, f06: bool) -> Vec<String> {
     if f06 {
         v.extend(["--f06".into(), dir.join("bah_plane_qhh.f06").to_string_lossy().into()]);
     }
-    v.extend(["-o".into(), out()]);
+    v.extend(["-o".into(), dir.join("out.json").to_string_lossy().into()]);
     v
 }
 
@@ -191,7 +185,6 @@ fn nastran_values_are_checked_at_their_card_and_line() {
         let args = import_args(&dir, true);
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         refused(&args, &[&format!("{}:{line}:", edit.0), what]);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
 
@@ -209,7 +202,6 @@ fn a_nan_in_the_f06_eigenvalue_table_is_refused_at_its_line() {
         let args = import_args(&dir, true);
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         refused(&args, &[&format!("bah_plane_qhh.f06:{line}:"), "mode 3", what]);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
 
@@ -219,12 +211,10 @@ fn a_nan_in_the_f06_eigenvalue_table_is_refused_at_its_line() {
 fn include_bombs_and_cycles_stop_at_a_limit() {
     let op4 = format!("{BAH}/bah_plane_qhh.op4");
     refused(&["import", "nastran", "--bdf", &format!("{BAD}/include-bomb/deck.bdf"), "--op4", &op4, "-o", &out()], &["a7.inc:", "INCLUDE 'a8.inc'", "limit of 1000 INCLUDE expansions"]);
-    let dir = std::env::temp_dir().join(format!("flutterlab-cycle-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TempDir::new("cycle");
     std::fs::write(dir.join("deck.bdf"), "BEGIN BULK\nINCLUDE 'self.inc'\nENDDATA\n").unwrap();
     std::fs::write(dir.join("self.inc"), "$ includes itself\nINCLUDE 'self.inc'\n").unwrap();
     refused(&["import", "nastran", "--bdf", &dir.join("deck.bdf").to_string_lossy(), "--op4", &op4, "-o", &out()], &["self.inc:2:", "limit of 10 deep"]);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// The JSON corpus: each file is refused naming itself and the field.
@@ -276,7 +266,6 @@ fn more_nastran_and_file_cases_are_refused() {
     let args = import_args(&dir, true);
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     refused(&args, &["bah_plane_qhh.op4:2:", "odd count for a complex matrix"]);
-    std::fs::remove_dir_all(&dir).unwrap();
     // -o is one of the files the deck includes: refused, and the file is untouched
     let dir = bah_copy("o-include", &[]);
     let inc = dir.join("aero_bah.inc");
@@ -287,21 +276,18 @@ fn more_nastran_and_file_cases_are_refused() {
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     refused(&args, &["-o", "is the input file", "aero_bah.inc"]);
     assert_eq!(std::fs::read(&inc).unwrap(), before);
-    std::fs::remove_dir_all(&dir).unwrap();
     // a small-field AERO card with an accented character: columns are characters, so RHOREF
     // "1.225é" is one field, and not a number
     let dir = bah_copy("multibyte", &[("aero_bah.inc", "AERO,2,1.,4.,1.225, 1", "AERO           2      1.      4.  1.225é       1")]);
     let args = import_args(&dir, true);
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     refused(&args, &["aero_bah.inc:11:", "RHOREF", "1.225é"]);
-    std::fs::remove_dir_all(&dir).unwrap();
     #[cfg(unix)]
     {
-        let fifo = std::env::temp_dir().join(format!("flutterlab-fifo-{}.json", std::process::id()));
-        let _ = std::fs::remove_file(&fifo);
+        let dir = TempDir::new("fifo");
+        let fifo = dir.join("flutterlab-fifo.json");
         assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
         refused(&["analyze", &fifo.to_string_lossy()], &["flutterlab-fifo", "invalid JSON"]);
-        std::fs::remove_file(&fifo).unwrap();
     }
     let help = Command::new(env!("CARGO_BIN_EXE_flutterlab")).args(["analyze", "--help"]).output().unwrap();
     assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("usage:"));

@@ -7,18 +7,14 @@ fn flutterlab(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_flutterlab")).args(args).output().unwrap()
 }
 
-/// A path of its own for every call: one folder per test process, and a counter in the name,
-/// so tests that run in parallel threads never write or read each other's files (import_bah is
-/// called by several of them).
-fn tmp(name: &str) -> String {
-    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let d = std::env::temp_dir().join(format!("flutterlab-test-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    let i = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    d.join(format!("{i}-{name}")).to_string_lossy().into_owned()
+/// A path of its own for every call (a folder of its own, removed with the value, also when the
+/// test fails), so tests that run in parallel threads never write or read each other's files
+/// (import_bah is called by several of them).
+fn tmp(name: &str) -> TempFile {
+    TempFile::new("test", name)
 }
 
-fn import_bah() -> String {
+fn import_bah() -> TempFile {
     let out = tmp("bah.json");
     let o = flutterlab(&["import", "nastran", "--bdf", &format!("{BAH}/bah_plane_qhh.bdf"), "--op4", &format!("{BAH}/bah_plane_qhh.op4"), "--f06", &format!("{BAH}/bah_plane_qhh.f06"), "-o", &out]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -1,5 +1,7 @@
 //! Every sample in www/data/ equals a fresh generation from its recipe in www/data/samples.json
 //! (the recipes `npm run samples` runs), and each sample's own sweep covers its flutter point.
+mod common;
+use common::TempDir;
 use flutterlab::flutter::{self, Settings};
 use flutterlab::Model;
 
@@ -12,8 +14,7 @@ fn manifest() -> serde_json::Value {
 #[test]
 fn checked_in_samples_equal_a_fresh_generation() {
     let m = manifest();
-    let dir = std::env::temp_dir().join(format!("flutterlab-samples-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = TempDir::new("samples");
     std::env::set_current_dir(ROOT).unwrap();
     for s in m["samples"].as_array().unwrap() {
         let file = s["file"].as_str().unwrap();
@@ -25,7 +26,6 @@ fn checked_in_samples_equal_a_fresh_generation() {
         let shipped = std::fs::read_to_string(format!("{ROOT}/www/data/{file}")).unwrap_or_else(|e| panic!("www/data/{file}: {e}; run `npm run samples`"));
         assert!(fresh == shipped, "www/data/{file} differs from a fresh generation; run `npm run samples`");
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

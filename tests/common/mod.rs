@@ -92,3 +92,76 @@ pub fn singular_ratio(a: &nalgebra::DMatrix<num_complex::Complex64>) -> f64 {
     let (max, min) = d.extremes();
     min / max
 }
+
+/// A folder of a test's own in the system's temporary folder (`flutterlab-TAG-PID-N`: a number
+/// of its own for every folder, so tests in parallel threads never share one), removed with
+/// everything in it when the value is dropped: at the end of the test, and also when it fails
+/// (the panic unwinds through the drop).
+pub struct TempDir(std::path::PathBuf);
+
+impl TempDir {
+    pub fn new(tag: &str) -> TempDir {
+        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let i = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("flutterlab-{tag}-{}-{i}", std::process::id()));
+        // (a folder left by a killed run of the same process id)
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        TempDir(dir)
+    }
+
+    /// The path of `name` in the folder, as a string (for command lines).
+    pub fn file(&self, name: &str) -> String {
+        self.0.join(name).to_string_lossy().into_owned()
+    }
+}
+
+impl std::ops::Deref for TempDir {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl AsRef<std::path::Path> for TempDir {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A file path of a test's own: `name` in a `TempDir` of its own, removed with the value. It
+/// reads as the path's `&str`.
+pub struct TempFile {
+    path: String,
+    _dir: TempDir,
+}
+
+impl TempFile {
+    pub fn new(tag: &str, name: &str) -> TempFile {
+        let dir = TempDir::new(tag);
+        TempFile { path: dir.file(name), _dir: dir }
+    }
+
+    pub fn as_str(&self) -> &str {
+        &self.path
+    }
+}
+
+impl std::ops::Deref for TempFile {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.path
+    }
+}
+
+impl AsRef<std::path::Path> for TempFile {
+    fn as_ref(&self) -> &std::path::Path {
+        std::path::Path::new(&self.path)
+    }
+}
