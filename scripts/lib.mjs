@@ -21,6 +21,13 @@ export function run(cmd, args, opts = {}) {
   }
 }
 
+/** The test files of a folder of the repository (`tests/js`, `tests/e2e`): its *.test.mjs. */
+export const testFiles = (dir) => fs.readdirSync(path.join(root, dir)).filter((f) => f.endsWith('.test.mjs')).sort().map((f) => path.join(dir, f));
+
+/** The command that runs the end-to-end tests: one file at a time (each starts a browser, and
+ *  the machine may have two cores), in the Chromium found by chromium.mjs. */
+export const e2eCommand = (chromium) => [process.execPath, ['--test', '--test-concurrency=1', ...testFiles('tests/e2e')], { env: { ...process.env, CHROMIUM: chromium } }];
+
 function output(cmd, args) {
   const r = spawnSync(cmd, args, { encoding: 'utf8', cwd: root });
   return r.error || r.status !== 0 ? null : r.stdout;
