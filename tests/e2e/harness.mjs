@@ -52,10 +52,10 @@ function start() {
   return shared;
 }
 after(async () => {
-  if (!shared) return;
-  const { server, browser } = await shared;
-  await browser.close();
-  server.server.close();
+  const s = shared && (await shared.catch(() => null));
+  if (!s) return;
+  await s.browser.close();
+  s.server.server.close();
 });
 
 /** Load `href` in `page` and wait until the page is ready and the live worker idle. */

@@ -2,7 +2,7 @@
 // the command line on the same data.
 import assert from 'node:assert/strict';
 import path from 'node:path';
-import { e2e, cli, onset, rel, tolOf, artifacts, value, velocityText, selectSample, flutterChange, setWindowEnd } from './harness.mjs';
+import { e2e, cli, onset, rel, tolOf, artifacts, value, velocityText, selectSample, flutterChange, setWindowEnd, tableDone } from './harness.mjs';
 
 e2e('the default load shows the command line\'s flutter point for the BAH plane', async ({ page }) => {
   await page.waitForFunction(() => document.querySelector('[data-testid=flutter-velocity]').dataset.value !== '', null, { timeout: 30000 });
@@ -19,7 +19,7 @@ e2e('the default load shows the command line\'s flutter point for the BAH plane'
   const row = page.locator('[data-testid=method-table] tr[data-method=pk]');
   assert.ok(rel(parseFloat(await row.getAttribute('data-velocity')), pk.velocity) < 1e-6, `p-k row ${await row.getAttribute('data-velocity')} vs ${pk.velocity}`);
   assert.match(await page.textContent('[data-testid=update-ms]'), /ms/);
-  await page.waitForFunction(() => !document.querySelector('#table-status').textContent, null, { timeout: 120000 });
+  await tableDone(page);
   const orders = await page.$$eval('[data-testid=method-table] tr[data-method]', (trs) => Object.fromEntries(trs.map((t) => [t.dataset.method, t.dataset.order])));
   assert.deepEqual(orders, { pk: '20', nonpade: '20', 'nonpade-full': '20', 'nonpade-real': '20', 'pade:1': '30', 'pade:2': '40', 'pade:3': '50', 'pade:4': '60', ms: '32', k: '10' });
   // the rational rows agree with the command line's default fit ranges and flutter points

@@ -90,6 +90,7 @@ e2e('a root unstable before the sweep starts is flagged, not hidden', async ({ p
   await page.check('[data-testid=loop-toggle]');
   await page.fill('[data-testid=gain]', '-0.05');
   await page.dispatchEvent('[data-testid=gain]', 'change');
+  await page.waitForFunction(() => window.flutterlab.view.state.closed_loop && window.flutterlab.view.state.gain === -0.05 && document.body.dataset.live === 'idle', null, { timeout: 30000 });
   await page.waitForSelector('[data-testid=unstable-at-start]:not([hidden])', { timeout: 30000 });
   assert.match(await page.textContent('[data-testid=unstable-at-start]'), /torsion 1/);
   const r = cli(['analyze', 'www/data/goland.json', '--closed-loop', '--gain', '-0.05', '--json']);

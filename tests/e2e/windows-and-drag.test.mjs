@@ -67,6 +67,7 @@ e2e('a drag that goes on is computed ahead by the worker, and its point is the c
   const seq0 = await page.evaluate(() => window.flutterlab.seq);
   await setWindowEnd(page, mode, 'kmax', wide[1]);
   await page.waitForFunction(([s, m, w]) => { const st = window.flutterlab; return st.seq > s && document.body.dataset.live === 'idle' && st.view.state.windows[m][0] === w[0] && st.view.state.windows[m][1] === w[1]; }, [seq0, mode, wide], { timeout: 20000 });
+  await frames(page);
   assert.equal(await page.getAttribute('[data-testid=update-ms]', 'data-ahead'), '', 'a typed window is computed on arrival');
   await tableDone(page);
   // (without the time limit, which a slow machine's apply may exceed)
