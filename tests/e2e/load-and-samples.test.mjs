@@ -32,6 +32,7 @@ e2e('the default load shows the command line\'s flutter point for the BAH plane'
   assert.match(await page.textContent('[data-testid=method-table] tr[data-method="ms"] td'), /minimum-state N = 12, k 0.00100 to 1.20/);
   // what shows results below the strips is laid out from the frame after the first point on
   // (style.css, .with-result): it is all there
+  await page.waitForSelector('body[data-shown-ms]', { state: 'attached', timeout: 20000 });
   for (const sel of ['[data-testid=sensitivity-map]', '[data-testid=pade-strip]', '[data-testid=export-json]', '#plots canvas', '[data-testid=method-table]', 'footer']) assert.ok(await page.locator(sel).first().isVisible(), `${sel} is shown`);
   assert.ok(Number(await page.getAttribute('body', 'data-shown-ms')) >= Number(await page.getAttribute('body', 'data-ready-ms')), 'shown after the first point');
   await page.screenshot({ path: path.join(artifacts, 'main-view.png'), fullPage: true });

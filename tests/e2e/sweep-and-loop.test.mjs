@@ -48,6 +48,7 @@ e2e('no flutter in the range says so and leaves data-value empty', async ({ page
   await page.click('#sweep-form button[type=submit]');
   await page.waitForFunction(() => /sweep: “to” is not a number/.test(document.querySelector('[data-testid=error]').textContent), null, { timeout: 20000 });
   assert.equal(await page.isHidden('[data-testid=error]'), false);
+  assert.match(await page.textContent('[data-testid=error]'), /sweep: “to” is not a number/);
   await page.fill('[data-testid=sweep-to]', '1');
   await page.click('#sweep-form button[type=submit]');
   await page.waitForFunction(() => /sweep range/.test(document.querySelector('[data-testid=error]').textContent), null, { timeout: 20000 });
