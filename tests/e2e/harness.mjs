@@ -113,8 +113,11 @@ export function e2e(name, fn, options = {}) {
       };
       await fn({ page, context, url, tmp, open, errors });
     } finally {
-      for (const c of contexts) await c.close();
-      if (folder) fs.rmSync(folder, { recursive: true, force: true });
+      try {
+        for (const c of contexts) await c.close();
+      } finally {
+        if (folder) fs.rmSync(folder, { recursive: true, force: true });
+      }
     }
     assert.deepEqual(errors, [], 'console and page errors');
     assert.deepEqual(foreign, [], 'requests outside the page\'s origin');
