@@ -28,6 +28,8 @@ let strips, padeStrip, tableApi, control, lab, map, fit;
 // the rows that follow the windows' sensitivity: the four numbers a row, and the map's lines
 const sensKeys = () => ['sensitivity', ...map.keys()];
 let tableTok = 0;
+// the table's starts scheduled for a data set and not yet made
+let tableStarts = 0;
 
 const table = new Table(
   (key, row) => {
@@ -54,6 +56,11 @@ window.flutterlab = store; // for tests and the console: the store (info, view, 
 store.replay = (intents, gap = 0) => rpc.call('replay', intents, gap);
 store.ahead = (on, maxMs) => rpc.call('ahead', on, maxMs);
 store.slowest = slowest;
+// (the result, by store.seq, whose drag's next step the live worker has computed ahead)
+store.computedAhead = 0;
+rpc.onNote = (n) => { if (n.note === 'ahead') store.computedAhead = store.seq; };
+// (no row of the table is computing, queued, waiting for the input to rest or for its start)
+store.tableIdle = () => !table.running && !settler.waiting && tableStarts === 0;
 
 function busy() { document.body.dataset.live = live.idle ? 'idle' : 'busy'; }
 setWaiting(() => !live.idle);
@@ -105,20 +112,31 @@ function handle(res, ms, kinds) {
   busy();
 }
 
-// the share link follows the view (made once the input rests: it deflates the state)
+// The share link follows the view: it is made once the input rests (it deflates the state),
+// and only for the latest view. Every change a link carries calls shareSoon, which numbers the
+// view (store.shareSeq); a making that is overtaken by a newer view writes nothing (the newer
+// view's own making follows). body[data-share] is the number of the view the link shows.
 let shareTimer = 0;
 function shareSoon() {
+  const seq = ++store.shareSeq;
   clearTimeout(shareTimer);
-  shareTimer = setTimeout(async () => {
-    if (!store.view) return;
-    // a user's data set travels in share links as the flutter-aero/1 text the core writes
-    if (!store.sample && store.dataText == null && store.source) store.dataText = await rpc.call('toJson');
-    const l = await makeLink({ state: store.view.state, units: store.system, sample: store.sample || null, data: store.dataText, name: store.source && (store.source.name || store.source.bdf || store.source.op4), lab: store.labParams });
-    const a = $('share-link');
-    a.href = l.href;
-    $('share-note').textContent = l.embedded ? '' : `your data set is over ${SHARE_DATA_LIMIT / 1024} KB deflated: the link names ${l.name}, which the reader opens to see this view`;
-    document.body.dataset.share = 'ready';
-  }, 300);
+  shareTimer = setTimeout(() => makeShareLink(seq), 300);
+}
+
+async function makeShareLink(seq) {
+  const latest = () => seq === store.shareSeq;
+  if (!store.view) return;
+  // a user's data set travels in share links as the flutter-aero/1 text the core writes
+  if (!store.sample && store.dataText == null && store.source) {
+    const text = await rpc.call('toJson');
+    if (!latest()) return;
+    store.dataText = text;
+  }
+  const l = await makeLink({ state: store.view.state, units: store.system, sample: store.sample || null, data: store.dataText, name: store.source && (store.source.name || store.source.bdf || store.source.op4), lab: store.labParams });
+  if (!latest()) return;
+  $('share-link').href = l.href;
+  $('share-note').textContent = l.embedded ? '' : `your data set is over ${SHARE_DATA_LIMIT / 1024} KB deflated: the link names ${l.name}, which the reader opens to see this view`;
+  document.body.dataset.share = String(seq);
 }
 
 function onRefused(message, kinds) {
@@ -167,8 +185,6 @@ async function open(source, sample, posted = null) {
     store.aheadMs = NaN;
     store.openMs = res.worker_ms;
     store.sample = sample;
-    store.dataText = null;
-    shareSoon();
     $('sample').value = sample;
     showError('');
   } catch (e) {
@@ -191,6 +207,8 @@ function adopt(res, source) {
   store.ms = NaN;
   store.error = '';
   store.source = source;
+  // (its text for share links is asked for when a link is made)
+  store.dataText = null;
   // the lab's parameters hold while its own data set is open
   if (!(source.name === 'typical-section (lab)')) store.labParams = null;
   store.pk = null;
@@ -225,10 +243,12 @@ function adopt(res, source) {
   // otherwise it starts once the next frame has drawn this result (it shares two cores with the
   // live worker and the page's thread); a later data set replaces a start not yet made
   const tok = ++tableTok;
-  const startTable = () => { if (tok === tableTok) { table.open(source); tableApi.request([...tableKeys(), ...sensKeys()]); } };
+  tableStarts++;
+  const startTable = () => { tableStarts--; if (tok === tableTok) { table.open(source); tableApi.request([...tableKeys(), ...sensKeys()]); } };
   table.halt();
   if (source.kind === 'lab') setTimeout(startTable, 200); else requestAnimationFrame(() => setTimeout(startTable, 0));
   invalidate('summary', 'plots', 'table');
+  shareSoon();
 }
 
 function wire() {
