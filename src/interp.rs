@@ -134,8 +134,18 @@ impl Interpolant {
 
     /// Q(k).
     pub fn eval(&self, k: f64) -> DMatrix<C64> {
+        let mut out = DMatrix::zeros(0, 0);
+        self.eval_into(k, &mut out);
+        out
+    }
+
+    /// [`Interpolant::eval`] into `out` (resized to the table's shape when it has another): p-k
+    /// evaluates the table at every step of every root's k iteration, one pass over the entries
+    /// inside the table.
+    pub fn eval_into(&self, k: f64, out: &mut DMatrix<C64>) {
         if let Some((re, im)) = &self.even {
-            return re.eval(k).zip_map(&im.eval(k), |a, b| C64::new(a, b * k));
+            *out = re.eval(k).zip_map(&im.eval(k), |a, b| C64::new(a, b * k));
+            return;
         }
         let n = self.k.len();
         let i = match self.k.iter().position(|&t| t > k) {
@@ -146,14 +156,35 @@ impl Interpolant {
         let (k0, k1) = (self.k[i], self.k[i + 1]);
         let h = k1 - k0;
         let t = (k - k0) / h;
-        let mut out = &self.q[i] * C64::new(1.0 - t, 0.0) + &self.q[i + 1] * C64::new(t, 0.0);
-        if let Some(d2) = &self.d2 {
-            if (0.0..=1.0).contains(&t) {
-                let a = 1.0 - t;
-                let ca = (a * a * a - a) * h * h / 6.0;
+        if out.shape() != self.q[i].shape() {
+            *out = DMatrix::zeros(self.q[i].nrows(), self.q[i].ncols());
+        }
+        let (a, b) = (self.q[i].as_slice(), self.q[i + 1].as_slice());
+        // (scaling by a real number is exact entry by entry, as the complex products by x + 0i
+        // were; the sums in the same order)
+        let lin = |z: C64, w: C64| C64::new(z.re * (1.0 - t) + w.re * t, z.im * (1.0 - t) + w.im * t);
+        match &self.d2 {
+            Some(d2) if (0.0..=1.0).contains(&t) => {
+                let u = 1.0 - t;
+                let ca = (u * u * u - u) * h * h / 6.0;
                 let cb = (t * t * t - t) * h * h / 6.0;
-                out += &d2[i] * C64::new(ca, 0.0) + &d2[i + 1] * C64::new(cb, 0.0);
-            } else {
+                let (c, d) = (d2[i].as_slice(), d2[i + 1].as_slice());
+                for (o, (((z, w), x), y)) in out.as_mut_slice().iter_mut().zip(a.iter().zip(b).zip(c).zip(d)) {
+                    let l = lin(*z, *w);
+                    *o = C64::new(l.re + (x.re * ca + y.re * cb), l.im + (x.im * ca + y.im * cb));
+                }
+                return;
+            }
+            None => {
+                for (o, (z, w)) in out.as_mut_slice().iter_mut().zip(a.iter().zip(b)) {
+                    *o = lin(*z, *w);
+                }
+                return;
+            }
+            _ => {}
+        }
+        if let Some(d2) = &self.d2 {
+            {
                 // linear extrapolation with the end slope of the spline
                 let (kk, slope) = if t < 0.0 {
                     let s = (&self.q[1] - &self.q[0]) / C64::new(h, 0.0) - (&d2[0] * C64::new(h / 3.0, 0.0) + &d2[1] * C64::new(h / 6.0, 0.0));
@@ -163,10 +194,9 @@ impl Interpolant {
                     (k1, s)
                 };
                 let base = if t < 0.0 { &self.q[0] } else { &self.q[n - 1] };
-                out = base + slope * C64::new(k - kk, 0.0);
+                *out = base + slope * C64::new(k - kk, 0.0);
             }
         }
-        out
     }
 }
 

@@ -163,8 +163,8 @@ pub struct Newton {
     // largest |re| + |im| of an entry of each matrix
     q: [Vec<f64>; 6],
     qmax: [f64; 3],
-    // the buffers jre, jim, piv, ure and uim hold the factors of some P(p_f) and u0 there
-    factored: bool,
+    // the buffers jre, jim, piv, ure and uim hold the factors of P(p_f) and u0 there: p_f
+    factored: Option<C64>,
 }
 
 /// The factors of one `P(p)` that a later Newton call may start its chord steps from (a root's
@@ -177,7 +177,7 @@ pub struct Factors {
     piv: Vec<usize>,
     ure: Vec<f64>,
     uim: Vec<f64>,
-    factored: bool,
+    factored: Option<C64>,
 }
 
 impl Factors {
@@ -185,13 +185,18 @@ impl Factors {
     pub fn new() -> Factors {
         Factors::default()
     }
+
+    /// The p at which the held factorization was made (of the quadratic loaded then), or None.
+    pub fn at(&self) -> Option<C64> {
+        self.factored
+    }
 }
 
 impl Newton {
     /// A workspace for n x n quadratics.
     pub fn new(n: usize) -> Newton {
         let z = || vec![0.0; n * n];
-        Newton { n, jre: z(), jim: z(), piv: vec![0; n], rre: vec![0.0; n], rim: vec![0.0; n], ure: vec![0.0; n], uim: vec![0.0; n], x: vec![C64::new(0.0, 0.0); n], q: [z(), z(), z(), z(), z(), z()], qmax: [0.0; 3], factored: false }
+        Newton { n, jre: z(), jim: z(), piv: vec![0; n], rre: vec![0.0; n], rim: vec![0.0; n], ure: vec![0.0; n], uim: vec![0.0; n], x: vec![C64::new(0.0, 0.0); n], q: [z(), z(), z(), z(), z(), z()], qmax: [0.0; 3], factored: None }
     }
 
     /// Exchange the workspace's factorization (of the last call's last Newton step) with `f`:
@@ -208,7 +213,7 @@ impl Newton {
         let n = self.n;
         if self.jre.len() != n * n || self.jim.len() != n * n || self.piv.len() != n || self.ure.len() != n || self.uim.len() != n {
             (self.jre, self.jim, self.piv, self.ure, self.uim) = (vec![0.0; n * n], vec![0.0; n * n], vec![0; n], vec![0.0; n], vec![0.0; n]);
-            self.factored = false;
+            self.factored = None;
         }
     }
 
@@ -304,7 +309,7 @@ impl Newton {
         let mut vu0 = zero;
         // a chord step reuses the last factorization (P at an earlier iterate)
         let mut chord = false;
-        if reuse && self.factored {
+        if reuse && self.factored.is_some() {
             vu0 = v.iter().zip(self.ure.iter().zip(&self.uim)).map(|(a, (r, i))| a.conj() * C64::new(*r, *i)).sum();
             chord = (vu0.re != 0.0 || vu0.im != 0.0) && vu0.re.is_finite() && vu0.im.is_finite();
         }
@@ -387,14 +392,14 @@ impl Newton {
                 if !scale.is_finite() {
                     return None;
                 }
-                self.factored = false;
+                self.factored = None;
                 crate::eigen::lu::factor_split(jre, jim, n, &mut self.piv, (f64::EPSILON * scale).max(f64::MIN_POSITIVE));
                 crate::eigen::lu::solve_split(&self.jre, &self.jim, n, &self.piv, &mut self.ure, &mut self.uim);
                 vu0 = v.iter().zip(self.ure.iter().zip(&self.uim)).map(|(a, (r, i))| a.conj() * C64::new(*r, *i)).sum();
                 if !((vu0.re != 0.0 || vu0.im != 0.0) && vu0.re.is_finite() && vu0.im.is_finite()) {
                     return None;
                 }
-                self.factored = self.ure.iter().chain(&self.uim).all(|u| u.is_finite());
+                self.factored = self.ure.iter().chain(&self.uim).all(|u| u.is_finite()).then_some(p);
                 let inv = C64::new(1.0, 0.0) / vu0;
                 step = -inv;
                 for (i, xi) in self.x.iter_mut().enumerate() {

@@ -51,7 +51,8 @@ pub const CONTINUE_STEPS: usize = 8;
 pub const CONTINUE_REACH: f64 = 0.25;
 /// The least MAC between a continued root's eigenvector and the one it continues.
 pub const CONTINUE_MAC: f64 = 0.9;
-/// Roots predicted below `-WATCH_BAND omega_scale` are followed to [`WATCH_TOL`] only.
+/// Roots predicted below `-WATCH_BAND max(|p|, omega_low)` (a tenth of their size below the real
+/// axis, omega_low the lowest in-vacuo frequency) are followed to [`WATCH_TOL`] only.
 pub const WATCH_BAND: f64 = 0.1;
 /// Relative tolerance of the roots well below the real axis (see [`WATCH_BAND`]): they are
 /// followed so that none rises unseen, and are not reported.
@@ -186,11 +187,25 @@ impl Engine {
         self.last = carried;
         self.last_params = params.to_vec();
         self.stats = stats;
+        if std::env::var("FL_STATS").is_ok() { eprintln!("sweep {} pts: {:?}", params.len(), stats); }
         Ok(out)
     }
 
     fn threads_available(&self) -> usize {
         if self.threads > 0 { self.threads } else { std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1) }
+    }
+}
+
+/// The threads of a computation over a model of `n` rows outside an engine (p-k's roots): one on
+/// the wasm build and below [`PARALLEL_MIN_ROWS`] rows, else [`set_default_threads`]'s number or
+/// one per core.
+pub(crate) fn worker_threads(n: usize) -> usize {
+    if cfg!(target_arch = "wasm32") || n < PARALLEL_MIN_ROWS {
+        return 1;
+    }
+    match DEFAULT_THREADS.load(std::sync::atomic::Ordering::Relaxed) {
+        0 => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        t => t,
     }
 }
 
@@ -213,6 +228,10 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
     // each carried root's last factorization, index-aligned with the list at j - 1 when that list
     // was continued along the sweep (else empty)
     let mut along = Along::default();
+    let scales = (st.omega_scale, watch_floor(st));
+    // aligned[j]: the list at j continues the list at j - 1 root by root (continued along the
+    // sweep from it, or a full solve paired with it)
+    let mut aligned: Vec<bool> = Vec::with_capacity(params.len());
     for (j, &s) in params.iter().enumerate() {
         let c = sweep.condition(s);
         super::nonpade::quadratic_into(st, fit, &c, &mut quad);
@@ -249,9 +268,10 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
                     frame_failed = got.is_none();
                 } else if j > 0 {
                     let prev = &carried[j - 1];
-                    let preds = predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None }, if j >= 3 { Some(&carried[j - 3]) } else { None });
-                    let starts = vector_predictions(prev, if j >= 2 { Some(&carried[j - 2]) } else { None }, &mut start_buf);
-                    got = continue_roots(newton, &quad, &preds, starts.then(|| &start_buf[..prev.len()]), prev, st.omega_scale, Some((&mut along, j)));
+                    let before = |k: usize| (j > k).then(|| Back { roots: &carried[j - 1 - k], aligned: aligned[j - k] });
+                    let preds = predictions(prev, before(1), before(2));
+                    let starts = vector_predictions(prev, before(1), &mut start_buf);
+                    got = continue_roots(newton, &quad, &preds, starts.then(|| &start_buf[..prev.len()]), prev, scales, Some((&mut along, j)));
                     if got.is_none() {
                         along.clear();
                     }
@@ -263,8 +283,12 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
                 }
             }
         }
+        let continued = got.is_some() && !framed;
         let roots = match got {
-            Some(r) => r,
+            Some(r) => {
+                aligned.push(continued);
+                r
+            }
             None => {
                 stats.full += 1;
                 along.clear();
@@ -274,7 +298,9 @@ fn segment(newton: &mut Newton, st: &Structure, fit: &NonPadeFit, sweep: &Sweep,
                 // in the order of the previous point's list (or at the segment's start, of the
                 // previous frame's), when the roots pair up
                 let before = if j > 0 { carried.last() } else { frame.first() };
-                if let Some(order) = before.and_then(|prev| pairing(prev, &roots)) {
+                let order = before.and_then(|prev| pairing(prev, &roots, st.omega_scale));
+                aligned.push(j > 0 && order.is_some());
+                if let Some(order) = order {
                     let mut taken: Vec<Option<Root>> = roots.into_iter().map(Some).collect();
                     roots = order.into_iter().filter_map(|i| taken[i].take()).collect();
                     // the list is now in the previous frame's order when the one it was paired
@@ -343,20 +369,22 @@ fn from_frame(newton: &mut Newton, quad: &Quadratic, st: &Structure, frame: &[Ve
             }
         }
     }
-    continue_roots(newton, quad, preds, shift.then(|| &start_buf[..fr.len()]), fr, st.omega_scale, None)
+    continue_roots(newton, quad, preds, shift.then(|| &start_buf[..fr.len()]), fr, (st.omega_scale, watch_floor(st)), None)
 }
 
 /// Continue every reference root from its prediction; None when any check fails (see the
 /// module's list).
-fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: Option<&[DVector<C64>]>, refs: &[Root], scale: f64, mut along: Option<(&mut Along, usize)>) -> Option<Vec<Root>> {
-    let watch = -WATCH_BAND * scale;
+fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: Option<&[DVector<C64>]>, refs: &[Root], (scale, floor): (f64, f64), mut along: Option<(&mut Along, usize)>) -> Option<Vec<Root>> {
+    // the line below which a root is watched: a tenth of its size (of the lowest in-vacuo
+    // frequency, for roots smaller than that) below the real axis
+    let line = |p: C64| -WATCH_BAND * if cabs(p) > floor { cabs(p) } else { floor };
     let mut out: Vec<Root> = Vec::with_capacity(refs.len());
     newton.load(quad);
     if let Some((a, _)) = along.as_mut() {
         a.fit(refs.len());
     }
     for (i, (pred, r)) in preds.iter().zip(refs).enumerate() {
-        let watched = pred.im < watch && r.p.im < watch;
+        let watched = pred.im < line(*pred) && r.p.im < line(r.p);
         // a watched root not due for its next solve is carried at its prediction
         if let Some((a, j)) = along.as_ref() {
             if watched && a.next[i] > *j {
@@ -377,13 +405,17 @@ fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: 
         };
         let (mut p, mut x, _) = got?;
         // a watched root that converged above the line is taken on to full tolerance
-        if watched && p.im >= watch {
+        if watched && p.im >= line(p) {
             (p, x, _) = newton.root_loaded(p, &x, CONTINUE_TOL, CONTINUE_STEPS)?;
         }
         // nearer the prediction than a quarter of the way to any other root's prediction (every
         // root is carried)
         let others = preds.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, q)| cabs(q - pred)).fold(f64::INFINITY, |a, b| if b < a { b } else { a });
-        if cabs(p - pred) > CONTINUE_REACH * others || mac(&x, &r.x) < CONTINUE_MAC {
+        let own = mac(&x, &r.x);
+        // (a watched root is never reported: where it is matters, not which root it continues, and
+        // every root is carried, so a root continued onto another's place leaves two roots on one,
+        // which the check below refuses)
+        if !watched && (own < CONTINUE_MAC || (cabs(p - pred) > CONTINUE_REACH * others && !identified(p, &x, own, i, preds, refs))) {
             return None;
         }
         let near = 1e-7 * (cabs(p) + 1e-3 * scale);
@@ -391,7 +423,7 @@ fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: 
             return None;
         }
         if let Some((a, j)) = along.as_mut() {
-            a.solved(i, *j, p, watch);
+            a.solved(i, *j, p, line(p));
         }
         out.push(Root { p, x });
     }
@@ -403,6 +435,27 @@ fn continue_roots(newton: &mut Newton, quad: &Quadratic, preds: &[C64], starts: 
 /// fraction of a factorization (about 12 / n of it); below it the chord steps that a changed
 /// matrix needs cost more than the factorization they save.
 pub const REUSE_FROM: usize = 24;
+
+/// A continued root that landed farther from its prediction than [`CONTINUE_REACH`] allows
+/// (roots that move as far in a step as they lie apart: near-repeated modes, heavily damped
+/// roots at low frequency) is still root i when its eigenvector tells it from every root whose
+/// prediction lies nearer to where it landed: its MAC with its own reference at least
+/// [`IDENTIFY_MAC`], and above its MAC with each of those roots' references by
+/// [`PAIR_MARGIN`].
+fn identified(p: C64, x: &DVector<C64>, own: f64, i: usize, preds: &[C64], refs: &[Root]) -> bool {
+    let mine = cabs(p - preds[i]);
+    own >= IDENTIFY_MAC && preds.iter().zip(refs).enumerate().all(|(k, (q, rk))| k == i || cabs(p - q) > mine || mac(x, &rk.x) <= own - PAIR_MARGIN)
+}
+
+/// The least MAC of a continued root identified by its eigenvector ([`identified`]).
+pub const IDENTIFY_MAC: f64 = 0.99;
+
+/// The lowest in-vacuo frequency of the structure (the frequency scale of the watch line, see
+/// [`WATCH_BAND`]), or the largest when no row has one.
+fn watch_floor(st: &Structure) -> f64 {
+    let lowest = st.omega.iter().copied().filter(|&w| w > 1e-6 * st.omega_scale).fold(f64::INFINITY, f64::min);
+    if lowest.is_finite() { lowest } else { st.omega_scale }
+}
 
 /// A watched root (below the band, see [`WATCH_BAND`]) is solved again after at most this many
 /// sweep points.
@@ -454,11 +507,23 @@ impl Along {
 }
 
 /// For each root of `prev`, the index of its counterpart in `next`: the nearest root, when each
-/// has a distinct one nearer than half the distance to the next nearest (None otherwise).
-fn pairing(prev: &[Root], next: &[Root]) -> Option<Vec<usize>> {
+/// has a distinct one nearer than half the distance to the next nearest; else, when roots lie
+/// closer together than they move (a cluster of near-repeated modes), the root with the best
+/// tracking score (eigenvector correlation less a quarter of the distance over `0.1 |p| + 0.02
+/// scale`), with a MAC of at least [`CONTINUE_MAC`] and a score [`PAIR_MARGIN`] above any
+/// other's, distinct for every root (None otherwise).
+fn pairing(prev: &[Root], next: &[Root], scale: f64) -> Option<Vec<usize>> {
     if prev.len() != next.len() {
         return None;
     }
+    nearest_pairing(prev, next).or_else(|| mac_pairing(prev, next, scale))
+}
+
+/// A pairing by eigenvector ([`pairing`]) holds only when every root's score with its pair
+/// exceeds its score with any other root by this.
+pub const PAIR_MARGIN: f64 = 0.5;
+
+fn nearest_pairing(prev: &[Root], next: &[Root]) -> Option<Vec<usize>> {
     let mut used = vec![false; next.len()];
     let mut out = Vec::with_capacity(prev.len());
     for r in prev {
@@ -480,12 +545,39 @@ fn pairing(prev: &[Root], next: &[Root]) -> Option<Vec<usize>> {
     Some(out)
 }
 
-/// Predictions at the next point from the last two: linear extrapolation of each root of
-/// `last` from its counterpart in `before` (the nearest root, when every root of `last` has a
-/// distinct one nearer than half the distance to the next nearest), else `last` itself.
-fn predictions(last: &[Root], before: Option<&[Root]>, before2: Option<&[Root]>) -> Vec<C64> {
-    match before.and_then(|b| pairing(last, b).map(|o| (b, o))) {
-        Some((b, order)) => match before2.and_then(|c| pairing(b, c).map(|o2| (c, o2))) {
+fn mac_pairing(prev: &[Root], next: &[Root], scale: f64) -> Option<Vec<usize>> {
+    let mut used = vec![false; next.len()];
+    let mut out = Vec::with_capacity(prev.len());
+    for r in prev {
+        // the tracking's score: MAC less a quarter of the normalized distance
+        let (mut s0, mut i0, mut s1) = (f64::NEG_INFINITY, usize::MAX, f64::NEG_INFINITY);
+        for (i, q) in next.iter().enumerate() {
+            let d = cabs(q.p - r.p) / (0.1 * cabs(r.p) + 0.02 * scale);
+            if d >= 8.0 {
+                continue;
+            }
+            let sc = mac(&r.x, &q.x) - 0.25 * d;
+            if sc > s0 {
+                (s1, s0, i0) = (s0, sc, i);
+            } else if sc > s1 {
+                s1 = sc;
+            }
+        }
+        if i0 == usize::MAX || used[i0] || mac(&r.x, &next[i0].x) < CONTINUE_MAC || s1 > s0 - PAIR_MARGIN {
+            return None;
+        }
+        used[i0] = true;
+        out.push(i0);
+    }
+    Some(out)
+}
+
+/// Predictions at the next point from the last three: quadratic extrapolation of each root of
+/// `last` through its counterparts in `before` and `before2` ([`counterparts`]), linear from
+/// `before` alone when the earlier ones do not pair, else `last` itself.
+fn predictions(last: &[Root], before: Option<Back<'_>>, before2: Option<Back<'_>>) -> Vec<C64> {
+    match before.and_then(|b| counterparts(last, b).map(|o| (b.roots, o))) {
+        Some((b, order)) => match before2.and_then(|c| counterparts(b, c).map(|o2| (c.roots, o2))) {
             Some((c, order2)) => last.iter().zip(order).map(|(r, i)| r.p * 3.0 - b[i].p * 3.0 + c[order2[i]].p).collect(),
             None => last.iter().zip(order).map(|(r, i)| r.p * 2.0 - b[i].p).collect(),
         },
@@ -493,11 +585,25 @@ fn predictions(last: &[Root], before: Option<&[Root]>, before2: Option<&[Root]>)
     }
 }
 
+/// A list of roots at an earlier sweep point, and whether the list after it continues it root by
+/// root (index-aligned: then no pairing is needed to extrapolate).
+#[derive(Clone, Copy)]
+struct Back<'a> {
+    roots: &'a [Root],
+    aligned: bool,
+}
+
+/// For each root of `last`, the index of its counterpart in `before`: the same index when the
+/// lists are aligned, else [`pairing`]'s.
+fn counterparts(last: &[Root], before: Back<'_>) -> Option<Vec<usize>> {
+    if before.aligned && before.roots.len() == last.len() { Some((0..last.len()).collect()) } else { nearest_pairing(last, before.roots) }
+}
+
 /// Starting eigenvectors at the next point: each root's of `last` extrapolated linearly from its
-/// counterpart in `before` (paired as [`predictions`] pairs them), in `last`'s phase, into
-/// `buf`; false (nothing written) when the roots do not pair.
-fn vector_predictions(last: &[Root], before: Option<&[Root]>, buf: &mut Vec<DVector<C64>>) -> bool {
-    let Some((b, order)) = before.and_then(|b| pairing(last, b).map(|o| (b, o))) else { return false };
+/// counterpart in `before` ([`counterparts`]), in `last`'s phase, into `buf`; false (nothing
+/// written) when the roots do not pair.
+fn vector_predictions(last: &[Root], before: Option<Back<'_>>, buf: &mut Vec<DVector<C64>>) -> bool {
+    let Some((b, order)) = before.and_then(|b| counterparts(last, b).map(|o| (b.roots, o))) else { return false };
     while buf.len() < last.len() {
         buf.push(DVector::zeros(0));
     }
@@ -526,6 +632,8 @@ fn vector_predictions(last: &[Root], before: Option<&[Root]>, buf: &mut Vec<DVec
 /// in-vacuo frequency with its reduced frequency held).
 pub(crate) fn sweep_points(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64]) -> Result<Vec<Vec<Root>>> {
     let mut points: Vec<Vec<Root>> = Vec::with_capacity(params.len());
+    // p-k: each root's last factorization, from one sweep point to the next
+    let mut facs: Vec<Factors> = Vec::new();
     for (j, &s) in params.iter().enumerate() {
         let hint = match (points.last(), sys) {
             // p-k: an aerodynamically dominated (rigid-body) root keeps its reduced frequency
@@ -555,7 +663,10 @@ pub(crate) fn sweep_points(st: &Structure, sys: &System, sweep: &Sweep, params: 
             (Some(last), _) => Some(last.clone()),
             (None, _) => None,
         };
-        points.push(sys.roots(st, &sweep.condition(s), hint.as_deref())?);
+        points.push(match sys {
+            System::PK(pk) => pk.roots_carrying(st, &sweep.condition(s), hint.as_deref(), &mut facs)?,
+            _ => sys.roots(st, &sweep.condition(s), hint.as_deref())?,
+        });
     }
     Ok(points)
 }

@@ -2,6 +2,7 @@
 //! starting roots and the k iteration of each root.
 
 use super::*;
+use crate::numeric::Factors;
 
 /// How far (relative to |p|) a Newton step of p-k may move the root from its start and still be
 /// accepted (with MAC >= 0.9 against the start's eigenvector); farther, the full eigenproblem
@@ -45,7 +46,7 @@ impl FlutterSystem for PkSystem {
 
     fn open_roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
         let mut notes = vec![];
-        let roots = pk_roots(st, &self.interp, self.kfloor, c, hint, &mut notes)?;
+        let roots = pk_roots(st, &self.interp, self.kfloor, c, hint, &mut notes, None)?;
         if !notes.is_empty() {
             if let Ok(mut v) = self.unsettled.lock() {
                 v.extend(notes);
@@ -59,38 +60,110 @@ impl FlutterSystem for PkSystem {
     }
 }
 
+impl PkSystem {
+    /// [`FlutterSystem::open_roots`] along a sweep: `facs` carries each root's last
+    /// factorization from the previous sweep point to this one (see [`pk_roots`]).
+    pub(crate) fn roots_carrying(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>, facs: &mut Vec<Factors>) -> Result<Vec<Root>> {
+        let mut notes = vec![];
+        let roots = pk_roots(st, &self.interp, self.kfloor, c, hint, &mut notes, Some(facs))?;
+        if !notes.is_empty() {
+            if let Ok(mut v) = self.unsettled.lock() {
+                v.extend(notes);
+            }
+        }
+        Ok(roots)
+    }
+}
+
 /// The real p-k quadratic at a condition and reduced frequency.
 pub(crate) fn pk_quadratic(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, k: f64, p: C64) -> Quadratic {
+    let mut w = PkWork::default();
+    pk_quadratic_into(st, interp, kfloor, c, k, p, &mut w);
+    w.quad
+}
+
+/// The buffers of [`pk_quadratic_into`]: the table at k and the quadratic (its mass matrix made
+/// once).
+#[derive(Debug, Clone)]
+pub(crate) struct PkWork {
+    full: DMatrix<C64>,
+    quad: Quadratic,
+}
+
+impl Default for PkWork {
+    fn default() -> PkWork {
+        let z = || DMatrix::zeros(0, 0);
+        PkWork { full: z(), quad: Quadratic { m: z(), b: z(), k: z() } }
+    }
+}
+
+/// [`pk_quadratic`] into `w` (one pass over the entries; the matrices are real but for the loop
+/// of a closed loop).
+pub(crate) fn pk_quadratic_into(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, k: f64, p: C64, w: &mut PkWork) {
     let n = st.m.nrows();
-    let full = interp.eval(k.max(0.0));
-    let q = square(&full, n);
+    interp.eval_into(k.max(0.0), &mut w.full);
     let ke = k.max(kfloor);
     let h = 0.5 * c.density;
     let v = c.velocity;
-    let qr = q.map(|z| z.re);
+    if w.quad.m.shape() != (n, n) {
+        w.quad.m = cplx(&st.m);
+        w.quad.b = DMatrix::zeros(n, n);
+        w.quad.k = DMatrix::zeros(n, n);
+    }
     // the aerodynamic damping Q^I(k) / k, held at its value at the smallest tabular k below it
     // (Q^I / k tends to dQ^I/dk as k -> 0; Q^I at k over the floor would drop it to zero)
     // (the NASTRAN-95 spline interpolates Q^I / k itself, even in k: no floor)
-    let (qi, per_k) = match interp.damping(k.max(0.0)) {
-        Some(d) => (d.columns(0, n).into_owned(), 1.0),
-        None => (if k >= kfloor { q.map(|z| z.im) } else { square(&interp.eval(kfloor), n).map(|z| z.im) }, ke),
-    };
-    let mut kk = cplx(&(&st.k - qr * (h * v * v)));
+    let even = interp.damping(k.max(0.0));
+    let floor = (even.is_none() && k < kfloor).then(|| interp.eval(kfloor));
+    let fb = h * v * st.bref / if even.is_some() { 1.0 } else { ke };
+    let fk = h * v * v;
+    for j in 0..n {
+        for i in 0..n {
+            let qi = match (&even, &floor) {
+                (Some(d), _) => d[(i, j)],
+                (None, Some(f)) => f[(i, j)].im,
+                (None, None) => w.full[(i, j)].im,
+            };
+            w.quad.b[(i, j)] = C64::new(st.b[(i, j)] - qi * fb, 0.0);
+            w.quad.k[(i, j)] = C64::new(st.k[(i, j)] - w.full[(i, j)].re * fk, 0.0);
+        }
+    }
     if let Some(ctl) = &st.control {
         // the loop at the current root: - q_D Q_c(ik) h(p) shape^T
-        kk -= ctl.loop_matrix(&full.column(ctl.surface).into_owned(), ctl.h(p) * c.dynamic_pressure());
+        w.quad.k -= ctl.loop_matrix(&w.full.column(ctl.surface).into_owned(), ctl.h(p) * c.dynamic_pressure());
     }
-    Quadratic { m: cplx(&st.m), b: cplx(&(&st.b - qi * (h * v * st.bref / per_k))), k: kk }
 }
 
-pub(crate) fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hint: Option<&[Root]>, notes: &mut Vec<String>) -> Result<Vec<Root>> {
+/// The p-k roots at a condition from the previous sweep point's (`hint`), or from
+/// [`pk_starts`]. `facs`, when given, holds each hint root's last factorization (index-aligned
+/// with `hint`), which its k iteration here starts from, and receives this point's (cleared when
+/// a root is lost). The roots iterate independently, on several threads from
+/// [`PARALLEL_MIN_ROWS`] rows up on a native build; the result does not depend on the split.
+pub(crate) fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, hint: Option<&[Root]>, notes: &mut Vec<String>, mut facs: Option<&mut Vec<Factors>>) -> Result<Vec<Root>> {
     let starts: Vec<(C64, Option<DVector<C64>>)> = match hint {
         Some(h) if !h.is_empty() => h.iter().map(|r| (r.p, Some(r.x.clone()))).collect(),
         _ => pk_starts(st, interp, kfloor, c)?,
     };
+    let carried = hint.is_some_and(|h| !h.is_empty());
+    let mut own: Vec<Factors> = match facs.as_deref_mut() {
+        Some(f) if carried && f.len() == starts.len() => std::mem::take(f),
+        _ => (0..starts.len()).map(|_| Factors::new()).collect(),
+    };
+    let threads = worker_threads(st.m.nrows()).min(starts.len()).max(1);
+    let iterate = |(p0, x0): &(C64, Option<DVector<C64>>), f: &mut Factors| pk_iterate(st, interp, kfloor, c, *p0, x0.clone(), &[], f);
+    let results: Vec<Result<(Option<Root>, Option<Unsettled>)>> = if threads == 1 {
+        starts.iter().zip(own.iter_mut()).map(|(s, f)| iterate(s, f)).collect()
+    } else {
+        // contiguous shares of the roots, one per thread
+        let share = starts.len().div_ceil(threads);
+        std::thread::scope(|sc| {
+            let handles: Vec<_> = starts.chunks(share).zip(own.chunks_mut(share)).map(|(ss, fs)| sc.spawn(move || ss.iter().zip(fs.iter_mut()).map(|(s, f)| iterate(s, f)).collect::<Vec<_>>())).collect();
+            handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|_| vec![Err(Error::Numeric("a p-k thread did not finish".into()))])).collect()
+        })
+    };
     let mut out: Vec<(usize, Root)> = Vec::with_capacity(starts.len());
-    for (i, (p0, x0)) in starts.iter().enumerate() {
-        let (r, moved) = pk_iterate(st, interp, kfloor, c, *p0, x0.clone(), &[])?;
+    for (i, res) in results.into_iter().enumerate() {
+        let (r, moved) = res?;
         match moved {
             Some(Unsettled { cycle: Some((q, k0, k1)), .. }) => notes.push(format!(
                 "p-k: root {i} has no solution at V = {} (no root of the equation at k has Im p b / V = k): its k iteration cycles through {q} states, k from {k0:.4} to {k1:.4}; the iterate of step {PK_MAX_ITERATIONS} is kept",
@@ -101,6 +174,13 @@ pub(crate) fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Co
         }
         if let Some(r) = r {
             out.push((i, r));
+        }
+    }
+    if let Some(f) = facs {
+        if out.len() == starts.len() {
+            *f = own;
+        } else {
+            f.clear();
         }
     }
     // Two starts that converged to the same root lost one root: the start farther from the
@@ -114,7 +194,7 @@ pub(crate) fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Co
             }
             let far = if (starts[out[a].0].0 - pa).norm() > (starts[out[b].0].0 - pb).norm() { a } else { b };
             let (p0, x0) = &starts[out[far].0];
-            if let (Some(r), _) = pk_iterate(st, interp, kfloor, c, *p0, x0.clone(), &[pa])? {
+            if let (Some(r), _) = pk_iterate(st, interp, kfloor, c, *p0, x0.clone(), &[pa], &mut Factors::new())? {
                 if (r.p - pa).norm() > 1e-7 * pa.norm() {
                     out[far].1 = r;
                 }
@@ -162,24 +242,43 @@ pub(crate) fn pk_starts(st: &Structure, interp: &Interpolant, kfloor: f64, c: &C
 /// (eigenvector correlation breaking near-ties, roots within 1e-3 |p| of `exclude` skipped),
 /// until k and p settle.
 /// Returns the root and, when it did not settle in [`PK_MAX_ITERATIONS`] steps, how.
-pub(crate) fn pk_iterate(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, p0: C64, x0: Option<DVector<C64>>, exclude: &[C64]) -> Result<(Option<Root>, Option<Unsettled>)> {
-    pk_iterate_steps(st, interp, kfloor, c, p0, x0, exclude, true)
+/// `factors` holds the factorization the iteration starts its chord steps from (none: it
+/// factors at its first step) and receives its last.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn pk_iterate(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, p0: C64, x0: Option<DVector<C64>>, exclude: &[C64], factors: &mut Factors) -> Result<(Option<Root>, Option<Unsettled>)> {
+    pk_iterate_steps(st, interp, kfloor, c, p0, x0, exclude, true, factors)
 }
 
 /// [`pk_iterate`], with the shortcut of a cycling iteration (`cycles`) or every step taken.
 #[allow(clippy::too_many_arguments)]
-fn pk_iterate_steps(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, p0: C64, x0: Option<DVector<C64>>, exclude: &[C64], cycles: bool) -> Result<(Option<Root>, Option<Unsettled>)> {
-    let mut it = PkIterate { p: p0, x: x0, k: p0.im.max(0.0) * st.bref / c.velocity, last: None, dk: f64::NAN, factors: crate::numeric::Factors::new() };
-    // A step is a function of (p, k, x) alone: when the state at the top of a step is bit for bit
+fn pk_iterate_steps(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, p0: C64, x0: Option<DVector<C64>>, exclude: &[C64], cycles: bool, factors: &mut Factors) -> Result<(Option<Root>, Option<Unsettled>)> {
+    let mut it = PkIterate { p: p0, x: x0, k: p0.im.max(0.0) * st.bref / c.velocity, last: None, dk: f64::NAN, factors: std::mem::take(factors), kf: f64::NAN, reuse: true, work: PkWork::default() };
+    let r = it.iterate(st, interp, kfloor, c, exclude, cycles);
+    *factors = std::mem::take(&mut it.factors);
+    r
+}
+
+impl PkIterate {
+    /// The steps of [`pk_iterate_steps`].
+    fn iterate(&mut self, st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, exclude: &[C64], cycles: bool) -> Result<(Option<Root>, Option<Unsettled>)> {
+    let it = self;
+    // A step is a function of (p, k, x) and of where its chord steps' factorization was made (p_f
+    // and the k of its quadratic) alone: when the state at the top of a step is bit for bit
     // a state of the last CYCLE steps, the iteration cycles (a root that has no p-k solution,
     // passing between an oscillatory and a real root, does this, the sign of the real root's
     // rounding-size imaginary part taking part in the cycle) and every later step repeats; the
     // result of the last step is then known without taking it.
     const CYCLE: usize = 8;
-    let mut states: Vec<(C64, f64, Option<DVector<C64>>)> = Vec::with_capacity(CYCLE);
+    let mut states: Vec<State> = Vec::with_capacity(CYCLE);
     let mut outs: Vec<(Option<Root>, f64)> = Vec::with_capacity(CYCLE);
     for j in 0..PK_MAX_ITERATIONS {
-        let state = (it.p, it.k, it.x.clone());
+        // the steps after PK_REUSE_STEPS factor afresh (an iteration that has not settled by then
+        // usually cycles, and without a factorization carried over its state is (p, k, x))
+        if j == PK_REUSE_STEPS {
+            it.factors = Factors::new();
+            it.reuse = false;
+        }
+        let state = (it.p, it.k, it.x.clone(), it.factors.at().map(|p| (p, it.kf)));
         // states[i] and outs[i] are of step j - len + i
         let seen = if cycles { states.iter().position(|s| same_bits(s, &state)) } else { None };
         if let Some(i) = seen {
@@ -201,19 +300,29 @@ fn pk_iterate_steps(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condi
         let settled = it.step(st, interp, kfloor, c, exclude)?;
         outs.push((it.last.clone(), it.dk));
         if settled {
-            return Ok((it.last, None));
+            return Ok((it.last.take(), None));
         }
     }
-    Ok((it.last, Some(Unsettled { dk: it.dk, cycle: None })))
+    Ok((it.last.take(), Some(Unsettled { dk: it.dk, cycle: None })))
+    }
 }
 
+/// The state at the top of a step of the k iteration: p, k, the eigenvector, and where the
+/// factorization its chord steps start from was made (p_f and k).
+type State = (C64, f64, Option<DVector<C64>>, Option<(C64, f64)>);
+
 /// Two states of the k iteration equal bit for bit (a signed zero differs from its opposite).
-fn same_bits(a: &(C64, f64, Option<DVector<C64>>), b: &(C64, f64, Option<DVector<C64>>)) -> bool {
+fn same_bits(a: &State, b: &State) -> bool {
     let c = |x: C64, y: C64| x.re.to_bits() == y.re.to_bits() && x.im.to_bits() == y.im.to_bits();
     c(a.0, b.0)
         && a.1.to_bits() == b.1.to_bits()
         && match (&a.2, &b.2) {
             (Some(x), Some(y)) => x.len() == y.len() && x.iter().zip(y.iter()).all(|(&u, &v)| c(u, v)),
+            (None, None) => true,
+            _ => false,
+        }
+        && match (a.3, b.3) {
+            (Some((p, k)), Some((q, l))) => c(p, q) && k.to_bits() == l.to_bits(),
             (None, None) => true,
             _ => false,
         }
@@ -236,15 +345,21 @@ struct PkIterate {
     last: Option<Root>,
     dk: f64,
     /// The last Newton factorization of this root (the next k iteration starts with chord steps
-    /// on it: k moves little from one iteration to the next).
-    factors: crate::numeric::Factors,
+    /// on it: k moves little from one iteration to the next), and the k of its quadratic.
+    factors: Factors,
+    kf: f64,
+    /// Steps start from the last factorization ([`PK_REUSE_STEPS`]).
+    reuse: bool,
+    /// The quadratic of the current step.
+    work: PkWork,
 }
 
 impl PkIterate {
     /// One step of the k iteration; true when k and p settled (or no root is left to follow).
     fn step(&mut self, st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, exclude: &[C64]) -> Result<bool> {
         let (p, k) = (self.p, self.k);
-        let quad = pk_quadratic(st, interp, kfloor, c, k, p);
+        pk_quadratic_into(st, interp, kfloor, c, k, p, &mut self.work);
+        let quad = &self.work.quad;
         // Newton's method on the n x n bordered system from the current root: accepted when it
         // converges near it ([`PK_NEWTON_REACH`]) with a correlated eigenvector (MAC >= 0.9)
         // and away from every excluded root (as the full eigenproblem's candidates are);
@@ -253,7 +368,12 @@ impl PkIterate {
         if let Some(xv) = &self.x {
             // (a step of 1e-11 |p| is far inside the k iteration's 1e-8, and lets Newton finish
             // on the nearly double rigid-body roots, where it converges only linearly)
-            if let Some(r) = crate::numeric::newton_root_reusing(&quad, p, xv, 1e-11, &mut self.factors).map(|(p, x)| Root { p, x }) {
+            let before = self.factors.at();
+            let got = if self.reuse { crate::numeric::newton_root_reusing(&quad, p, xv, 1e-11, &mut self.factors) } else { crate::numeric::newton_root_to(quad, p, xv, Some(1e-11)) }.map(|(p, x)| Root { p, x });
+            if self.factors.at() != before {
+                self.kf = k;
+            }
+            if let Some(r) = got {
                 let near = (r.p - p).norm() <= PK_NEWTON_REACH * p.norm() + 1e-6 * st.omega_scale;
                 if near && r.p.im >= -1e-9 * st.omega_scale && mac(&r.x, xv) >= 0.9 && !excluded(r.p) {
                     return Ok(self.accept(st, c, r));
@@ -309,6 +429,10 @@ impl PkIterate {
     }
 }
 
+/// The k iteration's first this many steps start with chord steps on the root's last
+/// factorization; the later ones factor afresh.
+pub const PK_REUSE_STEPS: usize = 20;
+
 /// The most p-k steps for one root at one sweep point; a root whose k still moves after them
 /// is kept and named in the analysis's notes (root and velocity).
 pub const PK_MAX_ITERATIONS: usize = 100;
@@ -332,8 +456,8 @@ mod tests {
         for v in [398.6, 407.14285714285717, 415.7, 424.29, 432.9] {
             let c = Condition { velocity: v, density: 1.225 };
             for p0 in [C64::new(-1.48, 0.64), C64::new(-2.8, 0.0), C64::new(-1.2, 0.9)] {
-                let (fast, dk_fast) = pk_iterate_steps(&st, &interp, kfloor, &c, p0, None, &[], true).unwrap();
-                let (slow, dk_slow) = pk_iterate_steps(&st, &interp, kfloor, &c, p0, None, &[], false).unwrap();
+                let (fast, dk_fast) = pk_iterate_steps(&st, &interp, kfloor, &c, p0, None, &[], true, &mut Factors::new()).unwrap();
+                let (slow, dk_slow) = pk_iterate_steps(&st, &interp, kfloor, &c, p0, None, &[], false, &mut Factors::new()).unwrap();
                 let (fast, slow) = (fast.unwrap(), slow.unwrap());
                 assert_eq!((fast.p, &fast.x), (slow.p, &slow.x), "V = {v}, start {p0}");
                 assert_eq!(dk_fast.map(|u| u.dk.to_bits()), dk_slow.map(|u| u.dk.to_bits()), "V = {v}, start {p0}");
