@@ -138,3 +138,24 @@ pub fn sign_log_det(a: DMatrix<f64>) -> (f64, f64) {
     }
     (sign, log)
 }
+
+/// The generalized symmetric-definite eigenproblem `K x = lambda M x` (K symmetric, M symmetric
+/// positive definite): the eigenvalues in ascending order and M-orthonormal eigenvectors (one per
+/// column), by M's Cholesky factor and the symmetric eigenproblem of `L^-1 K L^-T`. None when M
+/// is not positive definite or a value is not finite.
+pub fn generalized_symmetric(k: &DMatrix<f64>, m: &DMatrix<f64>) -> Option<(Vec<f64>, DMatrix<f64>)> {
+    if k.iter().chain(m.iter()).any(|v| !v.is_finite()) {
+        return None;
+    }
+    let l = m.clone().cholesky()?;
+    let linv = l.l().try_inverse()?;
+    let a = &linv * k * linv.transpose();
+    let a = (&a + a.transpose()) * 0.5;
+    let eig = nalgebra::SymmetricEigen::try_new(a, f64::EPSILON, 1000 + 100 * k.nrows())?;
+    let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    let vecs = linv.transpose() * &eig.eigenvectors;
+    let lambda = order.iter().map(|&i| eig.eigenvalues[i]).collect();
+    let x = DMatrix::from_fn(k.nrows(), k.nrows(), |r, c| vecs[(r, order[c])]);
+    Some((lambda, x))
+}

@@ -9,6 +9,16 @@ use crate::numeric::Factors;
 /// picks the nearest root.
 pub const PK_NEWTON_REACH: f64 = 0.02;
 
+/// A Newton step of p-k that moved an elastic root (oscillatory, dominated by a row with an
+/// in-vacuo frequency) farther than [`PK_NEWTON_REACH`] is still accepted when its
+/// eigenvector's MAC with the start's is at least this and it moved at most
+/// [`PK_IDENTIFY_REACH`] of |p|: the eigenvector identifies the root (at the first sweep point
+/// the air moves the in-vacuo starts by more than 2 %; the full eigenproblem, at order 2n for
+/// every such start, cost 60 % of a 100-mode sweep).
+pub const PK_IDENTIFY_MAC: f64 = 0.99;
+/// See [`PK_IDENTIFY_MAC`].
+pub const PK_IDENTIFY_REACH: f64 = 0.25;
+
 /// p-k on the interpolated table.
 pub struct PkSystem {
     /// Interpolant of the table.
@@ -212,14 +222,18 @@ pub(crate) fn pk_roots(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Co
 pub(crate) fn pk_starts(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition) -> Result<Vec<(C64, Option<DVector<C64>>)>> {
     let n = st.m.nrows();
     let zero = |i: usize| st.zero_frequency(i);
-    let mut starts: Vec<(C64, Option<DVector<C64>>)> = (0..n)
-        .filter(|&i| !zero(i))
-        .map(|i| {
-            let mut x = DVector::zeros(n);
-            x[i] = C64::new(1.0, 0.0);
-            (C64::new(0.0, st.omega[i]), Some(x))
-        })
-        .collect();
+    let el: Vec<usize> = (0..n).filter(|&i| !zero(i)).collect();
+    let mut starts: Vec<(C64, Option<DVector<C64>>)> = match invacuo_modes(st, &el) {
+        Some(modes) => modes.into_iter().map(|(w, x)| (C64::new(0.0, w), Some(x))).collect(),
+        None => el
+            .iter()
+            .map(|&i| {
+                let mut x = DVector::zeros(n);
+                x[i] = C64::new(1.0, 0.0);
+                (C64::new(0.0, st.omega[i]), Some(x))
+            })
+            .collect(),
+    };
     if (0..n).any(zero) {
         let quad = pk_quadratic(st, interp, kfloor, c, 0.0, C64::new(0.0, 0.0));
         let tol = 1e-9 * st.omega_scale;
@@ -235,6 +249,35 @@ pub(crate) fn pk_starts(st: &Structure, interp: &Interpolant, kfloor: f64, c: &C
         }
     }
     Ok(starts)
+}
+
+/// The in-vacuo modes of the elastic rows `el` when their mass or stiffness couples them (the
+/// rows are not modal coordinates: a typical section's plunge and pitch): the frequencies and
+/// unit eigenvectors of `K x = omega^2 M x` on those rows, in the order of the rows they are
+/// dominated by (`|x_i|^2 M_ii`; by frequency among modes dominated by one row). None for
+/// modal rows (every start is then the row's own `i omega_i` and unit vector) or a mass block
+/// that is not positive definite.
+fn invacuo_modes(st: &Structure, el: &[usize]) -> Option<Vec<(f64, DVector<C64>)>> {
+    let coupled = el.iter().any(|&i| el.iter().any(|&j| i != j && (st.m[(i, j)] != 0.0 || st.k[(i, j)] != 0.0)));
+    if !coupled {
+        return None;
+    }
+    let sub = |a: &DMatrix<f64>| DMatrix::from_fn(el.len(), el.len(), |r, c| a[(el[r], el[c])]);
+    let (w2, y) = crate::eigen::generalized_symmetric(&sub(&st.k), &sub(&st.m))?;
+    let n = st.m.nrows();
+    let mut modes: Vec<(usize, f64, DVector<C64>)> = (0..el.len())
+        .map(|c| {
+            let mut x = DVector::<C64>::zeros(n);
+            for (r, &i) in el.iter().enumerate() {
+                x[i] = C64::new(y[(r, c)], 0.0);
+            }
+            let nx = x.norm();
+            x /= C64::new(nx, 0.0);
+            (dominant_row(&st.m, &x), w2[c].max(0.0).sqrt(), x)
+        })
+        .collect();
+    modes.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    Some(modes.into_iter().map(|(_, w, x)| (w, x)).collect())
 }
 
 /// The p-k iteration of one root from (p0, x0): solve the quadratic at the current k (and, with
@@ -374,8 +417,13 @@ impl PkIterate {
                 self.kf = k;
             }
             if let Some(r) = got {
-                let near = (r.p - p).norm() <= PK_NEWTON_REACH * p.norm() + 1e-6 * st.omega_scale;
-                if near && r.p.im >= -1e-9 * st.omega_scale && mac(&r.x, xv) >= 0.9 && !excluded(r.p) {
+                let moved = (r.p - p).norm();
+                let m = mac(&r.x, xv);
+                // near its start, or identified by its eigenvector within a quarter of its size
+                // (the first point's in-vacuo starts move more than PK_NEWTON_REACH)
+                let elastic = !real_root(p, st.omega_scale) && !st.zero_frequency_dominated(xv);
+                let near = moved <= PK_NEWTON_REACH * p.norm() + 1e-6 * st.omega_scale || (elastic && m >= PK_IDENTIFY_MAC && moved <= PK_IDENTIFY_REACH * p.norm());
+                if near && r.p.im >= -1e-9 * st.omega_scale && m >= 0.9 && !excluded(r.p) {
                     return Ok(self.accept(st, c, r));
                 }
             }
