@@ -29,7 +29,10 @@ usage:
       [--units SI|US] [--length-unit m|ft|in]
   flutterlab generate typical-section [--a A --x-theta X --mu MU --r2 R2 --sigma S --b B
       --omega-theta W --density RHO --k K1,K2,...]
-      [--flap | --flap-as-control] [--c C --x-beta XB --r2-beta RB2 --omega-beta WB] -o OUT.json
+      [--flap | --flap-as-control] [--c C --x-beta XB --r2-beta RB2 --omega-beta WB]
+      [--copies N [--frequency-ratio R] [--coupling C]] -o OUT.json
+      (--copies: N copies of the 2-DOF section, 2N modes, copy c with frequencies R^c times the
+      first's (R = 1.05), neighbours coupled by C times Re Q (C = 0.01))
   flutterlab generate goland [--modes N] [--elements E] [--density RHO] [--k K1,K2,...]
       [--control-surface] [--gust] [--units SI|US] -o OUT.json
   flutterlab --help | --version
@@ -541,7 +544,7 @@ pub fn run(args: &[String]) -> Result<String> {
             let sub = args.get(1).map(String::as_str).unwrap_or("");
             match sub {
                 "typical-section" => {
-                    let a = parse_args(&args[2..], &["--a", "--x-theta", "--mu", "--r2", "--sigma", "--b", "--omega-theta", "--density", "--k", "--c", "--x-beta", "--r2-beta", "--omega-beta", "-o"], &["--flap", "--flap-as-control"])?;
+                    let a = parse_args(&args[2..], &["--a", "--x-theta", "--mu", "--r2", "--sigma", "--b", "--omega-theta", "--density", "--k", "--c", "--x-beta", "--r2-beta", "--omega-beta", "--copies", "--frequency-ratio", "--coupling", "-o"], &["--flap", "--flap-as-control"])?;
                     let mut t = TypicalSection::default();
                     for (key, slot) in [("--a", &mut t.a), ("--x-theta", &mut t.x_theta), ("--mu", &mut t.mu), ("--r2", &mut t.r2), ("--sigma", &mut t.sigma), ("--b", &mut t.b), ("--omega-theta", &mut t.omega_theta), ("--density", &mut t.density)] {
                         if let Some(v) = a.num(key)? {
@@ -567,7 +570,16 @@ pub fn run(args: &[String]) -> Result<String> {
                         Some(k) => t.k = k,
                         None => t.cover_flutter_k(),
                     }
-                    let model = t.model()?;
+                    let copies = a.vals.get("--copies").map(|v| v.trim().parse::<usize>().map_err(|_| Error::Settings(format!("--copies {v:?}: expected a whole number")))).transpose()?;
+                    let model = match copies {
+                        Some(n) => t.copies(n, a.num("--frequency-ratio")?.unwrap_or(1.05), a.num("--coupling")?.unwrap_or(0.01))?,
+                        None => {
+                            if let Some(k) = ["--frequency-ratio", "--coupling"].iter().find(|k| a.vals.contains_key(**k)) {
+                                return Err(Error::Settings(format!("{k} describes the copies; add --copies N")));
+                            }
+                            t.model()?
+                        }
+                    };
                     emit(&a, &model)
                 }
                 "goland" => {

@@ -301,6 +301,64 @@ impl TypicalSection {
         }, control, "typical section")
     }
 
+    /// `n` copies of the 2-DOF section in one model (2n modes): copy c (from 0) has both
+    /// frequencies `ratio^c` times the section's, and neighbouring copies are coupled by
+    /// `coupling` times the real part of the section's Q (both off-diagonal blocks). A model of
+    /// many modes with clustered frequencies, whose flutter points (each copy's, shifted by the
+    /// coupling) a test can check against the single section's.
+    pub fn copies(&self, n: usize, ratio: f64, coupling: f64) -> Result<Model> {
+        if self.flap.is_some() {
+            return Err(Error::Settings("--copies takes the 2-DOF section (without --flap)".into()));
+        }
+        if !(1..=crate::limits::MAX_MODES / 2).contains(&n) {
+            return Err(Error::Settings(format!("--copies {n}: expected 1 to {}", crate::limits::MAX_MODES / 2)));
+        }
+        if !(ratio.is_finite() && ratio > 0.0) || !coupling.is_finite() {
+            return Err(Error::Settings(format!("--frequency-ratio {ratio} and --coupling {coupling}: expected a positive ratio and a finite coupling")));
+        }
+        let mut base = self.model()?;
+        let m2 = base.mass.clone();
+        let k2 = base.stiffness.clone();
+        let size = 2 * n;
+        let mut mass = DMatrix::zeros(size, size);
+        let mut stiffness = DMatrix::zeros(size, size);
+        let mut modes = Vec::with_capacity(size);
+        for c in 0..n {
+            let f = ratio.powi(c as i32);
+            mass.view_mut((2 * c, 2 * c), (2, 2)).copy_from(&m2);
+            stiffness.view_mut((2 * c, 2 * c), (2, 2)).copy_from(&(&k2 * (f * f)));
+            modes.push(Mode { name: format!("plunge h/b {}", c + 1), kind: ModeKind::Structural });
+            modes.push(Mode { name: format!("pitch theta {}", c + 1), kind: ModeKind::Structural });
+        }
+        let q = base.aero[0]
+            .q
+            .iter()
+            .map(|q2| {
+                let mut q = DMatrix::<C64>::zeros(size, size);
+                for c in 0..n {
+                    q.view_mut((2 * c, 2 * c), (2, 2)).copy_from(q2);
+                    if c + 1 < n {
+                        let re = q2.map(|z| C64::new(z.re * coupling, 0.0));
+                        q.view_mut((2 * c, 2 * c + 2), (2, 2)).copy_from(&re);
+                        q.view_mut((2 * c + 2, 2 * c), (2, 2)).copy_from(&re);
+                    }
+                }
+                q
+            })
+            .collect();
+        base.aero = vec![AeroBlock::new(0.0, self.k.clone(), q)];
+        base.name = "typical-section-copies".into();
+        base.description = format!(
+            "{n} copies of the typical section, copy c (from 1) with both frequencies {ratio}^(c - 1) times the first's, neighbouring copies coupled by {coupling} times the real part of the section's Q. The section: {}",
+            base.description
+        );
+        base.modes = modes;
+        base.mass = mass;
+        base.stiffness = stiffness;
+        base.damping = DMatrix::zeros(size, size);
+        valid_with(base, None, "typical section copies")
+    }
+
     /// Exact flutter point from the analytic C(k): the zero-damping (k-method) condition
     /// solved directly, with Brent's method on k. Returns (U_F, omega_F, k_F) of the highest-k
     /// (lowest-speed) crossing.
