@@ -28,6 +28,7 @@ use num_complex::Complex64 as C64;
 mod engine;
 mod nonpade;
 mod pk;
+mod rankone;
 mod rational;
 mod settings;
 mod statespace;
@@ -278,12 +279,21 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
     };
     let branches = track_owned(points, st.omega_scale);
     let (flutter, mut root_divergence) = crossings(st, sys, sweep, &params, &branches)?;
-    let divergence = match sys {
-        System::PK(pk) => {
-            root_divergence.clear();
-            static_divergence(model, st, &pk.interp, sweep, &params)?
+    if matches!(sys, System::PK(_)) {
+        root_divergence.clear();
+    }
+    // (the static divergence depends on the table at k = 0, the structure and the sweep, not on
+    // the fit, in open loop: a drag's frames take it from the engine)
+    let key = (params.clone(), block.mach, settings.spline);
+    let divergence = match engine.divergence(&key).filter(|_| st.control.is_none()) {
+        Some(d) => d,
+        None => {
+            let d = static_divergence(model, st, &block.interpolant(settings.spline), sweep, &params)?;
+            if st.control.is_none() {
+                engine.keep_divergence(key, d.clone());
+            }
+            d
         }
-        _ => static_divergence(model, st, &block.interpolant(settings.spline), sweep, &params)?,
     };
     Ok(Analysis {
         method: settings.method,

@@ -241,6 +241,28 @@ impl Newton {
         }
     }
 
+    /// The left null vector of `P(p_f)`, the matrix of the workspace's last factorization (at a
+    /// converged root, nearly singular: `y^H P(p) = 0` there), by three steps of inverse iteration
+    /// with the adjoint of its factors; a unit vector, or None without a factorization.
+    pub fn left_null_vector(&mut self) -> Option<DVector<C64>> {
+        self.factored?;
+        let n = self.n;
+        let (yr, yi) = (&mut self.rre, &mut self.rim);
+        for (i, (r, m)) in yr.iter_mut().zip(yi.iter_mut()).enumerate() {
+            *r = 1.0;
+            *m = 0.1 * i as f64 / n.max(1) as f64;
+        }
+        for _ in 0..3 {
+            crate::eigen::lu::solve_adjoint_split(&self.jre, &self.jim, n, &self.piv, yr, yi);
+            let nrm = yr.iter().zip(yi.iter()).map(|(a, b)| a * a + b * b).sum::<f64>().sqrt();
+            if !(nrm > 0.0 && nrm.is_finite()) {
+                return None;
+            }
+            yr.iter_mut().chain(yi.iter_mut()).for_each(|v| *v /= nrm);
+        }
+        Some(DVector::from_iterator(n, yr.iter().zip(yi.iter()).map(|(&r, &i)| C64::new(r, i))))
+    }
+
     /// The size n of the quadratics this workspace serves.
     pub fn size(&self) -> usize {
         self.n

@@ -9,8 +9,20 @@ use flutterlab::fit::{self, NonPadeOptions, Window};
 use flutterlab::flutter::{self, Engine, Root, Structure, System};
 use flutterlab::Model;
 
-/// Every root of `full` has one in `cont` within 1e-9 of its size, one to one.
+/// Every root of `full` has one in `cont` within 1e-9 of its size, one to one, with its
+/// eigenvector (a drag's frame by the rank-one form: [`same_roots_rank_one`]).
 fn same_roots(full: &[Vec<Root>], cont: &[Vec<Root>], scale: f64, what: &str) {
+    same_roots_with(full, cont, scale, what, 0)
+}
+
+/// [`same_roots`] for a frame whose points the rank-one form continued: their eigenvectors are
+/// the base frame's but at the first point (the roots are exact, the vectors at least
+/// CONTINUE_MAC-correlated).
+fn same_roots_rank_one(full: &[Vec<Root>], cont: &[Vec<Root>], scale: f64, what: &str) {
+    same_roots_with(full, cont, scale, what, 1)
+}
+
+fn same_roots_with(full: &[Vec<Root>], cont: &[Vec<Root>], scale: f64, what: &str, exact_vectors_to: usize) {
     assert_eq!(full.len(), cont.len());
     for (j, (a, b)) in full.iter().zip(cont).enumerate() {
         assert_eq!(a.len(), b.len(), "{what}: point {j}: {} roots in full, {} continued", a.len(), b.len());
@@ -19,7 +31,8 @@ fn same_roots(full: &[Vec<Root>], cont: &[Vec<Root>], scale: f64, what: &str) {
             let (i, d) = b.iter().enumerate().filter(|(i, _)| !used[*i]).map(|(i, q)| (i, (q.p - r.p).norm())).min_by(|x, y| x.1.partial_cmp(&y.1).unwrap()).unwrap();
             used[i] = true;
             assert!(d <= 1e-9 * (r.p.norm() + 1e-6 * scale), "{what}: point {j}: root {} continued as {} (|dp| = {d:e})", r.p, b[i].p);
-            assert!(flutter::mac(&r.x, &b[i].x) > 1.0 - 1e-9, "{what}: point {j}: eigenvector of {}", r.p);
+            let least = if exact_vectors_to == 0 || j < exact_vectors_to { 1.0 - 1e-9 } else { flutter::CONTINUE_MAC };
+            assert!(flutter::mac(&r.x, &b[i].x) > least, "{what}: point {j}: eigenvector of {} (MAC {})", r.p, flutter::mac(&r.x, &b[i].x));
         }
     }
 }
@@ -69,7 +82,8 @@ fn check_model(model: &Model, mach: f64, density: Option<f64>, what: &str, pertu
         let sys = fit_for(model, bi, &w);
         let a = full.sweep(&st, &sys, &s.sweep, &params).unwrap();
         let b = eng.sweep(&st, &sys, &s.sweep, &params).unwrap();
-        same_roots(&a, &b, st.omega_scale, &format!("{what}, row {row} window {:?}", w[row]));
+        let check = if eng.stats.rank_one > 0 { same_roots_rank_one } else { same_roots };
+        check(&a, &b, st.omega_scale, &format!("{what}, row {row} window {:?}", w[row]));
         frames += eng.stats.from_frame;
         println!("{what}: drag {:?}", eng.stats);
     }
@@ -81,13 +95,18 @@ fn check_model(model: &Model, mach: f64, density: Option<f64>, what: &str, pertu
         let row = rnd(model.n());
         let lo = w[row].0;
         let up: Vec<f64> = ks.iter().copied().filter(|&k| k > lo).skip(1).collect();
+        let mut rank_one = 0;
         for &hi in up.iter().rev().chain(up.iter()) {
             w[row].1 = hi;
             let sys = fit_for(model, bi, &w);
             let a = full.sweep(&st, &sys, &s.sweep, &params).unwrap();
             let b = eng.sweep(&st, &sys, &s.sweep, &params).unwrap();
-            same_roots(&a, &b, st.omega_scale, &format!("{what}, walk of row {row}, window {:?}", w[row]));
+            let check = if eng.stats.rank_one > 0 { same_roots_rank_one } else { same_roots };
+            check(&a, &b, st.omega_scale, &format!("{what}, walk of row {row}, window {:?}", w[row]));
+            rank_one += eng.stats.rank_one;
         }
+        // (a walk of one row after its first step is a rank-one change of the frame before)
+        assert!(rank_one > 0, "{what}: the walk never used the rank-one form");
     }
 }
 

@@ -269,6 +269,47 @@ unsafe fn solve_with(re: &[f64], im: &[f64], n: usize, piv: &[usize], br: &mut [
     }
 }
 
+/// Solve `A^H y = b` in place with the factors of A from [`factor_split`] (`P A = L U`, so
+/// `A^H = U^H L^H P`): forward substitution with `U^H`, backward with `L^H`, then the row
+/// interchanges undone. The left null vector of a nearly singular A, by inverse iteration, from
+/// the factorization its right one was taken from.
+pub fn solve_adjoint_split(re: &[f64], im: &[f64], n: usize, piv: &[usize], br: &mut [f64], bi: &mut [f64]) {
+    assert!(re.len() >= n * n && im.len() >= n * n && piv.len() >= n && br.len() >= n && bi.len() >= n);
+    // U^H z = b: z_k = conj(1 / U_kk) (b_k - sum_{i<k} conj(U_ik) z_i), column k of U's upper part
+    for k in 0..n {
+        let col = k * n;
+        let (mut sr, mut si) = (br[k], bi[k]);
+        for i in 0..k {
+            // conj(u) z = (ur - i ui)(zr + i zi)
+            let (ur, ui) = (re[col + i], im[col + i]);
+            sr -= ur * br[i] + ui * bi[i];
+            si -= ur * bi[i] - ui * br[i];
+        }
+        // the diagonal holds 1 / U_kk: times its conjugate
+        let (dr, di) = (re[col + k], -im[col + k]);
+        br[k] = sr * dr - si * di;
+        bi[k] = sr * di + si * dr;
+    }
+    // L^H w = z (unit diagonal): w_k = z_k - sum_{i>k} conj(L_ik) w_i
+    for k in (0..n).rev() {
+        let col = k * n;
+        let (mut sr, mut si) = (br[k], bi[k]);
+        for i in k + 1..n {
+            let (lr, li) = (re[col + i], im[col + i]);
+            sr -= lr * br[i] + li * bi[i];
+            si -= lr * bi[i] - li * br[i];
+        }
+        br[k] = sr;
+        bi[k] = si;
+    }
+    for k in (0..n).rev() {
+        if piv[k] != k {
+            br.swap(k, piv[k]);
+            bi.swap(k, piv[k]);
+        }
+    }
+}
+
 /// `d[r] -= l[r] t` for rows `from..to` of a complex column d and a column l, as real and
 /// imaginary parts, two rows at a time ([`super::simd`]), the odd row last.
 ///
@@ -295,6 +336,26 @@ unsafe fn axpy_raw(dr: *mut f64, di: *mut f64, lr: *const f64, li: *const f64, f
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The adjoint solve inverts the conjugate transpose: `A^H y = b` reconstructs b.
+    #[test]
+    fn adjoint_solve_inverts_the_conjugate_transpose() {
+        let mut seed = 7u64;
+        for n in [1usize, 2, 5, 13, 30] {
+            let a: Vec<C64> = (0..n * n).map(|_| C64::new(rnd(&mut seed), rnd(&mut seed))).collect();
+            let (mut re, mut im): (Vec<f64>, Vec<f64>) = a.iter().map(|z| (z.re, z.im)).unzip();
+            let mut piv = vec![0; n];
+            factor_split(&mut re, &mut im, n, &mut piv, 1e-300);
+            let b: Vec<C64> = (0..n).map(|_| C64::new(rnd(&mut seed), rnd(&mut seed))).collect();
+            let (mut yr, mut yi): (Vec<f64>, Vec<f64>) = b.iter().map(|z| (z.re, z.im)).unzip();
+            solve_adjoint_split(&re, &im, n, &piv, &mut yr, &mut yi);
+            for r in 0..n {
+                // (A^H y)_r = sum_c conj(A[c, r]) y_c, A column-major
+                let s: C64 = (0..n).map(|c| a[r * n + c].conj() * C64::new(yr[c], yi[c])).sum();
+                assert!((s - b[r]).norm() <= 1e-10 * (1.0 + b[r].norm()), "n = {n}, row {r}: {s} against {}", b[r]);
+            }
+        }
+    }
 
     fn rnd(seed: &mut u64) -> f64 {
         *seed ^= *seed << 13;

@@ -46,6 +46,19 @@ mod imp {
         pub fn mul(self, o: F2) -> F2 {
             F2(f64x2_mul(self.0, o.0))
         }
+        #[inline(always)]
+        pub fn div(self, o: F2) -> F2 {
+            F2(f64x2_div(self.0, o.0))
+        }
+        #[inline(always)]
+        pub fn abs(self) -> F2 {
+            F2(f64x2_abs(self.0))
+        }
+        /// The sum of the two lanes.
+        #[inline(always)]
+        pub fn total(self) -> f64 {
+            f64x2_extract_lane::<0>(self.0) + f64x2_extract_lane::<1>(self.0)
+        }
     }
 }
 
@@ -95,6 +108,24 @@ mod imp {
             // SAFETY: SSE2
             F2(unsafe { _mm_mul_pd(self.0, o.0) })
         }
+        #[inline(always)]
+        pub fn div(self, o: F2) -> F2 {
+            // SAFETY: SSE2
+            F2(unsafe { _mm_div_pd(self.0, o.0) })
+        }
+        #[inline(always)]
+        pub fn abs(self) -> F2 {
+            // SAFETY: SSE2 (the sign bit cleared)
+            F2(unsafe { _mm_andnot_pd(_mm_set1_pd(-0.0), self.0) })
+        }
+        /// The sum of the two lanes.
+        #[inline(always)]
+        pub fn total(self) -> f64 {
+            let mut a = [0.0; 2];
+            // SAFETY: SSE2, two f64 of `a`
+            unsafe { _mm_storeu_pd(a.as_mut_ptr(), self.0) };
+            a[0] + a[1]
+        }
     }
 }
 
@@ -140,6 +171,19 @@ mod imp {
         #[inline(always)]
         pub fn mul(self, o: F2) -> F2 {
             F2([self.0[0] * o.0[0], self.0[1] * o.0[1]])
+        }
+        #[inline(always)]
+        pub fn div(self, o: F2) -> F2 {
+            F2([self.0[0] / o.0[0], self.0[1] / o.0[1]])
+        }
+        #[inline(always)]
+        pub fn abs(self) -> F2 {
+            F2([self.0[0].abs(), self.0[1].abs()])
+        }
+        /// The sum of the two lanes.
+        #[inline(always)]
+        pub fn total(self) -> f64 {
+            self.0[0] + self.0[1]
         }
     }
 }

@@ -86,6 +86,33 @@ pub struct EngineStats {
     pub continued: usize,
     /// Points continued from the previous frame at the same sweep point.
     pub from_frame: usize,
+    /// Points of a drag continued by the rank-one form ([`super::rankone`]).
+    pub rank_one: usize,
+}
+
+/// The audit of a rank-one frame: every continued root lies within this (relative to its size,
+/// or to 1e-3 of the frequency scale near zero) of a root of the full solve.
+pub const AUDIT_TOL: f64 = 1e-9;
+
+/// The rows (of the first n) in which two fits' C0, C1 or C2 differ in the first n columns.
+fn changed_rows(a: &[DMatrix<C64>; 3], fit: &NonPadeFit, n: usize) -> Vec<usize> {
+    let b = [&fit.c0, &fit.c1, &fit.c2];
+    if a.iter().zip(b).any(|(x, y)| x.shape() != y.shape()) {
+        return (0..n).collect();
+    }
+    (0..n).filter(|&i| a.iter().zip(b).any(|(x, y)| (0..n).any(|j| x[(i, j)] != y[(i, j)]))).collect()
+}
+
+/// Every root of a quadratic by the full eigenproblem with its eigenvector, in the order of
+/// `like` when the two pair up.
+fn full_roots(quad: &Quadratic, like: &[Root], scale: f64) -> Result<Vec<Root>> {
+    let ps = quad.eigenvalues()?;
+    let mut roots: Vec<Root> = ps.into_iter().filter(|p| p.re.is_finite() && p.im.is_finite()).map(|p| Root { p, x: quad.eigenvector(p) }).collect();
+    if let Some(order) = pairing(like, &roots, scale) {
+        let mut taken: Vec<Option<Root>> = roots.into_iter().map(Some).collect();
+        roots = order.into_iter().filter_map(|i| taken[i].take()).collect();
+    }
+    Ok(roots)
 }
 
 /// The sweep engine: its Newton workspace and the roots of its last sweep (for the next frame).
@@ -103,7 +130,18 @@ pub struct Engine {
     pub threads: usize,
     /// What the last sweep did.
     pub stats: EngineStats,
+    /// The last sweep's fit (C0, C1, C2), to tell which rows the next one changed.
+    last_fit: Option<[DMatrix<C64>; 3]>,
+    /// The base of a drag on one row ([`super::rankone`]), made from a frame that changed that
+    /// row alone.
+    base: Option<super::rankone::Base>,
+    /// The static divergence of the last sweep, by (sweep parameters, Mach, spline).
+    divergence: Option<(DivergenceKey, Vec<DivergencePoint>)>,
 }
+
+/// What the static divergence of a sweep depends on besides the data and the structure (an
+/// engine is reset when those change): the sweep's parameters, the block's Mach and the spline.
+pub type DivergenceKey = (Vec<f64>, f64, Spline);
 
 impl Engine {
     /// An engine with an empty workspace (sized at the first sweep).
@@ -116,12 +154,24 @@ impl Engine {
     pub fn reset(&mut self) {
         self.last.clear();
         self.last_params.clear();
+        self.last_fit = None;
+        self.base = None;
+        self.divergence = None;
+    }
+
+    /// The static divergence kept for `key` (see [`Engine::keep_divergence`]).
+    pub fn divergence(&self, key: &DivergenceKey) -> Option<Vec<DivergencePoint>> {
+        self.divergence.as_ref().filter(|(k, _)| k == key).map(|(_, d)| d.clone())
+    }
+
+    /// Keep the static divergence of a sweep for the next one with the same key (a drag).
+    pub fn keep_divergence(&mut self, key: DivergenceKey, d: Vec<DivergencePoint>) {
+        self.divergence = Some((key, d));
     }
 
     /// The physical roots (Im p > -1e-6 omega_scale) with their eigenvectors at every sweep
     /// parameter in `params`.
     pub fn sweep(&mut self, st: &Structure, sys: &System, sweep: &Sweep, params: &[f64]) -> Result<Vec<Vec<Root>>> {
-        let tol = 1e-6 * st.omega_scale;
         let fit = match (sys, &st.control, self.full_only) {
             (System::NonPade { fit }, None, false) => fit,
             _ => {
@@ -132,6 +182,124 @@ impl Engine {
         };
         let n = st.m.nrows();
         let frame = if self.last_params == params && self.last.len() == params.len() { std::mem::take(&mut self.last) } else { vec![] };
+        // the rows this sweep's fit changed since the last (None: no last fit to compare)
+        let changed = self.last_fit.as_ref().map(|f| changed_rows(f, fit, n));
+        self.last_fit = Some([fit.c0.clone(), fit.c1.clone(), fit.c2.clone()]);
+        if !frame.is_empty() {
+            if let Some(out) = self.rank_one(st, fit, sweep, params, &frame) {
+                return Ok(out);
+            }
+        }
+        let out = self.continued(st, fit, sweep, params, frame)?;
+        // a frame that moved one row's fit: the base of the drag's next frames
+        match changed.as_deref() {
+            Some(&[row]) if !self.last.is_empty() && !self.base.as_ref().is_some_and(|b| b.row == row && b.params == params && b.serves(fit)) => {
+                self.base = Some(super::rankone::Base::new(st, fit, sweep, params, &self.last, row));
+            }
+            Some(&[_]) => {}
+            _ => self.base = None,
+        }
+        Ok(out)
+    }
+
+    /// A drag's frame by the rank-one form ([`super::rankone`]) from the engine's base, when the
+    /// fit changed the base's row alone; points the form refuses are continued from the frame
+    /// as before, and one point per frame (the audit) is solved in full and compared: a root
+    /// that differs by more than [`AUDIT_TOL`] drops that point from the base. None when there
+    /// is no base for this fit.
+    fn rank_one(&mut self, st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: &[Vec<Root>]) -> Option<Vec<Vec<Root>>> {
+        let base = self.base.as_mut().filter(|b| b.params == params && b.serves(fit))?;
+        let n = st.m.nrows();
+        let tol = 1e-6 * st.omega_scale;
+        let mut got = base.sweep(st, fit, sweep);
+        let audit = self.frames % params.len().max(1);
+        let audits = self.frames;
+        self.frames += 1;
+        let mut newton = self.newton.take().filter(|w| w.size() == n).unwrap_or_else(|| Newton::new(n));
+        let mut quad = Quadratic { m: DMatrix::zeros(n, n), b: DMatrix::zeros(n, n), k: DMatrix::zeros(n, n) };
+        let mut stats = EngineStats::default();
+        let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
+        for (j, &s) in params.iter().enumerate() {
+            let fr = &frame[j];
+            let mine = got[j].take();
+            let need_solve = mine.is_none() || j == audit;
+            let mut roots = mine.clone();
+            if need_solve {
+                super::nonpade::quadratic_into(st, fit, &sweep.condition(s), &mut quad);
+                let full = |quad: &Quadratic| full_roots(quad, fr, st.omega_scale);
+                if let Some(m) = &mine {
+                    // the audit: every reported root of the rank-one form is a root of the
+                    // quadratic (Newton's method on it from the root does not move it by more than
+                    // AUDIT_TOL), and every WATCH_EVERY-th frame the roots are the full solve's
+                    // (the watched ones, never reported, are followed to WATCH_TOL on those frames)
+                    let near = |a: C64, b: C64| cabs(a - b) <= AUDIT_TOL * (cabs(b) + 1e-3 * st.omega_scale);
+                    let agree = if audits % super::rankone::WATCH_EVERY == 0 {
+                        let Ok(f) = full(&quad) else {
+                            self.newton = Some(newton);
+                            return None;
+                        };
+                        stats.full += 1;
+                        let ok = m.len() == f.len() && m.iter().filter(|r| r.p.im > -tol).all(|r| f.iter().any(|q| near(q.p, r.p)));
+                        if !ok {
+                            roots = Some(f);
+                        }
+                        ok
+                    } else {
+                        newton.load(&quad);
+                        let ok = m.iter().filter(|r| r.p.im > -tol).all(|r| newton.root_loaded(r.p, &r.x, CONTINUE_TOL, CONTINUE_STEPS).is_some_and(|(p, _, _)| near(p, r.p)));
+                        if !ok {
+                            let Ok(f) = full(&quad) else {
+                                self.newton = Some(newton);
+                                return None;
+                            };
+                            stats.full += 1;
+                            roots = Some(f);
+                        }
+                        ok
+                    };
+                    if !agree {
+                        base.drop_point(j);
+                    }
+                } else {
+                    // refused by the form: continued from the frame, else the full solve
+                    let preds: Vec<C64> = fr.iter().map(|r| r.p).collect();
+                    roots = Some(match continue_roots(&mut newton, &quad, &preds, None, fr, (st.omega_scale, watch_floor(st)), None) {
+                        Some(r) => {
+                            stats.from_frame += 1;
+                            r
+                        }
+                        None => {
+                            stats.full += 1;
+                            let Ok(f) = full(&quad) else {
+                                self.newton = Some(newton);
+                                return None;
+                            };
+                            f
+                        }
+                    });
+                    // (the base's point goes on from these roots when they are its count)
+                    if let Some(r) = &roots {
+                        base.resume(j, r);
+                    }
+                }
+            } else {
+                stats.rank_one += 1;
+            }
+            carried.push(roots.unwrap_or_default());
+        }
+        self.newton = Some(newton);
+        let out = carried.iter().map(|pt| pt.iter().filter(|r| r.p.im > -tol).cloned().collect()).collect();
+        self.last = carried;
+        self.last_params = params.to_vec();
+        self.stats = stats;
+        Some(out)
+    }
+
+    /// The sweep continued along the sweep, or from the frame when there is one (see the
+    /// module's notes).
+    fn continued(&mut self, st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: Vec<Vec<Root>>) -> Result<Vec<Vec<Root>>> {
+        let tol = 1e-6 * st.omega_scale;
+        let n = st.m.nrows();
         // segments of SAFETY_INTERVAL points, each starting with a full solve, are independent
         // of each other: on a native build with several cores and a model large enough to pay
         // for a thread they run in parallel (the result does not depend on the split)
@@ -189,6 +357,11 @@ impl Engine {
         self.stats = stats;
         if std::env::var("FL_STATS").is_ok() { eprintln!("sweep {} pts: {:?}", params.len(), stats); }
         Ok(out)
+    }
+
+    /// The base of the drag, for tests: whether the engine has one.
+    pub fn has_base(&self) -> bool {
+        self.base.is_some()
     }
 
     fn threads_available(&self) -> usize {
