@@ -286,7 +286,7 @@ impl Session {
         to_js(&serde_json::json!({ "full": s.full, "continued": s.continued, "from_frame": s.from_frame }))
     }
 
-    /// A comparison row: `pk`, `nonpade`, `nonpade-full`, `nonpade-real`, `pade:N` or `k`,
+    /// A comparison row: `pk`, `nonpade`, `nonpade-auto`, `nonpade-fixed`, `nonpade-full`, `nonpade-real`, `pade:N` or `k`,
     /// open (`closed` false) or closed loop.
     #[wasm_bindgen(js_name = analyzeMethod)]
     pub fn analyze_method(&mut self, name: &str, closed: bool) -> Result<JsValue, JsError> {

@@ -355,7 +355,6 @@ impl Engine {
         self.last = carried;
         self.last_params = params.to_vec();
         self.stats = stats;
-        if std::env::var("FL_STATS").is_ok() { eprintln!("sweep {} pts: {:?}", params.len(), stats); }
         Ok(out)
     }
 

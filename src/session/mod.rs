@@ -334,7 +334,8 @@ impl Session {
     }
 
     /// One row of the comparison table by name: `pk`, `nonpade` (current windows),
-    /// `nonpade-full`, `nonpade-real` (current windows), `pade:N`, `ms[:N]`, `k`; open or closed
+    /// `nonpade-auto` (the automatic rule from nothing), `nonpade-fixed` (one sweep over the
+    /// automatic windows), `nonpade-full`, `nonpade-real` (current windows), `pade:N`, `ms[:N]`, `k`; open or closed
     /// loop.
     pub fn analyze_method(&mut self, name: &str, closed: bool) -> Result<Analysis> {
         let saved = self.settings.closed_loop;
@@ -342,6 +343,24 @@ impl Session {
         let r = match name {
             "nonpade" => self.analyze(),
             "nonpade-full" => flutter::analyze(&self.model, &self.settings_for(Method::NonPade, Windows::Full)),
+            // the whole automatic rule from nothing, as `analyze` on the command line runs it
+            "nonpade-auto" => flutter::analyze(&self.model, &self.settings_for(Method::NonPade, Windows::Auto)),
+            // one sweep with the automatic windows fixed (and their exact point): what the rule
+            // costs once its windows are known
+            "nonpade-fixed" => {
+                // (the session's automatic windows are its own loop's; the other loop's come
+                // from its own automatic analysis, which this row's time does not include)
+                let rule = if closed == saved {
+                    Ok((self.auto.clone(), self.auto_exact))
+                } else {
+                    flutter::analyze(&self.model, &self.settings_for(Method::NonPade, Windows::Auto)).map(|an| (an.windows, an.exact_k.first().copied()))
+                };
+                rule.and_then(|(w, exact)| {
+                    let mut s = self.settings_for(Method::NonPade, Windows::Given(w));
+                    s.exact_k = exact;
+                    flutter::analyze(&self.model, &s)
+                })
+            }
             other => Method::parse(other).and_then(|m| {
                 let s = self.settings_for(m, Windows::Given(self.windows.clone()));
                 if matches!(m, Method::Pade(_) | Method::MinState(_)) {

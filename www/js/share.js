@@ -9,6 +9,50 @@
 /** The most a user's data set may take in a link once deflated (bytes). */
 export const SHARE_DATA_LIMIT = 64 * 1024;
 
+/** The text deflated, or null once its deflated bytes pass `limit`. The text goes in slices of
+ *  DEFLATE_SLICE characters, each in a task of its own (CompressionStream runs on the page's
+ *  thread: a 4.5 MB data set deflated at once is a 300 ms task), and the deflate stops as soon as
+ *  the output is over the limit. */
+const DEFLATE_SLICE = 1 << 17;
+async function deflateUpTo(text, limit) {
+  const cs = new CompressionStream('deflate-raw');
+  const writer = cs.writable.getWriter();
+  const reader = cs.readable.getReader();
+  const chunks = [];
+  let size = 0;
+  let over = false;
+  const read = (async () => {
+    for (;;) {
+      const { value, done } = await reader.read();
+      if (done) return;
+      size += value.length;
+      chunks.push(value);
+      if (size > limit) { over = true; reader.cancel().catch(() => {}); return; }
+    }
+  })();
+  const enc = new TextEncoder();
+  for (let i = 0; i < text.length && !over;) {
+    let j = Math.min(text.length, i + DEFLATE_SLICE);
+    // (a slice never ends between the two halves of a surrogate pair)
+    const c = text.charCodeAt(j - 1);
+    if (j < text.length && c >= 0xd800 && c <= 0xdbff) j++;
+    await writer.write(enc.encode(text.slice(i, j)));
+    i = j;
+    await new Promise((r) => setTimeout(r, 0));
+  }
+  if (over) writer.abort().catch(() => {});
+  else await writer.close();
+  await read;
+  if (over) return null;
+  const out = new Uint8Array(size);
+  let at = 0;
+  for (const c of chunks) { out.set(c, at); at += c.length; }
+  return out;
+}
+/** The last data set's deflated text (a view changes far more often than its data set). */
+let packedFor = null;
+let packed = null;
+
 async function pipe(bytes, stream) {
   const out = new Blob([bytes]).stream().pipeThrough(stream);
   return new Uint8Array(await new Response(out).arrayBuffer());
@@ -32,8 +76,13 @@ export async function makeLink(view) {
   if (view.lab) body.lab = view.lab;
   if (view.sample) body.sample = view.sample;
   else {
-    const packed = await deflate(view.data);
-    if (packed.length <= SHARE_DATA_LIMIT) body.data = b64url(packed);
+    if (packedFor !== view.data) {
+      const text = view.data;
+      const bytes = await deflateUpTo(text, SHARE_DATA_LIMIT);
+      packedFor = text;
+      packed = bytes;
+    }
+    if (packed) body.data = b64url(packed);
     body.name = view.name;
   }
   const url = new URL(location.href);

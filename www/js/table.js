@@ -7,6 +7,8 @@ import { velSI, presSI, vText, qText, isQ, TWO_PI } from './quantities.js';
 export const METHODS = [
   ['pk', 'p-k (reference)'],
   ['nonpade', 'non-Padé, current windows'],
+  ['nonpade-auto', 'non-Padé, the automatic rule (every pass)'],
+  ['nonpade-fixed', 'non-Padé, the automatic windows fixed (one sweep)'],
   ['nonpade-full', 'non-Padé, unrestricted (all k)'],
   ['nonpade-real', 'non-Padé, real coefficients'],
   ['pade:1', 'Padé n_L = 1'],
@@ -96,6 +98,7 @@ function row(m) {
     if (c && c.err) { td.colSpan = 7; td.className = 'err'; td.textContent = c.err; } else td.textContent = c;
     tr.append(td);
   }
+  if (r && Number.isFinite(r.ms)) tr.dataset.ms = String(r.ms);
   if (r && r.an) {
     const f = r.an.flutter_point;
     tr.dataset.velocity = f ? String(velSI(f.velocity)) : '';
