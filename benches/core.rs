@@ -2,7 +2,7 @@
 //! order 20, 40, 80, 160 (the sizes of the SciPy comparison, `scripts/bench_scipy.py`) and of
 //! quadratics; the 50-point BAH non-Padé sweep (the seed's windows at V_ref = 394 m/s); the
 //! live drag through the session; p-k on BAH; a 40-mode Goland wing with full windows; p-k on
-//! 20 near-repeated modes.
+//! 20 near-repeated modes; the default method against p-k on every sample and the 40-mode wing.
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use flutterlab::eigen::Quadratic;
 use flutterlab::fit::{self, NonPadeOptions};
@@ -131,6 +131,27 @@ fn benches(c: &mut Criterion) {
     let mut snr = Settings::defaults(&nr);
     snr.method = Method::PK;
     g.bench_function("pk_near_repeated_20_modes", |b| b.iter(|| flutter::analyze(&nr, &snr).unwrap()));
+    g.finish();
+    // the default against p-k, as `flutterlab analyze DATA.json` and `--method pk` run them: each
+    // sample of the page and the 40-mode Goland wing (the 100-mode models are timed whole process
+    // by scripts/bench.mjs: one p-k analysis there takes seconds)
+    let mut g = c.benchmark_group("default_vs_pk");
+    g.sample_size(10);
+    let mut cases: Vec<(String, flutterlab::Model)> = ["bah-plane", "goland", "typical-section", "typical-section-3dof", "typical-section-flap"]
+        .iter()
+        .map(|name| {
+            let file = format!("{}/www/data/{name}.json", env!("CARGO_MANIFEST_DIR"));
+            (name.to_string(), flutterlab::Model::from_json_str(&std::fs::read_to_string(&file).unwrap(), Some(&file)).unwrap())
+        })
+        .collect();
+    cases.push(("goland-40-modes".into(), gl.clone()));
+    for (name, m) in &cases {
+        let sd = Settings::defaults(m);
+        let mut sp = sd.clone();
+        sp.method = Method::PK;
+        g.bench_function(BenchmarkId::new(name.as_str(), "default"), |b| b.iter(|| flutter::analyze(m, &sd).unwrap()));
+        g.bench_function(BenchmarkId::new(name.as_str(), "pk"), |b| b.iter(|| flutter::analyze(m, &sp).unwrap()));
+    }
     g.finish();
     // the live drag without the page: the session moves the flutter mode's k_max between two
     // tabular k and analyzes (refit of the row, the sweep continued from the previous frame,

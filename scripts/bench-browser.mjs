@@ -24,7 +24,9 @@
 //    Node's V8 on one core, k_max of the flutter row across the tabular k as the mouse drag
 //    moves it, back to back and with 20 ms between applies (a drag's pace).
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
+import { spawnSync } from 'node:child_process';
 import { pathToFileURL } from 'node:url';
 import { build } from './build.mjs';
 import { serve } from './serve.mjs';
@@ -192,8 +194,87 @@ console.log(`  the drag's ${windows.length} intents applied again in the page's 
 console.log(`live update, k_max of row ${mode} through its input, ${inputs.length} updates: median ${median(inputs).toFixed(2)} ms, p10 ${pct(inputs, 0.1).toFixed(2)} ms, p90 ${pct(inputs, 0.9).toFixed(2)} ms`);
 console.log(`lab (2-DOF typical section), ${lab.shown.length} changes of mu: input to the new data set's result in the page median ${median(lab.ready).toFixed(2)} ms (p90 ${pct(lab.ready, 0.9).toFixed(2)}), to the frame that draws it median ${median(lab.shown).toFixed(2)} ms (p90 ${pct(lab.shown, 0.9).toFixed(2)}; the frame waits for the display's next refresh), to the exact solve's line median ${median(lab.exact).toFixed(2)} ms; one frame is 16.7 ms`);
 await ctx.close();
+
+// 6. Large models: the Goland wing with 40 modes (80 elements) and 100 modes (120 elements),
+// made by the command line. Each is opened through the file input in a fresh context, with the
+// page's long tasks (PerformanceObserver) recorded from the file's choice until its table has
+// computed; then window strip 0 is dragged with the mouse across the tabular k with computing
+// ahead off (every update computed when its intent arrives), and the table's rows are read:
+// the whole automatic rule (nonpade) against p-k, and one sweep with the same windows fixed.
+const large = [];
+let bahTable = null;
+if (!process.env.NO_LARGE) {
+  const bin = path.join(process.env.CARGO_TARGET_DIR ? path.resolve(process.env.CARGO_TARGET_DIR) : path.resolve('target'), 'release', 'flutterlab');
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'flutterlab-bench-'));
+  process.on('exit', () => fs.rmSync(dir, { recursive: true, force: true }));
+  for (const [modes, elements] of (process.env.LARGE || '40:80,100:120').split(',').map((x) => x.split(':').map(Number))) {
+    const file = path.join(dir, `goland${modes}.json`);
+    const g = spawnSync(bin, ['generate', 'goland', '--modes', String(modes), '--elements', String(elements), '-o', file], { encoding: 'utf8' });
+    if (g.status !== 0) throw new Error(`flutterlab generate goland: ${g.stderr}`);
+    const c = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+    const p = await c.newPage();
+    await p.goto(s.url);
+    await p.waitForSelector('body[data-ready=true]', { timeout: 60000 });
+    await p.waitForFunction(() => window.flutterlab.tableIdle() && document.body.dataset.live === 'idle', null, { timeout: 300000 });
+    // (the default BAH table, computed in full: its rows' times)
+    if (!bahTable) bahTable = await p.evaluate(() => Object.fromEntries(['pk', 'nonpade-auto', 'nonpade-fixed'].map((m) => [m, Number(document.querySelector(`[data-testid=method-table] tr[data-method="${m}"]`).dataset.ms)])));
+    await p.evaluate(() => {
+      window.__long = [];
+      new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__long.push(e.duration); }).observe({ type: 'longtask' });
+    });
+    const seq = await p.evaluate(() => window.flutterlab.seq);
+    await p.setInputFiles('[data-testid=file-input]', file);
+    await p.waitForFunction((q) => window.flutterlab.seq > q && window.flutterlab.info && window.flutterlab.info.n === window.flutterlab.view.state.windows.length && document.querySelectorAll('#strips .strip').length === window.flutterlab.info.n, seq, { timeout: 300000 });
+    // (the rows this benchmark reads are the table's first; the rational rows after them take
+    // minutes on 100 modes, and are not waited for)
+    await p.waitForFunction(() => ['pk', 'nonpade-auto', 'nonpade-fixed'].every((m) => { const t = document.querySelector(`[data-testid=method-table] tr[data-method="${m}"]`); return t && t.dataset.ms && t.dataset.order === String(2 * window.flutterlab.info.n); }) && document.body.dataset.live === 'idle', null, { timeout: 600000 });
+    const longOpen = await p.evaluate(() => window.__long.slice());
+    const rows = await p.evaluate(() => Object.fromEntries([...document.querySelectorAll('[data-testid=method-table] tr[data-method]')].map((t) => [t.dataset.method, Number(t.dataset.ms)])));
+    // the drag on strip 0, computed on arrival
+    await p.evaluate(() => window.flutterlab.ahead(false));
+    const st = p.locator('[data-testid=window-strip-0]');
+    await st.scrollIntoViewIfNeeded();
+    const b = await st.boundingBox();
+    const read = () => p.evaluate(() => new Promise((r) => { const poll = () => (document.body.dataset.live === 'idle' ? requestAnimationFrame(() => { const u = document.querySelector('[data-testid=update-ms]'); r(`${u.dataset.value}|${window.flutterlab.seq}`); }) : requestAnimationFrame(poll)); poll(); }));
+    const ms = [];
+    let last = await read();
+    const yy = b.y + b.height / 2;
+    await p.mouse.move(b.x + b.width - 8, yy);
+    await p.mouse.down();
+    const steps = 40;
+    for (let rep = 0; rep < 2; rep++) {
+      for (let j = 0; j <= steps; j++) {
+        const u = rep % 2 === 0 ? 1 - j / steps : j / steps;
+        await p.mouse.move(b.x + b.width * (0.45 + 0.55 * u) - 8, yy);
+        const now = await read();
+        if (now !== last) ms.push(parseFloat(now.split('|')[0]));
+        last = now;
+      }
+    }
+    await p.mouse.up();
+    large.push({ modes, longOpen, rows, ms });
+    await c.close();
+  }
+}
 await browser.close();
 s.server.close();
+for (const { modes, longOpen, rows, ms } of large) {
+  const goal = modes <= 40 ? 'goal <= 16 ms median, <= 33 ms p90' : 'goal <= 50 ms median';
+  console.log(`Goland ${modes} modes: mouse drag on window-strip-0 computed on arrival, ${ms.length} updates: median ${median(ms).toFixed(1)} ms, p90 ${pct(ms, 0.9).toFixed(1)} ms (${goal})`);
+  console.log(`  opening it and computing its table: the page's longest task ${longOpen.length ? Math.max(...longOpen).toFixed(0) : 0} ms (${longOpen.length} tasks over 50 ms; goal: none over 50 ms)`);
+  const auto = rows['nonpade-auto'], fixed = rows['nonpade-fixed'], pk = rows.pk;
+  console.log(`  the table: non-Padé, the automatic rule ${auto.toFixed(1)} ms (one sweep with its windows fixed ${fixed.toFixed(1)} ms), p-k ${pk.toFixed(1)} ms: ratio ${(auto / pk).toFixed(2)} (goal <= 1/3; one sweep ${(fixed / pk).toFixed(2)})`);
+}
+if (bahTable) console.log(`BAH plane, the table: non-Padé, the automatic rule ${bahTable['nonpade-auto'].toFixed(1)} ms (one sweep with its windows fixed ${bahTable['nonpade-fixed'].toFixed(1)} ms), p-k ${bahTable.pk.toFixed(1)} ms: ratio ${(bahTable['nonpade-auto'] / bahTable.pk).toFixed(2)} (goal <= 1/3)`);
+// (npm run bench's goal table reads these)
+if (process.env.BENCH_JSON) {
+  fs.writeFileSync(process.env.BENCH_JSON, JSON.stringify({
+    load: median(loads),
+    drag: median(drag),
+    table: bahTable && { auto: bahTable['nonpade-auto'], fixed: bahTable['nonpade-fixed'], pk: bahTable.pk },
+    large: large.map(({ modes, longOpen, rows, ms }) => ({ modes, median: median(ms), p90: pct(ms, 0.9), longest: longOpen.length ? Math.max(...longOpen) : 0, over: longOpen.length, auto: rows['nonpade-auto'], fixed: rows['nonpade-fixed'], pk: rows.pk })),
+  }));
+}
 
 // 5. the drag's apply without the page (Node, the same wasm)
 const { default: initWasm, Session } = await import(pathToFileURL(path.join(dist, 'pkg', 'flutterlab.js')).href);
