@@ -31,11 +31,10 @@ export function build() {
  *  main.js (the page, every module it imports) and worker.js (the worker with the wasm-bindgen
  *  glue), by esbuild, minified, each with its source map (js/*.map, read only by a debugger).
  *  A page of 24 modules costs 24 requests, each with its work in the browser's processes and the
- *  worker's glue queued behind the page's modules: measured on a fresh load of the BAH page,
- *  about 300 ms of CPU on the two cores (1220 against 920 ms) and a later first flutter point
- *  (docs/benchmarks.md, session 19). Minified: about 40 ms less CPU a load in an A/B of 25
- *  loads each (session 20; V8's explicit compile hint on the page's bundle, tried beside it:
- *  no difference). boot.js stays a classic script. */
+ *  worker's glue queued behind the page's modules: on a fresh load of the BAH page about 300 ms
+ *  more CPU on the two cores (1220 against 920 ms) and a later first flutter point
+ *  (docs/benchmarks.md). Minifying saves about 40 ms of CPU a load (25 loads each way).
+ *  boot.js stays a classic script. */
 function bundle(dist) {
   const esbuild = createRequire(import.meta.url)('esbuild');
   const js = path.join(dist, 'js');
@@ -45,7 +44,7 @@ function bundle(dist) {
     const r = esbuild.buildSync({ entryPoints: [file], bundle: true, format: 'esm', outfile: file, allowOverwrite: true, charset: 'utf8', minify: true, sourcemap: true, metafile: true, logLevel: 'warning' });
     for (const input of Object.keys(r.metafile.inputs)) bundled.add(path.resolve(input));
   }
-  // (the modules now inside the two bundles; the wasm-bindgen glue stays in pkg/ beside the wasm)
+  // (the modules the two bundles hold are removed; the wasm-bindgen glue stays in pkg/ beside the wasm)
   for (const f of bundled) if (path.dirname(f) === js && !['main.js', 'worker.js'].includes(path.basename(f))) fs.rmSync(f);
 }
 

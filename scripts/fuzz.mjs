@@ -1,7 +1,7 @@
 // `npm run fuzz [-- SECONDS]`: the property tests of tests/fuzz.rs run for SECONDS each (60 by
 // default) with fresh random seeds: mutated JSON, OUTPUT4, bulk data and f06 text fed to the
 // readers, and mutated data sets to every method. A failure prints its input, shrunk; the run
-// is bounded by the time given (five properties on two threads: about 2.5 SECONDS in all,
+// is bounded by the time given (six properties on two threads: about 3 SECONDS in all,
 // plus the build).
 import { run, ensureCargo } from './lib.mjs';
 

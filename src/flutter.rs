@@ -75,8 +75,8 @@ pub struct FlutterPoint {
     /// The root at the crossing.
     pub p: C64,
     /// The root is dominated by a rigid-body mode (a flight-dynamics root: listed, but never
-    /// "the flutter point").
-    pub rigid: bool,
+    /// "the flutter point"; `rigid` in the JSON report).
+    pub rigid_dominated: bool,
 }
 
 /// A refined divergence point (a real root crossing zero).
@@ -150,7 +150,7 @@ impl Analysis {
     /// onsets of rigid-body-dominated roots are listed in `flutter` but are flight-dynamics
     /// roots, which the structural analysis does not judge.
     pub fn flutter_point(&self) -> Option<&FlutterPoint> {
-        self.flutter.iter().find(|f| f.kind == CrossingKind::Onset && !f.rigid)
+        self.flutter.iter().find(|f| f.kind == CrossingKind::Onset && !f.rigid_dominated)
     }
     /// Swept parameter value of branch b at its j-th point.
     pub fn param_of(&self, b: usize, j: usize) -> f64 {
@@ -196,11 +196,11 @@ pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windo
 
 /// Run an analysis.
 ///
-/// Automatic windows: for a dynamic-pressure sweep the reference velocity is the sweep's
-/// velocity. For a velocity sweep the first pass uses the top of the sweep range (every
-/// flutter point in the range has a k at least that high); each later pass uses the flutter
-/// velocity the previous pass found, for at most 5 passes, stopping early when the windows no
-/// longer change or a pass finds no flutter.
+/// The seed's windows: for a dynamic-pressure sweep the reference velocity is the sweep's
+/// velocity (one pass). For a velocity sweep the first pass uses the top of the sweep range
+/// (every flutter point in the range has a k at least that high); each later pass uses the
+/// flutter velocity the previous pass found, for at most 5 passes, stopping early when the
+/// windows stop changing or a pass finds no flutter.
 pub fn analyze(model: &Model, settings: &Settings) -> Result<Analysis> {
     settings.sweep.check()?;
     let bi = model.block_index(settings.mach)?;
@@ -399,7 +399,7 @@ pub fn outside_fit(an: &Analysis, k_table: &[f64]) -> Vec<String> {
             if f.k < k0 * (1.0 - 1e-9) {
                 return Some(format!("{at}, below the table's smallest k = {}: its aerodynamics are extrapolated (extend the table to lower k)", fmt_trim(k0)));
             }
-            if f.rigid {
+            if f.rigid_dominated {
                 return None;
             }
             let range = |(lo, hi): Window| format!("[{}, {}]", fmt_trim(lo), fmt_trim(hi));
@@ -551,12 +551,12 @@ pub(crate) fn refine_crossing(st: &Structure, sys: &System, sweep: &Sweep, (sa, 
         density: c.density,
         dynamic_pressure: c.dynamic_pressure(),
         frequency: r.p.im,
-        k: r.p.im * st.bref / c.velocity,
+        k: r.p.im * st.reference_length / c.velocity,
         mode: dominant_mode(st, &r.x),
         kind,
         branch,
         p: r.p,
-        rigid: st.rigid_dominated(&r.x),
+        rigid_dominated: st.rigid_dominated(&r.x),
     })
 }
 

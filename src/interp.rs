@@ -160,8 +160,8 @@ impl Interpolant {
             *out = DMatrix::zeros(self.q[i].nrows(), self.q[i].ncols());
         }
         let (a, b) = (self.q[i].as_slice(), self.q[i + 1].as_slice());
-        // (scaling by a real number is exact entry by entry, as the complex products by x + 0i
-        // were; the sums in the same order)
+        // (scaling by a real number entry by entry gives the complex product by x + 0i exactly;
+        // the sums in the same order)
         let lin = |z: C64, w: C64| C64::new(z.re * (1.0 - t) + w.re * t, z.im * (1.0 - t) + w.im * t);
         match &self.d2 {
             Some(d2) if (0.0..=1.0).contains(&t) => {

@@ -16,7 +16,7 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
             "mode_name": model.modes.get(f.mode).map(|m| m.name.clone()).unwrap_or_default(),
             "kind": match f.kind { CrossingKind::Onset => "onset", CrossingKind::Recovery => "recovery" },
             "branch": f.branch,
-            "rigid": f.rigid,
+            "rigid": f.rigid_dominated,
         })
     };
     let flutter: Vec<Value> = an.flutter.iter().map(point).collect();
@@ -151,7 +151,7 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
     }
     for f in &an.flutter {
         let kind = match f.kind { CrossingKind::Onset => "onset", CrossingKind::Recovery => "recovery" };
-        let _ = writeln!(s, "  {kind:8} V = {:.6}  rho = {:.6}  q = {:.6}  omega = {:.6} rad/s ({:.6} Hz)  k = {:.6}  mode {} ({}){}", f.velocity, f.density, f.dynamic_pressure, f.frequency, f.frequency / two_pi, f.k, f.mode, model.modes.get(f.mode).map(|m| m.name.as_str()).unwrap_or(""), if f.rigid { "  [rigid-body root: flight dynamics, not the flutter point]" } else { "" });
+        let _ = writeln!(s, "  {kind:8} V = {:.6}  rho = {:.6}  q = {:.6}  omega = {:.6} rad/s ({:.6} Hz)  k = {:.6}  mode {} ({}){}", f.velocity, f.density, f.dynamic_pressure, f.frequency, f.frequency / two_pi, f.k, f.mode, model.modes.get(f.mode).map(|m| m.name.as_str()).unwrap_or(""), if f.rigid_dominated { "  [rigid-body root: flight dynamics, not the flutter point]" } else { "" });
     }
     if !an.notes.is_empty() {
         let _ = writeln!(s, "\nNOTES");

@@ -121,8 +121,8 @@ fn misused_options_are_refused() {
     assert_eq!(std::fs::read(&op4).unwrap(), before, "the input was not touched");
 }
 
-/// An FLFACT value that is not a finite number is an error naming the card's line (it was
-/// dropped before), and a THRU count is bounded before the values are generated.
+/// An FLFACT value that is not a finite number is an error naming the card's line (not dropped
+/// silently), and a THRU count is bounded before the values are generated.
 #[test]
 fn flfact_values_are_numbers_and_thru_is_bounded() {
     for (i, (card, what)) in [("FLFACT,4,NaN", "FLFACT 4: value 1 \"NaN\" is not a finite number"), ("FLFACT,4,0.5,THRU,1.5,999999999999", "over the limit of 10000")].into_iter().enumerate() {

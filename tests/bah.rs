@@ -80,7 +80,7 @@ fn pade_roots_satisfy_the_transfer_function_form() {
     let st = flutter::Structure::new(&m);
     let fitp = flutterlab::fit::pade(&m, block, 4, None, None).unwrap();
     let c = flutter::Condition { velocity: 300.0, density: 1.225 };
-    let poles: Vec<f64> = fitp.betas.iter().map(|b| -b * c.velocity / st.bref).collect();
+    let poles: Vec<f64> = fitp.betas.iter().map(|b| -b * c.velocity / st.reference_length).collect();
     let sys = flutter::System::Pade { fit: fitp };
     let roots = sys.roots(&st, &c, None).unwrap();
     assert_eq!(sys.order(m.n()), 60);

@@ -109,7 +109,7 @@ fn closed_loop_pk_crossings_are_those_of_pade_4() {
     for (name, model) in [("flap section", &flap), ("Goland", &goland)] {
         let pk = flutter::analyze(model, &closed(model, Method::PK, Windows::Full, None)).unwrap();
         let pade = flutter::analyze(model, &closed(model, Method::Pade(4), Windows::Full, None)).unwrap();
-        let kinds = |an: &flutter::Analysis| an.flutter.iter().filter(|f| !f.rigid).map(|f| (f.kind, f.mode)).collect::<Vec<_>>();
+        let kinds = |an: &flutter::Analysis| an.flutter.iter().filter(|f| !f.rigid_dominated).map(|f| (f.kind, f.mode)).collect::<Vec<_>>();
         assert_eq!(kinds(&pk), kinds(&pade), "{name}: p-k crossings {:?}, Padé 4 {:?}", pk.flutter.iter().map(|f| f.velocity).collect::<Vec<_>>(), pade.flutter.iter().map(|f| f.velocity).collect::<Vec<_>>());
         for (a, b) in pk.flutter.iter().zip(&pade.flutter) {
             assert!(rel(a.velocity, b.velocity) < 1e-3, "{name}: p-k {} vs Padé 4 {}", a.velocity, b.velocity);

@@ -183,8 +183,8 @@ fn other_models_continuation_equals_the_full_solve() {
     let g = Goland { modes: 8, elements: 24, ei: 1.4e7, gj: 1.2e6, mass: 0.9, ..Default::default() }.model().unwrap();
     check_model(&g, g.aero[0].mach, Some(0.0015), "Goland 8 modes, other stiffness, rho 0.0015", 10);
     // (a = 0.1, mu = 60: a root rises from 10 rad/s below the real axis to Re p = +41 within
-    // one segment; the engine carried only a band of 0.1 omega_scale below the axis, and found
-    // it 7 points late)
+    // one segment; an engine that carried only a band of 0.1 omega_scale below the axis would
+    // find it 7 points late)
     for (a, mu, x, sigma) in [(-0.4, 10.0, 0.2, 0.4), (0.1, 60.0, 0.05, 0.4), (0.3, 40.0, 0.1, 0.8), (-0.1, 100.0, 0.02, 0.2), (0.2, 5.0, 0.3, 0.6)] {
         let t = flutterlab::examples::typical::TypicalSection { a, mu, x_theta: x, sigma, ..Default::default() }.model().unwrap();
         check_model(&t, t.aero[0].mach, None, &format!("typical section a {a} mu {mu} x_theta {x} sigma {sigma}"), 10);

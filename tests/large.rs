@@ -10,7 +10,7 @@ use flutterlab::examples::typical::TypicalSection;
 use flutterlab::flutter::{self, CrossingKind, Method, Windows};
 
 fn onsets(an: &flutter::Analysis) -> Vec<f64> {
-    an.flutter.iter().filter(|f| f.kind == CrossingKind::Onset && !f.rigid).map(|f| f.velocity).collect()
+    an.flutter.iter().filter(|f| f.kind == CrossingKind::Onset && !f.rigid_dominated).map(|f| f.velocity).collect()
 }
 
 /// 50 uncoupled copies, frequencies 5 % apart: the lowest onset is the single section's, the
@@ -32,8 +32,9 @@ fn uncoupled_copies_flutter_where_the_section_does() {
     }
 }
 
-/// Coupled by 1 % of Re Q (the case that once failed with a non-finite determinant): every
-/// method gives a flutter point, within 0.5 % of p-k and within 1 % of the uncoupled section.
+/// Coupled by 1 % of Re Q (the static divergence's determinant of 100 rows overflows: it is taken
+/// as its sign and log): every method gives a flutter point, within 0.5 % of p-k and within 1 %
+/// of the uncoupled section.
 #[test]
 fn weakly_coupled_copies_give_a_flutter_point_with_every_method() {
     let ts = TypicalSection::default();
@@ -53,7 +54,7 @@ fn weakly_coupled_copies_give_a_flutter_point_with_every_method() {
     assert!((d - 282.8).abs() <= 0.01 * 282.8, "divergence {d}");
 }
 
-/// The Goland wing with 100 modes (120 elements) flutters where the 12-mode model and the
+/// The Goland wing with 100 modes (120 elements) flutters where the 10-mode model and the
 /// published strip-theory result do (450 ft/s, 70 rad/s), with the default method and p-k.
 #[test]
 fn goland_with_100_modes_gives_the_published_flutter_point() {

@@ -141,8 +141,9 @@ fn a_light_section_gets_a_table_past_its_flutter_k() {
 
 /// A dynamic-pressure sweep from zero, as the page's sweep of that kind starts: at q_D = 0 every
 /// undamped root has g = 0 to round-off, which is no recovery when the air then damps it, and
-/// p-k's refinement of a crossing next to q_D = 0 must close (it failed with "the bracket did not
-/// close" on this section, one of a random study's, in no file of the repository). The point
+/// p-k's refinement of a crossing next to q_D = 0 must close (on this section, one of a random
+/// study's, in no file of the repository: next to zero a bracket closed to |x| tol alone never
+/// closes, see `numeric::brent`). The point
 /// (V, rho) of the velocity sweep's flutter lies on the dynamic-pressure sweep at that V: both
 /// sweeps must find it, p-k and non-Padé over full windows (one fit for both sweeps).
 #[test]

@@ -89,7 +89,7 @@ fn ha145b_auto_windows_within_half_a_percent_of_pk() {
 
 /// BAH at rho = 0.4: the flutter k (0.045) lies in the table's widest gap (0.001 to 0.05), where
 /// the tight window's parabola through 0.001, 0.05 and 0.1 and p-k's cubic spline are two
-/// different interpolations of the same three points (+0.62 % in V at Mach 0 before the exact
+/// different interpolations of the same three points (+0.62 % in V at Mach 0 without the exact
 /// point). The automatic fit passes through the table at the flutter k, interpolated as p-k
 /// interpolates it, so the two methods solve the same equation there.
 #[test]
@@ -149,9 +149,9 @@ fn the_automatic_fit_passes_through_the_interpolated_table_at_its_exact_k() {
 /// Where p-k has no flutter in the sweep (BAH, Mach 0.2, rho = 0.3, 60.6 to 1010 m/s; p-k's
 /// flutter is at 1097.8 m/s, just above) the automatic windows have none either. Their passes
 /// do not settle there: each moves the windows to a crossing of a fit tight elsewhere (k = 0.030,
-/// 0.72, 0.27), which the next pass, tight there, does not confirm; before, the twelfth pass's
-/// spurious onset at 64.7 m/s (k = 0.72, outside its windows [2, 4]) was the flutter point. With
-/// the sweep to 1200 m/s both find p-k's point.
+/// 0.72, 0.27), which the next pass, tight there, does not confirm, and the twelfth pass's
+/// spurious onset at 64.7 m/s (k = 0.72, outside its windows [2, 4]) must not be taken for the
+/// flutter point. With the sweep to 1200 m/s both find p-k's point.
 #[test]
 fn bah_auto_windows_report_no_flutter_where_pk_has_none() {
     let m = sample("bah-plane.json");
@@ -176,9 +176,9 @@ fn bah_auto_windows_report_no_flutter_where_pk_has_none() {
 
 /// The flap's closed loop at gain -0.4 (conditions in no file of the repository): a fit tight at
 /// the flutter k (0.22) gives an onset of the pitch root at 137 m/s, k = 0.72, far outside its
-/// windows, which a pass tight at 0.72 does not confirm; before, the passes cycled between the
-/// two and ended at +1.87 % in V, +3.04 % in omega from p-k. The refuted onset is left out and
-/// named in the notes, and the automatic windows land on p-k's point.
+/// windows, which a pass tight at 0.72 does not confirm (kept, it leaves the passes alternating
+/// between the two, ending +1.87 % in V, +3.04 % in omega from p-k). The refuted onset is left
+/// out and named in the notes, and the automatic windows land on p-k's point.
 #[test]
 fn closed_loop_auto_windows_leave_out_an_onset_a_tight_fit_refutes() {
     let m = sample("typical-section-flap.json");
@@ -192,9 +192,9 @@ fn closed_loop_auto_windows_leave_out_an_onset_a_tight_fit_refutes() {
 
 /// Goland's closed loop at gain -0.03, rho = 0.0012 slug/ft^3, 140.8 to 1266.9 ft/s (no file of
 /// the repository): p-k has the torsion-like root already unstable at the sweep's start and the
-/// bending root's onset at 495.96 ft/s. Before, the windows settled tight at the start's root
-/// (k = 2.05) and the automatic windows had no flutter point; now a second run of the passes
-/// without that root finds p-k's onset, and the start's root stays flagged as p-k flags it.
+/// bending root's onset at 495.96 ft/s. The first run of the passes settles tight at the start's
+/// root (k = 2.05) without a flutter point; a second run without that root finds p-k's onset,
+/// and the start's root stays flagged as p-k flags it.
 #[test]
 fn auto_windows_find_the_flutter_point_beside_a_root_unstable_at_the_start() {
     let g = sample("goland.json");

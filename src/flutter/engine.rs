@@ -1,40 +1,59 @@
 //! The sweep engine: the roots of a system at every sweep point, each root carried from the
 //! previous sweep point, or from the previous frame at the same point while a window is
-//! dragged, by Newton's method on the n x n bordered system ([`crate::numeric::Newton`]),
-//! with the full eigenproblem where a continuation is not to be trusted.
+//! dragged, by Newton's method on the n x n bordered system ([`crate::numeric::Newton`]); in a
+//! drag of one row's window, by the secular equation of that rank-one change
+//! ([`super::rankone`]); and by the full eigenproblem where a continuation is not to be trusted.
 //!
 //! # When the full eigenproblem runs
 //! The non-Padé quadratic in open loop is continued; the other systems (closed loop, Padé,
 //! minimum-state: their roots include actuator and lag states the n x n problem does not
-//! carry; p-k: its own k iteration per root) solve every point as before. A continued point
-//! is replaced by the full solve when any of these checks fails:
+//! carry; p-k: its own k iteration per root, [`sweep_points`]) solve every point by their own
+//! solve. The engine carries every root of the quadratic, not only the physical ones
+//! (Im p > -1e-6 omega_scale, the ones it reports), so that no root can enter the physical
+//! half-plane unseen between two full solves.
+//!
+//! Each root starts from its prediction: along the sweep, quadratic extrapolation over the last
+//! three points (linear over two when the third does not pair), the counterparts taken by index
+//! where the lists are aligned and paired otherwise, with its eigenvector extrapolated linearly;
+//! in a drag, the previous frame's root at the same point moved by what this frame changed at
+//! the previous points. From [`REUSE_FROM`] rows a root continued along the sweep starts with
+//! chord steps on its own factorization at the previous point ([`Newton::root_reusing`]). A
+//! continued point is replaced by the full solve when any of these checks fails:
 //! 1. **Convergence**: every carried root converges within [`CONTINUE_STEPS`] Newton steps.
 //! 2. **Reach**: each root lands nearer its prediction than [`CONTINUE_REACH`] of the distance
-//!    from the prediction to any root it could be taken for: the other carried roots'
-//!    predictions (every root is carried, see 5). Predictions are
-//!    linear extrapolations over the last two points (roots paired by proximity), or in a drag
-//!    the previous frame's root at the same point moved by what this frame changed at the two
-//!    previous points (quadratic extrapolation of that change; p, and the eigenvector in this
-//!    point's phase, which starts Newton's iteration).
+//!    from the prediction to the nearest other root's prediction, or its eigenvector identifies
+//!    it ([`identified`]: [`IDENTIFY_MAC`], [`PAIR_MARGIN`]).
 //! 3. **Eigenvector**: each root's eigenvector correlates with the one it continues (MAC at
 //!    least [`CONTINUE_MAC`]).
 //! 4. **Distinct roots**: no two carried roots converge onto one (within 1e-7 of their size).
-//! 5. **The count**: the engine carries every root of the quadratic, not only the physical
-//!    ones (Im p > -1e-6 omega_scale, the ones it reports), so that no root can enter the
-//!    physical half-plane unseen between two full solves: a band of roots just below the real
-//!    axis (0.1 omega_scale, as before 2026-12-17) missed a root of a typical section (a = 0.1,
-//!    mu = 60) that rose 1.5 to 1.8 rad/s a point from under the band to Re p = +41 between two
-//!    segment starts. Roots well below the axis (Im p under `-WATCH_BAND omega_scale`) are
-//!    followed to [`WATCH_TOL`]: they are watched, never reported, and a root that rises
-//!    above that line is continued to [`CONTINUE_TOL`] from there on.
-//! 6. **Safety interval**: the sweep is cut into equal segments of at most [`SAFETY_INTERVAL`]
-//!    points, and the first point of each is solved in full whatever the checks say. In a drag
-//!    (a sweep continued from the previous frame) one point per frame is, in turn (the audit:
-//!    frame f solves point f modulo the number of points), so that over as many frames as there
-//!    are points every point has been checked by the full eigenproblem. The segments between them are independent, and run on
-//!    several threads on a native build for models of [`PARALLEL_MIN_ROWS`] rows or more; a
-//!    drag on a smaller model (one thread) is one segment, so that a point whose continuation
-//!    from the frame fails falls back on the previous point rather than on a full solve.
+//!
+//! **Watched roots.** A root predicted, and last found, below its watch line
+//! `-WATCH_BAND max(|p|, omega_low)` (a tenth of its size below the real axis; omega_low the
+//! lowest in-vacuo frequency, for roots smaller than it) is damped too heavily to be near
+//! flutter: it is followed to [`WATCH_TOL`] only so that none rises unseen, is never reported,
+//! and is checked for convergence and distinctness alone (a watched root continued onto
+//! another's place leaves two roots on one, which check 4 refuses). One that converges above
+//! its line is taken on to [`CONTINUE_TOL`]. Along the sweep a watched root is solved again only
+//! as soon as its speed, times [`WATCH_SKIP_SAFETY`], could bring it to its line (at most
+//! [`WATCH_SKIP_MAX`] points later), and carried at its prediction in between.
+//!
+//! **Safety interval.** The sweep is cut into equal segments of at most [`SAFETY_INTERVAL`]
+//! points, and the first point of each is solved in full whatever the checks say. In a drag
+//! (a sweep continued from the previous frame) one point per frame is, in turn (the audit:
+//! frame f solves point f modulo the number of points), so that over as many frames as there
+//! are points every point has been checked by the full eigenproblem. The segments are
+//! independent, and run on several threads on a native build for models of
+//! [`PARALLEL_MIN_ROWS`] rows or more; a drag on a smaller model (one thread) is one segment, so
+//! that a point whose continuation from the frame fails falls back on the previous point rather
+//! than on a full solve.
+//!
+//! **The rank-one form.** A frame whose fit changed one row alone becomes the base of a drag on
+//! that row ([`super::rankone::Base`]); the next frames whose fit differs from the base's in that
+//! row alone take their roots from the secular equation at every point the base holds, and the
+//! points it refuses are continued from the frame as above (else solved in full). The audit of
+//! such a frame checks every reported root of its audit point by Newton's method on the
+//! quadratic (or, every [`super::rankone::WATCH_EVERY`]-th frame, against the full solve) to
+//! [`AUDIT_TOL`]; a point that fails takes the full solve's roots and leaves the base.
 //!
 //! The continued roots equal the full solve's to Newton's tolerance (tests/engine.rs compares
 //! the two at every sweep point and over random window perturbations, to 1e-9).
@@ -204,9 +223,10 @@ impl Engine {
 
     /// A drag's frame by the rank-one form ([`super::rankone`]) from the engine's base, when the
     /// fit changed the base's row alone; points the form refuses are continued from the frame
-    /// as before, and one point per frame (the audit) is solved in full and compared: a root
-    /// that differs by more than [`AUDIT_TOL`] drops that point from the base. None when there
-    /// is no base for this fit.
+    /// as in [`Engine::continued`] (else solved in full), and one point per frame (the audit) is
+    /// checked by Newton's method on the quadratic, or every `WATCH_EVERY`-th frame by the full
+    /// solve: a root that differs by more than [`AUDIT_TOL`] drops that point from the base. None
+    /// when there is no base for this fit.
     fn rank_one(&mut self, st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: &[Vec<Root>]) -> Option<Vec<Vec<Root>>> {
         let base = self.base.as_mut().filter(|b| b.params == params && b.serves(fit))?;
         let n = st.m.nrows();

@@ -25,7 +25,7 @@ impl<'a> KSolver<'a> {
         let n = st.m.nrows();
         let full = self.interp.eval(k);
         let q = square(&full, n);
-        let base = cplx(&st.m) + q * C64::new(0.5 * self.density * st.bref * st.bref / (k * k), 0.0);
+        let base = cplx(&st.m) + q * C64::new(0.5 * self.density * st.reference_length * st.reference_length / (k * k), 0.0);
         let kc = cplx(&st.k);
         let solve = |a: &DMatrix<C64>| -> Result<Vec<(C64, DVector<C64>)>> {
             let lu = a.clone().lu();
@@ -54,7 +54,7 @@ impl<'a> KSolver<'a> {
             match &st.control {
                 None => DMatrix::zeros(n, n),
                 Some(ctl) => {
-                    let f = ctl.h(C64::new(0.0, w)) * (0.5 * self.density * st.bref * st.bref / (k * k));
+                    let f = ctl.h(C64::new(0.0, w)) * (0.5 * self.density * st.reference_length * st.reference_length / (k * k));
                     ctl.loop_matrix(&full.column(ctl.surface).into_owned(), f)
                 }
             }
@@ -137,8 +137,8 @@ fn ksweep(ks: &KSolver, block: &AeroBlock) -> Result<KSweep> {
 
 fn point(st: &Structure, density: f64, k: f64, r: &Root, kind: CrossingKind, branch: usize) -> FlutterPoint {
     let w = r.p.im;
-    let v = w * st.bref / k;
-    FlutterPoint { velocity: v, density, dynamic_pressure: 0.5 * density * v * v, frequency: w, k, mode: dominant_mode(st, &r.x), kind, branch, p: C64::new(0.0, w), rigid: st.rigid_dominated(&r.x) }
+    let v = w * st.reference_length / k;
+    FlutterPoint { velocity: v, density, dynamic_pressure: 0.5 * density * v * v, frequency: w, k, mode: dominant_mode(st, &r.x), kind, branch, p: C64::new(0.0, w), rigid_dominated: st.rigid_dominated(&r.x) }
 }
 
 /// Run the k-method for a sweep.
@@ -165,7 +165,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
             let branch_params = res
                 .branches
                 .iter()
-                .map(|br| br.roots.iter().enumerate().map(|(j, r)| r.p.im * st.bref / res.grid[br.start + j]).collect())
+                .map(|br| br.roots.iter().enumerate().map(|(j, r)| r.p.im * st.reference_length / res.grid[br.start + j]).collect())
                 .collect();
             (res.branches, branch_params, flutter)
         }
@@ -191,7 +191,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
                     if ha > 0.0 && hb <= 0.0 {
                         let qs = brent(|q| Ok(h(&lowest(2.0 * q / (v * v))?).unwrap_or(1.0)), qa, q, ha, hb, REFINE_TOL)?;
                         if let Some(f) = lowest(2.0 * qs / (v * v))? {
-                            flutter.push(FlutterPoint { velocity: v, density: f.density, dynamic_pressure: qs, k: f.frequency * st.bref / v, ..f });
+                            flutter.push(FlutterPoint { velocity: v, density: f.density, dynamic_pressure: qs, k: f.frequency * st.reference_length / v, ..f });
                         }
                         break;
                     }

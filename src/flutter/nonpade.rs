@@ -22,7 +22,7 @@ pub(crate) fn quadratic_into(st: &Structure, fit: &NonPadeFit, c: &Condition, q:
         }
     }
     let h = 0.5 * c.density;
-    let b = st.bref;
+    let b = st.reference_length;
     let v = c.velocity;
     // each matrix in one pass down the columns (both column-major)
     let term = |out: &mut DMatrix<C64>, s: &DMatrix<f64>, c: &DMatrix<C64>, f: f64| {

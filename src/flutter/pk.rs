@@ -13,8 +13,8 @@ pub const PK_NEWTON_REACH: f64 = 0.02;
 /// in-vacuo frequency) farther than [`PK_NEWTON_REACH`] is still accepted when its
 /// eigenvector's MAC with the start's is at least this and it moved at most
 /// [`PK_IDENTIFY_REACH`] of |p|: the eigenvector identifies the root (at the first sweep point
-/// the air moves the in-vacuo starts by more than 2 %; the full eigenproblem, at order 2n for
-/// every such start, cost 60 % of a 100-mode sweep).
+/// the air moves the in-vacuo starts by more than 2 %, and the full eigenproblem at order 2n for
+/// every such start would be 60 % of a 100-mode sweep).
 pub const PK_IDENTIFY_MAC: f64 = 0.99;
 /// See [`PK_IDENTIFY_MAC`].
 pub const PK_IDENTIFY_REACH: f64 = 0.25;
@@ -125,7 +125,7 @@ pub(crate) fn pk_quadratic_into(st: &Structure, interp: &Interpolant, kfloor: f6
     // (the NASTRAN-95 spline interpolates Q^I / k itself, even in k: no floor)
     let even = interp.damping(k.max(0.0));
     let floor = (even.is_none() && k < kfloor).then(|| interp.eval(kfloor));
-    let fb = h * v * st.bref / if even.is_some() { 1.0 } else { ke };
+    let fb = h * v * st.reference_length / if even.is_some() { 1.0 } else { ke };
     let fk = h * v * v;
     for j in 0..n {
         for i in 0..n {
@@ -295,7 +295,7 @@ pub(crate) fn pk_iterate(st: &Structure, interp: &Interpolant, kfloor: f64, c: &
 /// [`pk_iterate`], with the shortcut of a cycling iteration (`cycles`) or every step taken.
 #[allow(clippy::too_many_arguments)]
 fn pk_iterate_steps(st: &Structure, interp: &Interpolant, kfloor: f64, c: &Condition, p0: C64, x0: Option<DVector<C64>>, exclude: &[C64], cycles: bool, factors: &mut Factors) -> Result<(Option<Root>, Option<Unsettled>)> {
-    let mut it = PkIterate { p: p0, x: x0, k: p0.im.max(0.0) * st.bref / c.velocity, last: None, dk: f64::NAN, factors: std::mem::take(factors), kf: f64::NAN, reuse: true, work: PkWork::default() };
+    let mut it = PkIterate { p: p0, x: x0, k: p0.im.max(0.0) * st.reference_length / c.velocity, last: None, dk: f64::NAN, factors: std::mem::take(factors), kf: f64::NAN, reuse: true, work: PkWork::default() };
     let r = it.iterate(st, interp, kfloor, c, exclude, cycles);
     *factors = std::mem::take(&mut it.factors);
     r
@@ -463,7 +463,7 @@ impl PkIterate {
 
     /// Take `r` as the current root; true when k and p settled.
     fn accept(&mut self, st: &Structure, c: &Condition, r: Root) -> bool {
-        let knew = r.p.im.max(0.0) * st.bref / c.velocity;
+        let knew = r.p.im.max(0.0) * st.reference_length / c.velocity;
         let moved = (r.p - self.p).norm();
         self.p = r.p;
         self.x = Some(r.x.clone());

@@ -83,7 +83,7 @@ struct Point {
 impl Base {
     /// The base of a drag on `row` from a frame whose roots (every root at every sweep point, as
     /// the engine carries them) belong to `fit`. A point whose roots are not 2n finite distinct
-    /// simple ones is left out (the engine solves it as before).
+    /// simple ones is left out (the engine continues it from the frame, else solves it in full).
     pub fn new(st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: &[Vec<Root>], row: usize) -> Base {
         let n = st.m.nrows();
         let mut newton = crate::numeric::Newton::new(n);
@@ -113,7 +113,7 @@ impl Base {
     pub fn sweep(&mut self, st: &Structure, fit: &NonPadeFit, sweep: &Sweep) -> Vec<Option<Vec<Root>>> {
         let n = st.m.nrows();
         let r = self.row;
-        let (b, scale) = (st.bref, st.omega_scale);
+        let (b, scale) = (st.reference_length, st.omega_scale);
         let dc: Vec<[C64; 3]> = (0..n).map(|k| [fit.c0[(r, k)] - self.fit[0][(r, k)], fit.c1[(r, k)] - self.fit[1][(r, k)], fit.c2[(r, k)] - self.fit[2][(r, k)]]).collect();
         let mut out = Vec::with_capacity(self.params.len());
         self.frames += 1;

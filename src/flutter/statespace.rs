@@ -77,7 +77,7 @@ pub(crate) fn rational_state<R: Rational + ?Sized>(fit: &R, st: &Structure, c: &
     let n = st.m.nrows();
     let ([a0, a1, a2], states) = fit.aero_states(n, None);
     let h = 0.5 * c.density;
-    let (b, v) = (st.bref, c.velocity);
+    let (b, v) = (st.reference_length, c.velocity);
     let qd = c.dynamic_pressure();
     let sq = |m: &DMatrix<f64>| m.view((0, 0), (n, n)).into_owned();
     let mb = &st.m - sq(a2) * (h * b * b);
@@ -110,7 +110,7 @@ pub(crate) fn rational_state<R: Rational + ?Sized>(fit: &R, st: &Structure, c: &
 fn plant<R: Rational + ?Sized>(fit: &R, st: &Structure, c: &Condition, col: usize) -> Plant {
     let n = st.m.nrows();
     let h = 0.5 * c.density;
-    let (b, v) = (st.bref, c.velocity);
+    let (b, v) = (st.reference_length, c.velocity);
     let ([a0, a1, a2], states) = fit.aero_states(n, Some(col));
     let sq = |m: &DMatrix<f64>| cplx(&m.view((0, 0), (n, n)).into_owned());
     let colv = |m: &DMatrix<f64>| DVector::from_fn(n, |i, _| C64::new(m[(i, col)], 0.0));
@@ -131,7 +131,7 @@ fn open_roots<R: Rational + ?Sized>(fit: &R, st: &Structure, c: &Condition) -> R
     let tol = 1e-6 * st.omega_scale;
     let a = rational_state(fit, st, c)?;
     let ps = eigen::real_state_eigenvalues(&a)?;
-    Ok(ps.into_iter().filter(|p| p.im > -tol).map(|p| Root { p, x: schur::null_vector(&open_transfer(st, c, p, &fit.eval(p * st.bref / c.velocity))) }).collect())
+    Ok(ps.into_iter().filter(|p| p.im > -tol).map(|p| Root { p, x: schur::null_vector(&open_transfer(st, c, p, &fit.eval(p * st.reference_length / c.velocity))) }).collect())
 }
 
 impl<R: Rational> FlutterSystem for R {

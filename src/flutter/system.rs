@@ -86,8 +86,9 @@ pub struct Structure {
     pub b: DMatrix<f64>,
     /// Stiffness.
     pub k: DMatrix<f64>,
-    /// Reference length.
-    pub bref: f64,
+    /// The reference length b of k = omega b / V (the data's `reference_length`; Nastran's
+    /// REFC / 2).
+    pub reference_length: f64,
     /// Frequency scale (largest in-vacuo frequency, rad/s, at least 1e-6).
     pub omega_scale: f64,
     /// Natural frequencies of the rows.
@@ -141,7 +142,7 @@ impl Structure {
         let omega = model.natural_frequencies();
         let omega_scale = model.omega_scale();
         let rigid = model.modes.iter().map(|m| m.kind == ModeKind::Rigid).collect();
-        Structure { m: model.mass.clone(), b: model.damping.clone(), k: model.stiffness.clone(), bref: model.reference_length, omega_scale, omega, control: None, rigid }
+        Structure { m: model.mass.clone(), b: model.damping.clone(), k: model.stiffness.clone(), reference_length: model.reference_length, omega_scale, omega, control: None, rigid }
     }
 }
 
@@ -208,7 +209,7 @@ impl System {
     pub fn transfer(&self, st: &Structure, c: &Condition, p: C64) -> DMatrix<C64> {
         let n = st.m.nrows();
         let qd = c.dynamic_pressure();
-        let s = p * st.bref / c.velocity;
+        let s = p * st.reference_length / c.velocity;
         let ncols = match &st.control {
             Some(ctl) => ctl.surface + 1,
             None => n,
@@ -225,7 +226,7 @@ impl System {
     /// plant with the actuator and the law (see [`Control::close`]).
     pub fn closed_state(&self, st: &Structure, ctl: &Control, c: &Condition) -> Result<DMatrix<C64>> {
         let n = st.m.nrows();
-        let (b, v) = (st.bref, c.velocity);
+        let (b, v) = (st.reference_length, c.velocity);
         let qd = c.dynamic_pressure();
         let [d0, d1, d2] = ctl.delta_rows();
         let na = ctl.actuator.states();

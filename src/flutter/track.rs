@@ -221,7 +221,7 @@ mod tests {
         pub(super) static TAKEN: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
     }
 
-    /// The greedy pairing with every pair scored (the tracking before its shortcut).
+    /// The greedy pairing with every pair scored (the tracking without its shortcut).
     fn track_greedy(points: Vec<Vec<Root>>, scale: f64) -> Vec<Branch> {
         let mut branches: Vec<Branch> = Vec::new();
         let mut active: Vec<usize> = Vec::new();

@@ -114,7 +114,7 @@ pub(crate) fn auto_analysis(model: &Model, block: &AeroBlock, st: &Structure, se
             }
         }
     }
-    let k0: Vec<String> = starts.iter().map(|&b| format!("{:.4}", an.branches[b].roots[0].p.im * st.bref / an.sweep.condition(an.sweep.from).velocity)).collect();
+    let k0: Vec<String> = starts.iter().map(|&b| format!("{:.4}", an.branches[b].roots[0].p.im * st.reference_length / an.sweep.condition(an.sweep.from).velocity)).collect();
     other.notes.push(format!(
         "automatic windows: {} root(s) already unstable at the sweep's start, judged by a pass with every window tight at their k there (k = {}); the flutter point and the other roots come from the passes tight at the flutter k, where the fit of those roots at the start extrapolates",
         starts.len(),
@@ -203,7 +203,7 @@ fn auto_passes(model: &Model, block: &AeroBlock, st: &Structure, settings: &Sett
         let next = root_windows(model, block, st, &sys, &cond, fp, &w)?;
         // the next exact point: the flutter k of this pass (kept when it is already exact to
         // AUTO_EXACT_TOL), from the second exact pass on by the secant of the last two
-        // (k_e -> k_F is a contraction: its slope was 0.03 to 0.08 on BAH)
+        // (k_e -> k_F is a contraction: its slope is 0.03 to 0.08 on BAH)
         let kf = auto_exact_k(block, settings, &an).filter(|_| !exact_refused);
         let next_exact = kf.map(|k| match (exact, last_exact) {
             (Some(e), _) if (e - k).abs() <= AUTO_EXACT_TOL * k => e,
@@ -370,7 +370,7 @@ fn local_onset(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64], br: 
         match crossing_kind(ga, gb) {
             Some(CrossingKind::Onset) => {
                 let f = refine_crossing(st, sys, sweep, (params[j], &a), (params[j + 1], &b), CrossingKind::Onset, 0)?;
-                if f.rigid {
+                if f.rigid_dominated {
                     return Ok(None);
                 }
                 return Ok(Some((f, Bracket { j, a, b })));
@@ -475,7 +475,7 @@ pub(crate) fn most_critical_root(an: &Analysis, st: &Structure, block: &AeroBloc
                 continue;
             }
             let s = an.param_of(b, j);
-            let k = r.p.im * st.bref / an.sweep.condition(s).velocity;
+            let k = r.p.im * st.reference_length / an.sweep.condition(s).velocity;
             if !(k >= k0 && k <= k1) {
                 continue;
             }
@@ -497,7 +497,7 @@ pub(crate) fn most_critical_root(an: &Analysis, st: &Structure, block: &AeroBloc
 /// middle, which the next pass then judges, resolved, stable or unstable. Otherwise the root
 /// with the largest g anywhere inside the table ([`most_critical_root`]).
 pub(crate) fn critical_search(an: &Analysis, st: &Structure, block: &AeroBlock, windows: &[Window], search: &mut Option<(DVector<C64>, f64, f64)>) -> Option<(f64, C64)> {
-    let kof = |r: &Root, s: f64| r.p.im * st.bref / an.sweep.condition(s).velocity;
+    let kof = |r: &Root, s: f64| r.p.im * st.reference_length / an.sweep.condition(s).velocity;
     let resolved = |r: &Root, s: f64| {
         let w = windows[dominant_row(&st.m, &r.x)];
         let k = kof(r, s);
@@ -551,7 +551,7 @@ pub(crate) fn critical_search(an: &Analysis, st: &Structure, block: &AeroBlock, 
 pub fn unstable_at_start(an: &Analysis, st: &Structure, ranges: &[Window]) -> Vec<usize> {
     let v0 = an.sweep.condition(an.sweep.from).velocity;
     let inside = |r: &Root| {
-        let k = r.p.im * st.bref / v0;
+        let k = r.p.im * st.reference_length / v0;
         ranges.get(dominant_mode(st, &r.x)).is_some_and(|w| k >= w.0 * (1.0 - 1e-9) && k <= w.1 * (1.0 + 1e-9))
     };
     if !an.branch_params.is_empty() {
@@ -587,7 +587,7 @@ pub(crate) fn unstable_root_at_start(an: &Analysis, st: &Structure, block: &Aero
 pub fn root_windows(model: &Model, block: &AeroBlock, st: &Structure, sys: &System, cond: &Condition, flutter: Option<C64>, previous: &[Window]) -> Result<Vec<Window>> {
     let n = model.n();
     let kt = &block.k;
-    let kof = |p: C64| p.im.max(0.0) * st.bref / cond.velocity;
+    let kof = |p: C64| p.im.max(0.0) * st.reference_length / cond.velocity;
     if let Some(pf) = flutter {
         return Ok(vec![tight_window(kt, kof(pf), kof(pf)); n]);
     }
