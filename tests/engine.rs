@@ -124,6 +124,9 @@ fn goland_and_typical_section_continuation_equals_the_full_solve() {
     check_model(&g, g.aero[0].mach, None, "Goland 12 modes", 10);
     let t = flutterlab::examples::typical::typical_section();
     check_model(&t, t.aero[0].mach, None, "typical section", 10);
+    // more reported roots than a rank-one frame's audit checks by Newton (engine::AUDIT_ROOTS)
+    let g = Goland { modes: 24, elements: 48, ..Default::default() }.model().unwrap();
+    check_model(&g, g.aero[0].mach, None, "Goland 24 modes", 4);
 }
 
 /// A small window move continues nearly every point from the previous frame.

@@ -51,8 +51,9 @@
 //! that row ([`super::rankone::Base`]); the next frames whose fit differs from the base's in that
 //! row alone take their roots from the secular equation at every point the base holds, and the
 //! points it refuses are continued from the frame as above (else solved in full). The audit of
-//! such a frame checks every reported root of its audit point by Newton's method on the
-//! quadratic (or, every [`super::rankone::WATCH_EVERY`]-th frame, against the full solve) to
+//! such a frame checks reported roots of its audit point by Newton's method on the quadratic (at
+//! most [`AUDIT_ROOTS`] a frame, the next ones in turn) or, every
+//! [`super::rankone::WATCH_EVERY`]-th frame, every root against the full solve, to
 //! [`AUDIT_TOL`]; a point that fails takes the full solve's roots and leaves the base.
 //!
 //! The continued roots equal the full solve's to Newton's tolerance (tests/engine.rs compares
@@ -112,6 +113,10 @@ pub struct EngineStats {
 /// The audit of a rank-one frame: every continued root lies within this (relative to its size,
 /// or to 1e-3 of the frequency scale near zero) of a root of the full solve.
 pub const AUDIT_TOL: f64 = 1e-9;
+
+/// The audit of a rank-one frame that is not a full solve's checks at most this many reported
+/// roots by Newton's method, each frame the next ones in turn.
+pub const AUDIT_ROOTS: usize = 16;
 
 /// The rows (of the first n) in which two fits' C0, C1 or C2 differ in the first n columns.
 fn changed_rows(a: &[DMatrix<C64>; 3], fit: &NonPadeFit, n: usize) -> Vec<usize> {
@@ -265,8 +270,14 @@ impl Engine {
                         }
                         ok
                     } else {
+                        // (at most AUDIT_ROOTS of them a frame, in turn: Newton factors the
+                        // n x n quadratic for each root, O(n^3), where the frame costs O(n^2) a
+                        // point)
                         newton.load(&quad);
-                        let ok = m.iter().filter(|r| r.p.im > -tol).all(|r| newton.root_loaded(r.p, &r.x, CONTINUE_TOL, CONTINUE_STEPS).is_some_and(|(p, _, _)| near(p, r.p)));
+                        let reported: Vec<&Root> = m.iter().filter(|r| r.p.im > -tol).collect();
+                        let turns = reported.len().div_ceil(AUDIT_ROOTS).max(1);
+                        let turn = (audits / super::rankone::WATCH_EVERY) % turns;
+                        let ok = reported.iter().skip(turn).step_by(turns).all(|r| newton.root_loaded(r.p, &r.x, CONTINUE_TOL, CONTINUE_STEPS).is_some_and(|(p, _, _)| near(p, r.p)));
                         if !ok {
                             let Ok(f) = full(&quad) else {
                                 self.newton = Some(newton);
