@@ -1,3 +1,4 @@
+import { forWorker } from './loading.js';
 import { note } from './store.js';
 // The page's side of the workers. `Rpc` is one worker with promise calls. `Live` sends the
 // page's intents to the live worker: one apply in flight, and what arrives meanwhile waits as
@@ -153,7 +154,7 @@ export class Table {
   /** The worker (a fresh one when it was ended) opens the data set. */
   reopen() {
     if (!this.rpc.started) this.rpc.start();
-    this.opened = this.rpc.call('open', this.source).catch(() => null);
+    this.opened = this.rpc.call('open', forWorker(this.source)).catch(() => null);
   }
   /** Stop now and forget the data set (`cancel`, and no worker reopens it until `open`). */
   halt() {

@@ -13,9 +13,20 @@ export async function fetchSample(file) {
 export async function sourceOfFiles(list, maxBytes) {
   const big = Array.from(list).find((f) => f.size > maxBytes);
   if (big) throw new Error(`${big.name}: larger than the limit of ${maxBytes / 2 ** 20} MB for one file`);
-  const files = await Promise.all(Array.from(list, async (f) => ({ name: f.name, text: await f.text() })));
+  const files = await Promise.all(Array.from(list, async (f) => ({ name: f.name, text: await f.text(), file: f })));
   const c = classify(files);
   if (c.kind === 'error') throw new Error(c.message);
-  if (c.kind === 'json') return { kind: 'json', text: c.file.text, name: c.file.name };
-  return { kind: 'nastran', map: c.map, bdf: c.bdf, op4: c.op4, f06: c.f06 };
+  const byName = new Map(files.map((f) => [f.name, f.file]));
+  // (the files themselves travel to the workers, `forWorker`)
+  if (c.kind === 'json') return { kind: 'json', text: c.file.text, name: c.file.name, blobs: { [c.file.name]: byName.get(c.file.name) } };
+  return { kind: 'nastran', map: c.map, bdf: c.bdf, op4: c.op4, f06: c.f06, blobs: Object.fromEntries(Object.keys(c.map).map((n) => [n, byName.get(n)])) };
+}
+
+/** A source as it is posted to a worker: a user's files go as the files (a structured clone of
+ *  a File is a handle; of its 30 MB text, a 100 ms copy on the page's thread), which the worker
+ *  reads (worker.js `texts`). */
+export function forWorker(src) {
+  if (!src.blobs || Object.values(src.blobs).some((b) => !b)) return src;
+  const { text, map, ...rest } = src;
+  return rest;
 }

@@ -12,7 +12,7 @@ import { wireExports } from './exports.js';
 import { FitEntry } from './fit-entry.js';
 import { makeSummary } from './summary.js';
 import { makeTable, tableKeys, rationalKeys, windowKeys, refKey, liveKey } from './table.js';
-import { fetchSample, sourceOfFiles } from './loading.js';
+import { fetchSample, sourceOfFiles, forWorker } from './loading.js';
 import { fillSweepForm, sweepIntent } from './sweep-form.js';
 import { makeControlPanel } from './control-panel.js';
 import { makeLink, readLink, SHARE_DATA_LIMIT } from './share.js';
@@ -178,7 +178,7 @@ async function open(source, sample, posted = null) {
   try {
     // (an open posted earlier, {res, at}, counts from when it was posted)
     const t0 = performance.now();
-    const { res, at } = posted ? await posted : { res: await rpc.call('open', source), at: t0 };
+    const { res, at } = posted ? await posted : { res: await rpc.call('open', forWorker(source)), at: t0 };
     adopt(res, source);
     store.ms = performance.now() - at;
     store.workerMs = NaN;
@@ -292,7 +292,7 @@ function wire() {
   // a load that takes long can be stopped: the worker is ended and what was open comes back
   $('load-cancel').addEventListener('click', () => {
     rpc.restart();
-    if (store.source) rpc.call('open', store.source).then((res) => { adopt(res, store.source); }).catch((e) => showError(e.message));
+    if (store.source) rpc.call('open', forWorker(store.source)).then((res) => { adopt(res, store.source); }).catch((e) => showError(e.message));
   });
   $('table-cancel').addEventListener('click', () => { table.cancel(); settler.clear(); });
   wireExports($, rpc);

@@ -83,6 +83,17 @@ export class Strips {
     // new rows: a drag on the old ones has ended
     this.holding.clear();
     this.root.replaceChildren();
+    // a strip is painted only while it is in view (or near it): a 100-mode model's strips,
+    // painted at once, were one task of 30 ms and a hundred canvases for the compositor
+    if (this.seen) this.seen.disconnect();
+    this.seen = typeof IntersectionObserver === 'function' ? new IntersectionObserver((entries) => {
+      for (const e of entries) {
+        const i = this.rows.findIndex((r) => r.canvas === e.target);
+        if (i < 0) continue;
+        this.rows[i].visible = e.isIntersecting;
+        if (e.isIntersecting && this.rows[i].stale) this.drawRow(i);
+      }
+    }, { rootMargin: '200px 0px' }) : null;
     this.rows = modes.map((m, i) => {
       const el = document.createElement('div');
       el.className = 'strip';
@@ -125,6 +136,9 @@ export class Strips {
         });
       }
       this.attachPointer(i, row);
+      // (in view unless the observer says otherwise; its first report follows the first layout)
+      row.visible = i < 12 || !this.seen;
+      if (this.seen) this.seen.observe(row.canvas);
       return row;
     });
     this.rows.forEach((_, i) => this.sync(i));
@@ -250,6 +264,8 @@ export class Strips {
   paintRow(i) {
     const row = this.rows[i];
     if (!row) return;
+    if (!row.visible) { row.stale = true; return; }
+    row.stale = false;
     const c = row.canvas;
     const dpr = window.devicePixelRatio || 1;
     const w = row.w || 300, h = row.h || 28;

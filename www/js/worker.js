@@ -105,9 +105,20 @@ function computeAhead(seen, fit) {
   }
 }
 
+/** A source with its files' texts (the page posts a user's files, not their texts:
+ *  loading.js `forWorker`). */
+async function texts(src) {
+  if (!src.blobs) return src;
+  const named = Object.fromEntries(await Promise.all(Object.entries(src.blobs).map(async ([n, b]) => [n, await b.text()])));
+  return src.kind === 'json' ? { ...src, text: named[src.name] } : { ...src, map: named };
+}
+
 const ops = {
   hello: () => ({ version: version(), maxFileBytes: maxFileBytes() }),
-  open: (src) => open(() => (src.kind === 'json' ? Session.fromJson(src.text, src.name) : src.kind === 'lab' ? Session.fromLab(src.params) : Session.fromNastran(src.map, src.bdf, src.op4, src.f06))),
+  open: async (given) => {
+    const src = await texts(given);
+    return open(() => (src.kind === 'json' ? Session.fromJson(src.text, src.name) : src.kind === 'lab' ? Session.fromLab(src.params) : Session.fromNastran(src.map, src.bdf, src.op4, src.f06)));
+  },
   // the time of the apply in the worker travels with its result (the page shows it beside the
   // round trip; `ahead_ms` when it was computed ahead)
   apply: (intent, fit, moving) => {
