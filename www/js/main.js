@@ -127,12 +127,12 @@ async function makeShareLink(seq) {
   const latest = () => seq === store.shareSeq;
   if (!store.view) return;
   // a user's data set travels in share links as the flutter-aero/1 text the core writes
-  if (!store.sample && store.dataText == null && store.source) {
-    const text = await rpc.call('toJson');
+  if (!store.sample && store.dataPacked === undefined && store.source) {
+    const packed = await rpc.call('packed', SHARE_DATA_LIMIT);
     if (!latest()) return;
-    store.dataText = text;
+    store.dataPacked = packed;
   }
-  const l = await makeLink({ state: store.view.state, units: store.system, sample: store.sample || null, data: store.dataText, name: store.source && (store.source.name || store.source.bdf || store.source.op4), lab: store.labParams });
+  const l = await makeLink({ state: store.view.state, units: store.system, sample: store.sample || null, packed: store.dataPacked, name: store.source && (store.source.name || store.source.bdf || store.source.op4), lab: store.labParams });
   if (!latest()) return;
   $('share-link').href = l.href;
   $('share-note').textContent = l.embedded ? '' : `your data set is over ${SHARE_DATA_LIMIT / 1024} KB deflated: the link names ${l.name}, which the reader opens to see this view`;
@@ -208,7 +208,7 @@ function adopt(res, source) {
   store.error = '';
   store.source = source;
   // (its text for share links is asked for when a link is made)
-  store.dataText = null;
+  store.dataPacked = undefined;
   // the lab's parameters hold while its own data set is open
   if (!(source.name === 'typical-section (lab)')) store.labParams = null;
   store.pk = null;

@@ -100,8 +100,16 @@ function drawPlots() {
   plots.locus.opts.xlabel = `Re p (1/s); labels and arrows: ${byQ ? 'q_D' : 'V'} (${conv(1)[1]}) increasing`;
   plots.locus.setData([...g.loc, ...live.loc], fp ? [{ x: 0, y: fp.frequency, label: 'flutter', color: '#000' }] : []);
   lastLive = live;
-  for (const p of ['vg', 'vf', 'locus']) plots[p].draw();
+  // (a large model's plots, once they have taken PLOTS_FRAME_MS of this frame, are drawn in the
+  // frames after it, each in a redraw pass of its own: a hundred modes' three plots at once were
+  // one task of 60 ms)
+  const t0 = performance.now();
+  for (const p of ['vg', 'vf', 'locus']) {
+    if (performance.now() - t0 > PLOTS_FRAME_MS) requestAnimationFrame(() => plots[p].request());
+    else plots[p].draw();
+  }
 }
+const PLOTS_FRAME_MS = 12;
 
 /** The fit-quality curves of entry Q_ij (from the live worker) into the fit plot. */
 export function setFitCurves(c, errEl) {

@@ -14,7 +14,7 @@ export const SHARE_DATA_LIMIT = 64 * 1024;
  *  thread: a 4.5 MB data set deflated at once is a 300 ms task), and the deflate stops as soon as
  *  the output is over the limit. */
 const DEFLATE_SLICE = 1 << 17;
-async function deflateUpTo(text, limit) {
+export async function deflateUpTo(text, limit) {
   const cs = new CompressionStream('deflate-raw');
   const writer = cs.writable.getWriter();
   const reader = cs.readable.getReader();
@@ -49,9 +49,6 @@ async function deflateUpTo(text, limit) {
   for (const c of chunks) { out.set(c, at); at += c.length; }
   return out;
 }
-/** The last data set's deflated text (a view changes far more often than its data set). */
-let packedFor = null;
-let packed = null;
 
 async function pipe(bytes, stream) {
   const out = new Blob([bytes]).stream().pipeThrough(stream);
@@ -70,18 +67,14 @@ function unb64url(s) {
   return Uint8Array.from(bin, (c) => c.charCodeAt(0));
 }
 
-/** The link of a view: {sample} or {data (the model's JSON text), name}, state, units. */
+/** The link of a view: {sample} or {packed (the model's JSON text deflated by `deflateUpTo`,
+ *  null when it is over SHARE_DATA_LIMIT) or data (that text), name}, state, units. */
 export async function makeLink(view) {
   const body = { v: 1, state: view.state, units: view.units };
   if (view.lab) body.lab = view.lab;
   if (view.sample) body.sample = view.sample;
   else {
-    if (packedFor !== view.data) {
-      const text = view.data;
-      const bytes = await deflateUpTo(text, SHARE_DATA_LIMIT);
-      packedFor = text;
-      packed = bytes;
-    }
+    const packed = view.packed !== undefined ? view.packed : await deflateUpTo(view.data, SHARE_DATA_LIMIT);
     if (packed) body.data = b64url(packed);
     body.name = view.name;
   }

@@ -2,6 +2,7 @@
 // and receives {id, ok: true, value} or {id, ok: false, error}. Every rule lives in Rust; this
 // file passes intents in and results out, and decides when a drag's next step is computed
 // ahead (below).
+import { deflateUpTo } from './share.js';
 import init, { Session, lastPanic, version, maxFileBytes, labDefaults, labExact, labStudy } from '../pkg/flutterlab.js';
 
 // the compiled module: the page compiles it once (js/boot.js) and boots every worker
@@ -171,6 +172,9 @@ const ops = {
   mapLine: (row, a, state) => at(state).windowMapLine(row, a),
   report: (what) => (what === 'csv' ? need().reportCsv() : need().reportJson()),
   toJson: () => need().toJson(),
+  // the data set's text for a share link, deflated here (a 100-mode model's 30 MB text would be a
+  // 100 ms copy into the page), or null once it is over the link's limit
+  packed: (limit) => deflateUpTo(need().toJson(), limit),
   // the typical-section lab: the generator's defaults, the exact point and the study (its data
   // set opens through `open` with {kind: 'lab', params})
   labDefaults: () => labDefaults(),
