@@ -103,17 +103,21 @@ pub fn newton_root(q: &Quadratic, p0: C64, v: &DVector<C64>) -> Option<(C64, DVe
 /// The workspace is the calling thread's own, kept between calls (p-k calls this for every root
 /// at every k iteration).
 pub fn newton_root_to(q: &Quadratic, p0: C64, v: &DVector<C64>, tol: Option<f64>) -> Option<(C64, DVector<C64>)> {
+    with_workspace(q.m.nrows(), |work| work.root(q, p0, v, tol.unwrap_or(NEWTON_TOL), 30).map(|(p, x, _)| (p, x)))
+}
+
+/// `f` on the calling thread's Newton workspace for n rows (made once per thread and size).
+fn with_workspace<R>(n: usize, f: impl FnOnce(&mut Newton) -> R) -> R {
     thread_local! {
         static WORK: std::cell::RefCell<Option<Newton>> = const { std::cell::RefCell::new(None) };
     }
     WORK.with(|w| {
         let mut w = w.borrow_mut();
-        let n = q.m.nrows();
         let work = match w.as_mut() {
             Some(x) if x.size() == n => x,
             _ => w.insert(Newton::new(n)),
         };
-        work.root(q, p0, v, tol.unwrap_or(NEWTON_TOL), 30).map(|(p, x, _)| (p, x))
+        f(work)
     })
 }
 
@@ -121,16 +125,7 @@ pub fn newton_root_to(q: &Quadratic, p0: C64, v: &DVector<C64>, tol: Option<f64>
 /// call for this root, at an earlier k iteration of p-k, say: [`Newton::root_reusing`]), which
 /// it leaves holding this call's last factorization.
 pub fn newton_root_reusing(q: &Quadratic, p0: C64, v: &DVector<C64>, tol: f64, factors: &mut Factors) -> Option<(C64, DVector<C64>)> {
-    thread_local! {
-        static WORK: std::cell::RefCell<Option<Newton>> = const { std::cell::RefCell::new(None) };
-    }
-    WORK.with(|w| {
-        let mut w = w.borrow_mut();
-        let n = q.m.nrows();
-        let work = match w.as_mut() {
-            Some(x) if x.size() == n => x,
-            _ => w.insert(Newton::new(n)),
-        };
+    with_workspace(q.m.nrows(), |work| {
         work.load(q);
         work.swap_factors(factors);
         let r = work.root_reusing(p0, v, tol, 30).map(|(p, x, _)| (p, x));
