@@ -348,6 +348,20 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
         let kind = SweepKind::parse(kind).ok_or_else(|| Error::Settings(format!("--sweep {kind:?}: expected velocity or dynamic-pressure")))?;
         s.sweep = default.with_kind(kind, model.density.unwrap_or(default.density));
     }
+    // each sweep takes the one fixed quantity of its kind: the other would not take effect
+    let data_velocity = model.sweep.as_ref().and_then(|sw| sw.velocity).or(model.velocity);
+    match s.sweep.kind {
+        SweepKind::Velocity if a.vals.contains_key("--velocity") => {
+            return Err(Error::Settings("--velocity is the fixed velocity of a dynamic-pressure sweep (--sweep dynamic-pressure); a velocity sweep runs from --from to --to at its --density".into()));
+        }
+        SweepKind::DynamicPressure if a.vals.contains_key("--density") => {
+            return Err(Error::Settings("--density is the density of a velocity sweep; a dynamic-pressure sweep runs at the fixed --velocity, its density 2 q / V^2 at each q".into()));
+        }
+        SweepKind::DynamicPressure if !a.vals.contains_key("--velocity") && data_velocity.is_none() => {
+            return Err(Error::Settings("a dynamic-pressure sweep runs at a fixed velocity, and the data gives none: give --velocity V (in the data's units)".into()));
+        }
+        _ => {}
+    }
     if let Some(d) = a.num("--density")? {
         s.sweep.density = d;
     }
@@ -424,7 +438,8 @@ pub fn run(args: &[String]) -> Result<String> {
                         v["file"] = serde_json::Value::String(path.to_string());
                         Ok(format!("{v}\n"))
                     },
-                    |path, e| format!("{}\n", serde_json::json!({"file": path, "error": e.to_string()})),
+                    // (the case's own options with its error: a batch's line names the case)
+                    |path, e| format!("{}\n", serde_json::json!({"file": path, "error": e.to_string(), "mach": a.num("--mach").ok().flatten(), "density": a.num("--density").ok().flatten()})),
                     "their lines carry \"error\"",
                 ),
                 ([p], false) => {
@@ -535,10 +550,16 @@ pub fn run(args: &[String]) -> Result<String> {
             if let Some(ks) = a.list("--k")? {
                 let m = a.num("--mach")?.unwrap_or(0.0);
                 opts.mach_k = Some(ks.into_iter().map(|k| (m, k)).collect());
+            } else if a.vals.contains_key("--mach") {
+                return Err(Error::Settings("--mach is the Mach number of the --k list; give --k too (a deck's MKAERO cards give both)".into()));
             }
             let model = nastran::import(bdf.as_deref(), op4, f06.as_deref(), &files, &opts)?;
             write_file(out, &model.to_json_string())?;
-            Ok(format!("wrote {out}: {} modes, {} aero block(s)\n", model.ncols(), model.aero.len()))
+            let density = match model.density {
+                Some(_) => String::new(),
+                None => format!("; no density (the deck's AERO RHOREF or --rhoref): an analysis takes sea level in the data's units, {:.5e} {}, unless given --density", model.sea_level_density(), model.density_unit()),
+            };
+            Ok(format!("wrote {out}: {} modes, {} aero block(s){density}\n", model.ncols(), model.aero.len()))
         }
         "generate" => {
             let sub = args.get(1).map(String::as_str).unwrap_or("");

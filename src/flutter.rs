@@ -202,7 +202,7 @@ pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windo
 /// flutter velocity the previous pass found, for at most 5 passes, stopping early when the
 /// windows stop changing or a pass finds no flutter.
 pub fn analyze(model: &Model, settings: &Settings) -> Result<Analysis> {
-    settings.sweep.check()?;
+    settings.sweep.check_for(model)?;
     let bi = model.block_index(settings.mach)?;
     let block = &model.aero[bi];
     if settings.method == Method::K {

@@ -227,6 +227,42 @@ impl Model {
     pub fn metres_per_length(&self) -> f64 {
         crate::units::metres_per(self.length())
     }
+    /// The unit of a density in the data's units: kg/m^3, or lbf s^2 per L^4 for US data with
+    /// length L: a slug per cubic foot in feet, a slinch per cubic inch in inches.
+    pub fn density_unit(&self) -> String {
+        match (self.units, self.length()) {
+            (Units::SI, _) => "kg/m^3".into(),
+            (Units::US, "ft") => "slug/ft^3".into(),
+            (Units::US, "in") => "slinch/in^3".into(),
+            (Units::US, l) => format!("lbf s^2/{l}^4"),
+        }
+    }
+    /// Sea level's density (ISA) in the data's units.
+    pub fn sea_level_density(&self) -> f64 {
+        let l = self.metres_per_length();
+        match self.units {
+            Units::SI => crate::units::SEA_LEVEL_DENSITY,
+            Units::US => crate::units::SEA_LEVEL_DENSITY * l.powi(4) / crate::units::LBF,
+        }
+    }
+    /// A sweep's density is in the data's units: refused, naming the unit, when it lies outside
+    /// [`crate::units::DENSITY_RANGE`] times sea level or more than
+    /// [`crate::units::DENSITY_FROM_OWN`] from the data's own density.
+    pub fn check_density(&self, rho: f64) -> Result<()> {
+        let (sl, unit) = (self.sea_level_density(), self.density_unit());
+        let r = rho / sl;
+        let (lo, hi) = crate::units::DENSITY_RANGE;
+        if !(r >= lo && r <= hi) {
+            return Err(Error::Settings(format!("density {rho} is {r:.3e} times sea level in the data's units ({unit}, sea level {sl:.5e}): give the density in {unit}")));
+        }
+        if let Some(own) = self.density {
+            let f = rho / own;
+            if !(f <= crate::units::DENSITY_FROM_OWN && f >= 1.0 / crate::units::DENSITY_FROM_OWN) {
+                return Err(Error::Settings(format!("density {rho} is {f:.3e} times the data's own ({own} {unit}): give the density in {unit}")));
+            }
+        }
+        Ok(())
+    }
     /// Number of structural plus rigid modes (rows of Q).
     pub fn n(&self) -> usize {
         self.mass.nrows()

@@ -468,8 +468,9 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
     let mut pair_card: Vec<(String, usize)> = Vec::new();
     let mut refc = opts.refc;
     let mut rhoref = opts.rhoref;
-    // where REFC came from, for messages
+    // where REFC and RHOREF came from, for messages
     let mut refc_at: Option<(String, usize)> = None;
+    let mut rhoref_at: Option<(String, usize)> = None;
     let mut sweep = None;
     if let Some(bdf) = bdf {
         let cards = read_bulk(bdf, files)?;
@@ -526,6 +527,7 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
                             return Err(nerr(&c.file, c.line, format!("AERO: field 5 (RHOREF) = {r} must be > 0")));
                         }
                         rhoref = Some(r);
+                        rhoref_at = Some((c.file.clone(), c.line));
                     }
                 }
                 _ => {}
@@ -536,8 +538,23 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
     // what the messages about the deck as a whole name: the deck, else the OUTPUT4 file
     let deck = bdf.unwrap_or(op4);
     let whole = |m: String| Error::Nastran { file: deck.to_string(), line: None, message: m };
+    // an option the deck overrides would not take effect: refused
+    for (given, at, card, option) in [(opts.refc, &refc_at, "REFC", "--refc"), (opts.rhoref, &rhoref_at, "RHOREF", "--rhoref")] {
+        if let (Some(x), Some((f, l))) = (given, at) {
+            return Err(nerr(f, *l, format!("AERO gives {card}, which {option} {x} would replace: {option} is for an OUTPUT4 file without an AERO card (leave it out, or edit the card)")));
+        }
+    }
+    if opts.mach_k.is_some() && !pairs.is_empty() {
+        let (f, l) = &pair_card[0];
+        return Err(nerr(f, *l, "the MKAERO cards give the (Mach, k) list, which --k and --mach would replace: they are for an OUTPUT4 file without MKAERO cards (leave them out)"));
+    }
     if pairs.is_empty() {
         pairs = opts.mach_k.clone().unwrap_or_default();
+        // the list gives the k of the OUTPUT4 matrices in their order: increasing, each once (a
+        // list out of order would pair the matrices with other k)
+        if let Some(j) = (1..pairs.len()).find(|&j| !(pairs[j].1 > pairs[j - 1].1)) {
+            return Err(Error::Settings(format!("--k: k {} = {} is not above k {} = {}: the list gives the k of the OUTPUT4 matrices in their order, increasing, each once", j + 1, pairs[j].1, j, pairs[j - 1].1)));
+        }
         pair_card = vec![(deck.to_string(), 0); pairs.len()];
     }
     if pairs.is_empty() {

@@ -24,6 +24,9 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
     let div = |d: &crate::flutter::DivergencePoint| json!({"velocity": d.velocity, "density": d.density, "dynamic_pressure": d.dynamic_pressure, "mode": d.mode});
     let divergence: Vec<Value> = an.divergence.iter().map(div).collect();
     let root_divergence: Vec<Value> = an.root_divergence.iter().map(div).collect();
+    // how far the sweep looked (a null flutter point means none up to there)
+    let end = an.sweep.condition(an.sweep.to);
+    let searched_to = json!({"velocity": end.velocity, "dynamic_pressure": end.dynamic_pressure()});
     json!({
         "method": an.method.name(),
         "mach": an.mach,
@@ -43,6 +46,7 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
         },
         "flutter": flutter,
         "flutter_point": flutter_point,
+        "searched_to": searched_to,
         "divergence": divergence,
         "root_divergence": root_divergence,
         "divergence_warnings": crate::flutter::divergence_disagreements(an),
@@ -146,8 +150,9 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
         }
     }
     let _ = writeln!(s, "\nFLUTTER POINTS");
-    if an.flutter.is_empty() {
-        let _ = writeln!(s, "  none in the sweep range");
+    if an.flutter_point().is_none() {
+        let c = an.sweep.condition(an.sweep.to);
+        let _ = writeln!(s, "  no flutter point up to V = {:.6} (q = {:.6}), the end of the sweep", c.velocity, c.dynamic_pressure());
     }
     for f in &an.flutter {
         let kind = match f.kind { CrossingKind::Onset => "onset", CrossingKind::Recovery => "recovery" };

@@ -15,6 +15,19 @@ pub const SLUG: f64 = LBF / FT;
 /// Metres per second per knot (exact: 1852 m per hour).
 pub const KNOT: f64 = 1852.0 / 3600.0;
 
+/// The sea-level density of the International Standard Atmosphere, kg/m^3.
+pub const SEA_LEVEL_DENSITY: f64 = 1.225;
+
+/// A density is questioned outside this range of multiples of sea level in the data's units
+/// (the flight envelope reaches about 1e-3, heavy-gas and pressurized tunnels about 10, water
+/// 816): a density given in another system's units lies outside it (SI on inch data is 1.1e7
+/// times sea level, inch on SI data 9e-8).
+pub const DENSITY_RANGE: (f64, f64) = (1e-4, 1e3);
+
+/// A density more than this factor from the data's own (either way) is questioned: SI on foot
+/// data is 515 times, foot on SI data 1/515.
+pub const DENSITY_FROM_OWN: f64 = 100.0;
+
 /// Metres per stored length unit: `m`, `ft` or `in`.
 pub fn metres_per(length_unit: &str) -> f64 {
     match length_unit {

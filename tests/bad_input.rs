@@ -121,6 +121,56 @@ fn misused_options_are_refused() {
     assert_eq!(std::fs::read(&op4).unwrap(), before, "the input was not touched");
 }
 
+/// An option that would not take effect is refused, naming it and why: the fixed quantity of
+/// the other kind of sweep, a dynamic-pressure sweep without a velocity (it ran at V = 1 and
+/// listed a recovery at rho = 63,033), an import option the deck's own card overrides, and a k
+/// list out of order or with a k twice (the OUTPUT4 matrices would be paired with other k).
+#[test]
+fn options_that_would_not_take_effect_are_refused() {
+    let bah = concat!(env!("CARGO_MANIFEST_DIR"), "/www/data/bah-plane.json");
+    refused(&["analyze", bah, "--velocity", "300"], &["--velocity", "dynamic-pressure sweep"]);
+    refused(&["analyze", bah, "--sweep", "dynamic-pressure"], &["dynamic-pressure sweep", "--velocity"]);
+    refused(&["analyze", bah, "--sweep", "dynamic-pressure", "--velocity", "300", "--density", "1.2"], &["--density", "velocity sweep"]);
+    // (the same sweep with its velocity runs)
+    let (code, err, _) = run(&["analyze", bah, "--sweep", "dynamic-pressure", "--velocity", "300"]);
+    assert_eq!(code, Some(0), "{err}");
+    let (bdf, op4, f06) = (format!("{BAH}/bah_plane_qhh.bdf"), format!("{BAH}/bah_plane_qhh.op4"), format!("{BAH}/bah_plane_qhh.f06"));
+    refused(&["import", "nastran", "--bdf", &bdf, "--op4", &op4, "--f06", &f06, "--refc", "8", "-o", &out()], &["aero_bah.inc:", "AERO gives REFC", "--refc 8"]);
+    refused(&["import", "nastran", "--bdf", &bdf, "--op4", &op4, "--f06", &f06, "--k", "0.1,0.2", "-o", &out()], &["bah_plane_qhh.bdf:", "MKAERO", "--k"]);
+    refused(&["import", "nastran", "--op4", &op4, "--refc", "1", "--rhoref", "1", "--mach", "0", "--k", "0.1,0.3,0.2", "-o", &out()], &["--k: k 3 = 0.2 is not above k 2 = 0.3"]);
+    refused(&["import", "nastran", "--op4", &op4, "--refc", "1", "--rhoref", "1", "--k", "0.1,0.1", "-o", &out()], &["--k: k 2 = 0.1 is not above k 1 = 0.1"]);
+    refused(&["import", "nastran", "--op4", &op4, "--refc", "1", "--mach", "0.2", "-o", &out()], &["--mach", "--k"]);
+}
+
+/// A density in another system's units is refused, naming the data's unit: SI on foot data
+/// (515 times the data's own), inch units on SI data (9e-8 times sea level), foot units on SI
+/// data (1/515 of the data's own). Data without a density of its own takes sea level in its
+/// units: in inches, ISA's 1.225 kg/m^3 is MSC Nastran's RHOREF of HA145B, 1.1468e-7 slinch/in^3.
+#[test]
+fn densities_in_the_wrong_units_are_refused() {
+    let goland = concat!(env!("CARGO_MANIFEST_DIR"), "/www/data/goland.json");
+    let bah = concat!(env!("CARGO_MANIFEST_DIR"), "/www/data/bah-plane.json");
+    refused(&["analyze", goland, "--density", "1.225"], &["density 1.225", "the data's own", "slug/ft^3"]);
+    refused(&["analyze", bah, "--density", "1.1468e-7"], &["times sea level", "kg/m^3"]);
+    refused(&["analyze", bah, "--density", "0.0023769"], &["the data's own", "kg/m^3"]);
+    // (a density of the flight envelope is taken)
+    assert_eq!(run(&["analyze", bah, "--density", "0.4"]).0, Some(0));
+    // the Goland wing in inches with no density: sea level in lbf s^2/in^4
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(goland).unwrap()).unwrap();
+    let o = v.as_object_mut().unwrap();
+    o.remove("density");
+    o["sweep"].as_object_mut().unwrap().remove("density");
+    o.insert("length_unit".into(), "in".into());
+    let f = out();
+    std::fs::write(&*f, v.to_string()).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_flutterlab")).args(["analyze", f.as_str(), "--json", "--points", "5"]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rep: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rho = rep["sweep"]["density"].as_f64().unwrap();
+    assert!((rho / 1.1468e-7 - 1.0).abs() < 1e-3, "sea level in inches {rho}");
+    refused(&["analyze", &f, "--density", "1.225"], &["times sea level", "slinch/in^3"]);
+}
+
 /// An FLFACT value that is not a finite number is an error naming the card's line (not dropped
 /// silently), and a THRU count is bounded before the values are generated.
 #[test]

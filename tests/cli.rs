@@ -429,3 +429,28 @@ fn a_flutter_point_beyond_the_table_is_named() {
         assert!(!v["k_warnings"].to_string().contains("onset"), "{method}: {}", v["k_warnings"]);
     }
 }
+
+/// A sweep without flutter says how far it looked: BAH at Mach 0.2 and rho = 0.5 flutters near
+/// 683 m/s (p-k over a sweep to 900 m/s), beyond its stored sweep's 450 m/s; the JSON's
+/// `searched_to` and the table's line name that end, and a batch's error line names its case.
+#[test]
+fn a_sweep_without_flutter_says_how_far_it_looked() {
+    let bah = concat!(env!("CARGO_MANIFEST_DIR"), "/www/data/bah-plane.json");
+    let o = flutterlab(&["analyze", bah, "--mach", "0.2", "--density", "0.5", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["flutter_point"].is_null());
+    let to = v["searched_to"]["velocity"].as_f64().unwrap();
+    assert_eq!(to, v["sweep"]["to"].as_f64().unwrap());
+    assert!((v["searched_to"]["dynamic_pressure"].as_f64().unwrap() - 0.5 * 0.5 * to * to).abs() < 1e-9 * to * to);
+    let far = flutterlab(&["analyze", bah, "--mach", "0.2", "--density", "0.5", "--to", "900", "--method", "pk", "--json"]);
+    let far: serde_json::Value = serde_json::from_slice(&far.stdout).unwrap();
+    let vf = far["flutter_point"]["velocity"].as_f64().unwrap();
+    assert!(vf > to, "p-k flutters at {vf}, beyond the sweep's {to}");
+    let text = String::from_utf8(flutterlab(&["analyze", bah, "--mach", "0.2", "--density", "0.5"]).stdout).unwrap();
+    assert!(text.contains(&format!("no flutter point up to V = {to:.6}")), "{text}");
+    let line = String::from_utf8(flutterlab(&["analyze", bah, "/nonexistent.json", "--mach", "0.2", "--density", "0.5", "--jsonl"]).stdout).unwrap();
+    let err: serde_json::Value = serde_json::from_str(line.lines().nth(1).unwrap()).unwrap();
+    assert!(err["error"].is_string());
+    assert_eq!((err["mach"].as_f64(), err["density"].as_f64()), (Some(0.2), Some(0.5)));
+}

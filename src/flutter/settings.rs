@@ -154,6 +154,16 @@ impl Sweep {
         s
     }
 
+    /// [`Sweep::check`], and a velocity sweep's density against the data's units and density
+    /// ([`Model::check_density`]).
+    pub fn check_for(&self, model: &Model) -> Result<()> {
+        self.check()?;
+        if self.kind == SweepKind::Velocity {
+            model.check_density(self.density)?;
+        }
+        Ok(())
+    }
+
     /// Check the range and point count.
     pub fn check(&self) -> Result<()> {
         let ok = self.from.is_finite() && self.to.is_finite() && self.to > self.from && self.points >= 2 && self.points <= crate::limits::MAX_SWEEP_POINTS;
@@ -227,7 +237,7 @@ pub struct Settings {
 impl Settings {
     /// Defaults for a model: non-Padé, auto windows, the model's stored sweep or a velocity
     /// sweep from 0.02 V* to 2 V* (V* = omega_1 b / 0.1, omega_1 the lowest elastic
-    /// frequency) at the model's density (1.225 when absent), 50 points; cubic spline for p-k and k.
+    /// frequency) at the model's density (sea level in its units when absent), 50 points; cubic spline for p-k and k.
     pub fn defaults(model: &Model) -> Settings {
         let sweep = default_sweep(model);
         let mach = model.sweep.as_ref().and_then(|s| s.mach);
@@ -237,7 +247,9 @@ impl Settings {
 
 /// The model's stored sweep, or the default rule of [`Settings::defaults`].
 pub fn default_sweep(model: &Model) -> Sweep {
-    let density = model.density.unwrap_or(1.225);
+    // (without a density of its own, the data's sea level: an SI default on US data would be
+    // 515 times it in feet, 1.1e7 in inches)
+    let density = model.density.unwrap_or_else(|| model.sea_level_density());
     if let Some(s) = &model.sweep {
         return Sweep {
             kind: s.kind,

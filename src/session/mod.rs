@@ -194,7 +194,7 @@ impl Session {
     /// Replace the settings (sweep, Mach, spline, zero-C0); recomputes the automatic windows.
     /// When `keep_windows` is false the current windows become the new automatic ones.
     pub(crate) fn set_settings(&mut self, settings: Settings, keep_windows: bool) -> Result<()> {
-        settings.sweep.check()?;
+        settings.sweep.check_for(&self.model)?;
         self.model.block_index(settings.mach)?;
         self.settings = settings;
         self.refresh_rules()?;
@@ -324,7 +324,7 @@ impl Session {
         let b = self.block_index()?;
         let block = &self.model.aero[b];
         let settings = self.live_settings();
-        settings.sweep.check()?;
+        settings.sweep.check_for(&self.model)?;
         let sys = self.sys.as_ref().expect("system present");
         if settings.closed_loop {
             let st = Structure::for_settings(&self.model, &settings)?;

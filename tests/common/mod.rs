@@ -66,7 +66,7 @@ pub fn ha145b(test: &str) -> Option<Model> {
     let mut files = HashMap::new();
     files.insert("ha145b.op4".to_string(), text);
     let ks = [1e-6, 0.001, 0.05, 0.1, 0.2, 0.5, 1.0];
-    let opts = flutterlab::nastran::ImportOptions { refc: Some(131.232), rhoref: Some(1.1468e-7), mach_k: Some(ks.iter().map(|&k| (0.0, k)).collect()), units: Some(flutterlab::model::Units::US), ..Default::default() };
+    let opts = flutterlab::nastran::ImportOptions { refc: Some(131.232), rhoref: Some(1.1468e-7), mach_k: Some(ks.iter().map(|&k| (0.0, k)).collect()), units: Some(flutterlab::model::Units::US), length_unit: Some("in".into()), ..Default::default() };
     Some(flutterlab::nastran::import(None, "ha145b.op4", None, &files, &opts).unwrap())
 }
 

@@ -14,7 +14,13 @@ const pkg = path.join(root, 'dist/pkg/flutterlab.js');
 const { initSync, Session } = await import(pkg);
 initSync({ module: fs.readFileSync(path.join(root, 'dist/pkg/flutterlab_bg.wasm')) });
 const example = JSON.parse(fs.readFileSync(path.join(root, 'docs/example.json'), 'utf8'));
-const info = (units, length) => Session.fromJson(JSON.stringify({ ...example, units, length_unit: length }), 'u.json').info();
+// (the example's density, sea level, in the units it is relabelled to: the core refuses a
+// density far outside its units' range)
+const SEA_LEVEL = { m: 1.225, ft: 1.225 / 515.378818, in: 1.225 / (175.126835 / 0.0254 ** 3) };
+const info = (units, length) => {
+  const rho = SEA_LEVEL[length];
+  return Session.fromJson(JSON.stringify({ ...example, units, length_unit: length, density: rho, sweep: { ...example.sweep, density: rho } }), 'u.json').info();
+};
 
 const close = (a, b, r = 1e-9) => assert.ok(Math.abs(a - b) <= r * Math.abs(b), `${a} vs ${b}`);
 
