@@ -481,11 +481,11 @@ pub fn run(args: &[String]) -> Result<String> {
                     crate::sensitivity::map_to_table(&model, &base, &map)
                 });
             }
-            let (base, rows) = crate::sensitivity::sensitivity(&model, &settings).map_err(|e| e.in_file(path))?;
+            let (base, reference, rows) = crate::sensitivity::sensitivity(&model, &settings).map_err(|e| e.in_file(path))?;
             if a.flags.iter().any(|f| f == "--json") {
-                Ok(format!("{}\n", crate::sensitivity::to_json(&model, &base, &rows)))
+                Ok(format!("{}\n", crate::sensitivity::to_json(&model, &base, reference, &rows)))
             } else {
-                Ok(crate::sensitivity::to_table(&model, &base, &rows))
+                Ok(crate::sensitivity::to_table(&model, &base, reference, &rows))
             }
         }
         "import" => {

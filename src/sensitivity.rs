@@ -3,6 +3,11 @@
 //! the row's k_min or k_max moves one tabular k down or up with the other windows kept
 //! (`flutterlab sensitivity`, and the page's numbers beside each strip). A move that leaves the
 //! table or the window with fewer than [`crate::fit::MIN_WINDOW_POINTS`] tabular k is not made.
+//!
+//! Both sides of every comparison are fits of one kind: plain least squares over each window,
+//! as a window moved by hand is fitted. The automatic windows' exact point (every row's fit
+//! through the table at the flutter k) is left out of the reference too, so that a change is
+//! the moved window's alone: a row the air does not load changes nothing.
 
 use crate::error::{Error, Result};
 use crate::fit::{self, Window};
@@ -25,7 +30,7 @@ pub struct RowSensitivity {
 
 /// The sensitivity of the non-Padé flutter point to every row's window, around the windows of
 /// `settings` (auto, seed, full or given): the base analysis and one result per row.
-pub fn sensitivity(model: &Model, settings: &Settings) -> Result<(Analysis, Vec<RowSensitivity>)> {
+pub fn sensitivity(model: &Model, settings: &Settings) -> Result<(Analysis, f64, Vec<RowSensitivity>)> {
     let (base, k, v0) = base_of(model, settings, "sensitivity", "there is nothing to be sensitive")?;
     let mut out = Vec::with_capacity(base.windows.len());
     for (row, w) in base.windows.iter().enumerate() {
@@ -39,15 +44,25 @@ pub fn sensitivity(model: &Model, settings: &Settings) -> Result<(Analysis, Vec<
         let (a, b) = (ia as isize, ib as isize);
         out.push(RowSensitivity { kmin_down: moved(a - 1, b)?, kmin_up: moved(a + 1, b)?, kmax_down: moved(a, b - 1)?, kmax_up: moved(a, b + 1)? });
     }
-    Ok((base, out))
+    Ok((base, v0, out))
+}
+
+/// What the reference of the changes is, for the outputs.
+fn reference_note(base: &Analysis) -> String {
+    match base.exact_k.first() {
+        Some(k) => format!("the same windows by plain least squares, as a moved window is fitted (the exact point at k = {k:.6} left out)"),
+        None => "the same windows by plain least squares, as a moved window is fitted".into(),
+    }
 }
 
 /// The sensitivity as JSON: the base flutter point and windows, and per row its window and the
 /// four changes in percent (null where there is none).
-pub fn to_json(model: &Model, base: &Analysis, rows: &[RowSensitivity]) -> serde_json::Value {
+pub fn to_json(model: &Model, base: &Analysis, reference: f64, rows: &[RowSensitivity]) -> serde_json::Value {
     let report = crate::report::to_json(base, model);
     serde_json::json!({
         "flutter_point": report["flutter_point"],
+        "reference": reference,
+        "fit": reference_note(base),
         "sweep": report["sweep"],
         "mach": base.mach,
         "rows": rows.iter().enumerate().map(|(i, r)| serde_json::json!({
@@ -60,14 +75,14 @@ pub fn to_json(model: &Model, base: &Analysis, rows: &[RowSensitivity]) -> serde
 }
 
 /// The sensitivity as a readable table.
-pub fn to_table(model: &Model, base: &Analysis, rows: &[RowSensitivity]) -> String {
+pub fn to_table(model: &Model, base: &Analysis, reference: f64, rows: &[RowSensitivity]) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let what = if base.sweep.kind == SweepKind::DynamicPressure { "q_F" } else { "V_F" };
     if let Some(f) = base.flutter_point() {
         let _ = writeln!(s, "flutterlab sensitivity | {} | Mach {} | {what}: V = {:.6}, q = {:.6}, k = {:.6}, mode {}", model.name, base.mach, f.velocity, f.dynamic_pressure, f.k, f.mode);
     }
-    let _ = writeln!(s, "change of {what} in % when one end of a row's window moves one tabular k (others kept)");
+    let _ = writeln!(s, "change of {what} in % when one end of a row's window moves one tabular k (others kept), against {} ({what} = {reference:.6})", reference_note(base));
     let _ = writeln!(s, "  {:>4} {:<28} {:>21} {:>10} {:>10} {:>10} {:>10}", "ROW", "MODE", "WINDOW", "KMIN -", "KMIN +", "KMAX -", "KMAX +");
     let cell = |x: Option<f64>| x.map_or_else(|| "—".to_string(), |v| format!("{v:+.4}"));
     for (i, r) in rows.iter().enumerate() {
@@ -90,41 +105,45 @@ pub struct WindowMap {
     pub k: Vec<f64>,
     /// The tabular indices of the current window's ends.
     pub current: (usize, usize),
-    /// The flutter point with the current windows.
+    /// The flutter point with the current windows, plain least squares (the map's reference).
     pub base: f64,
     /// V_F (or q_F) by window start and end index.
     pub values: Vec<Vec<Option<f64>>>,
 }
 
 /// The analysis `settings` asks for (non-Padé only: `what` names the caller in the error), the
-/// block's k, and its flutter point (velocity, or dynamic pressure in a dynamic-pressure
-/// sweep); `none` ends the error when the sweep has no flutter point.
+/// block's k, and the reference of the changes: the flutter point (velocity, or dynamic pressure
+/// in a dynamic-pressure sweep) of the same windows by plain least squares; `none` ends the
+/// error when the sweep has no flutter point.
 fn base_of(model: &Model, settings: &Settings, what: &str, none: &str) -> Result<(Analysis, Vec<f64>, f64)> {
     if settings.method != Method::NonPade {
         return Err(Error::Settings(format!("{what} is that of the non-Padé windows; --method {} has none", settings.method.name())));
     }
     let base = flutter::analyze(model, settings)?;
-    let v0 = point_of(&base, settings).ok_or_else(|| Error::Settings(format!("no flutter point in the sweep range: {none}")))?;
+    let none = || Error::Settings(format!("no flutter point in the sweep range: {none}"));
+    point_of(&base, settings).ok_or_else(none)?;
+    let reference = point_plain(model, settings, &base.windows)?.ok_or_else(none)?;
     let k = model.aero[model.block_index(settings.mach)?].k.clone();
-    Ok((base, k, v0))
+    Ok((base, k, reference))
+}
+
+/// The flutter point with `windows`, each row fitted by plain least squares.
+fn point_plain(model: &Model, settings: &Settings, windows: &[Window]) -> Result<Option<f64>> {
+    let mut s = settings.clone();
+    s.windows = Windows::Given(windows.to_vec());
+    s.exact_k = None;
+    Ok(point_of(&flutter::analyze(model, &s)?, settings))
 }
 
 fn point_of(an: &Analysis, settings: &Settings) -> Option<f64> {
     an.flutter_point().map(|f| if settings.sweep.kind == SweepKind::DynamicPressure { f.dynamic_pressure } else { f.velocity })
 }
 
-/// The flutter point with `windows`, row `row`'s replaced by `w`.
+/// The flutter point with `windows`, row `row`'s replaced by `w`, plain least squares.
 fn point_with(model: &Model, settings: &Settings, windows: &[Window], row: usize, w: Window) -> Result<Option<f64>> {
     let mut ws = windows.to_vec();
     ws[row] = w;
-    let mut s = settings.clone();
-    s.windows = Windows::Given(ws);
-    // a moved window is fitted by plain least squares, as on the page (the base, and the map's
-    // cell of the current window, keep the automatic windows' exact point when it has one)
-    if w != windows[row] {
-        s.exact_k = None;
-    }
-    Ok(point_of(&flutter::analyze(model, &s)?, settings))
+    point_plain(model, settings, &ws)
 }
 
 /// The index of the tabular k nearest x.
@@ -154,10 +173,7 @@ pub fn window_map(model: &Model, settings: &Settings, row: usize) -> Result<(Ana
     }
     let w = base.windows[row];
     let current = fit::window_ends(&k, w).unwrap_or((nearest(&k, w.0), nearest(&k, w.1)));
-    // (the cell of the current window keeps the base's exact point: the rule's, for --windows auto)
-    let mut s = settings.clone();
-    s.exact_k = base.exact_k.first().copied();
-    let values = (0..k.len()).map(|a| window_map_line(model, &s, &base.windows, &k, row, a)).collect::<Result<Vec<_>>>()?;
+    let values = (0..k.len()).map(|a| window_map_line(model, settings, &base.windows, &k, row, a)).collect::<Result<Vec<_>>>()?;
     Ok((base, WindowMap { row, k, current, base: v0, values }))
 }
 
@@ -171,6 +187,7 @@ pub fn map_to_json(model: &Model, base: &Analysis, map: &WindowMap) -> serde_jso
         "k": map.k,
         "current": [map.current.0, map.current.1],
         "base": map.base,
+        "fit": reference_note(base),
         "values": map.values,
     })
 }
@@ -180,8 +197,8 @@ pub fn map_to_table(model: &Model, base: &Analysis, map: &WindowMap) -> String {
     use std::fmt::Write;
     let what = if base.sweep.kind == SweepKind::DynamicPressure { "q_F" } else { "V_F" };
     let mut s = String::new();
-    let _ = writeln!(s, "flutterlab sensitivity --map {} | {} | mode {:?} | Mach {} | {what} = {:.6} with the current windows", map.row, model.name, model.modes[map.row].name, base.mach, map.base);
-    let _ = writeln!(s, "change of {what} in % with this row's window [k_min (rows), k_max (columns)]; * marks the current window, — none");
+    let _ = writeln!(s, "flutterlab sensitivity --map {} | {} | mode {:?} | Mach {} | {what} = {:.6} with the current windows by plain least squares", map.row, model.name, model.modes[map.row].name, base.mach, map.base);
+    let _ = writeln!(s, "change of {what} in % with this row's window [k_min (rows), k_max (columns)], every cell and the reference by plain least squares{}; * marks the current window, — none", base.exact_k.first().map_or(String::new(), |k| format!(" (the exact point at k = {k:.6} left out)")));
     let _ = write!(s, "  {:>9}", "k_min\\max");
     for k in &map.k {
         let _ = write!(s, " {k:>9.4}");

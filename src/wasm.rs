@@ -256,8 +256,8 @@ impl Session {
     /// ([`crate::sensitivity::to_json`]; `flutterlab sensitivity --windows W.json --json`).
     pub fn sensitivity(&mut self) -> Result<JsValue, JsError> {
         let s = self.inner.live_settings();
-        let (base, rows) = crate::sensitivity::sensitivity(&self.inner.model, &s).map_err(err)?;
-        to_js(&crate::sensitivity::to_json(&self.inner.model, &base, &rows))
+        let (base, reference, rows) = crate::sensitivity::sensitivity(&self.inner.model, &s).map_err(err)?;
+        to_js(&crate::sensitivity::to_json(&self.inner.model, &base, reference, &rows))
     }
 
     /// One line of the window map of `row` ([`crate::sensitivity::window_map_line`]): the

@@ -295,10 +295,17 @@ fn sensitivity_numbers_are_the_command_lines_moved_windows() {
     let o = flutterlab(&["sensitivity", &data, "--mach", "0.2", "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let v0 = s["flutter_point"]["velocity"].as_f64().unwrap();
     let rows = s["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 10);
     let windows: Vec<(f64, f64)> = rows.iter().map(|r| (r["window"][0].as_f64().unwrap(), r["window"][1].as_f64().unwrap())).collect();
+    // the reference: the same windows by plain least squares, as the moved ones (a windows file
+    // without an exact point), not the automatic windows' exact-point result
+    let wf = tmp("same.json");
+    std::fs::write(&wf, serde_json::to_string(&windows.iter().map(|p| vec![p.0, p.1]).collect::<Vec<_>>()).unwrap()).unwrap();
+    let same: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", &data, "--mach", "0.2", "--windows", &wf, "--json"]).stdout).unwrap();
+    let v0 = s["reference"].as_f64().unwrap();
+    assert_eq!(v0, same["flutter_point"]["velocity"].as_f64().unwrap());
+    assert!(s["fit"].as_str().unwrap().contains("plain least squares"));
     let model: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&data).unwrap()).unwrap();
     let k: Vec<f64> = model["aero"][1]["k"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
     let idx = |x: f64| k.iter().position(|&y| y == x).expect("windows on tabular k");
@@ -324,6 +331,20 @@ fn sensitivity_numbers_are_the_command_lines_moved_windows() {
         checked += 1;
     }
     assert!(checked >= 2, "{checked} moves checked");
+    // a row the air does not load (its Q about 1e-14 of the largest: BAH's rows 4 and 9) moves
+    // the flutter point by nothing, whichever end moves
+    let qmax = |row: usize| -> f64 {
+        model["aero"][1]["q"].as_array().unwrap().iter().flat_map(|m| ["re", "im"].map(|p| m[p][row].as_array().unwrap().iter().map(|x| x.as_f64().unwrap().abs()).fold(0.0, f64::max))).fold(0.0, f64::max)
+    };
+    let all = (0..10).map(qmax).fold(0.0, f64::max);
+    for row in [4, 9] {
+        assert!(qmax(row) < 1e-10 * all, "row {row} is unloaded: |Q| {} of {all}", qmax(row));
+        for name in ["kmin_down", "kmin_up", "kmax_down", "kmax_up"] {
+            if let Some(x) = rows[row][name].as_f64() {
+                assert!(x.abs() < 1e-6, "row {row} {name}: {x} %");
+            }
+        }
+    }
     // the readable table names every row
     let t = flutterlab(&["sensitivity", &data, "--mach", "0.2"]);
     assert!(t.status.success());
@@ -348,7 +369,7 @@ fn window_map_cells_are_the_command_lines_moved_windows() {
     let (ca, cb) = (m["current"][0].as_u64().unwrap() as usize, m["current"][1].as_u64().unwrap() as usize);
     assert_eq!((k[ca], k[cb]), windows[row], "the current cell is the row's window");
     let base = m["base"].as_f64().unwrap();
-    assert_eq!(base, s["flutter_point"]["velocity"].as_f64().unwrap());
+    assert_eq!(base, s["reference"].as_f64().unwrap());
     let values = m["values"].as_array().unwrap();
     assert_eq!(values.len(), k.len());
     for (a, line) in values.iter().enumerate() {
@@ -370,9 +391,8 @@ fn window_map_cells_are_the_command_lines_moved_windows() {
         let r = flutterlab(&["analyze", &data, "--mach", "0.2", "--windows", &wf, "--json"]);
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
         let an: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
-        // (the current window's cell is the base: the automatic windows with their exact point;
-        // every other cell is a window moved by hand, plain least squares as the file asks)
-        let want = if (a, b) == (ca, cb) { Some(base) } else { an["flutter_point"]["velocity"].as_f64() };
+        // (every cell, the current window's too, is plain least squares, as the file asks)
+        let want = an["flutter_point"]["velocity"].as_f64();
         let got = values[a][b].as_f64();
         match (got, want) {
             (Some(g), Some(w)) => assert!((g - w).abs() <= 1e-9 * w, "cell [{a}][{b}]: {g} vs {w}"),

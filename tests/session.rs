@@ -144,11 +144,12 @@ fn a_moved_window_drops_the_exact_point_and_the_auto_rule_restores_it() {
     assert!(rel(v(&an), v(&auto)) < 1e-9);
     assert_eq!(an.exact_k, auto.exact_k, "the live result reports its exact point (the page's export writes it)");
     assert_eq!(s.analyze().unwrap().exact_k, auto.exact_k);
-    // the window map of the automatic windows: its cell of the current window is the base (the
-    // exact point kept there), every other cell a window moved by hand (plain)
+    // the window map of the automatic windows: every cell, and its reference, a plain fit (the
+    // exact point left out on both sides): the current window's cell is the reference, the
+    // tight windows' plain fit
     let (_, map) = flutterlab::sensitivity::window_map(&model, &flutter::Settings::defaults(&model), mode).unwrap();
     let cur = map.values[map.current.0][map.current.1].unwrap();
-    assert!(rel(cur, map.base) < 1e-12 && rel(map.base, v(&auto)) < 1e-12, "current cell {cur} against base {}", map.base);
+    assert!(rel(cur, map.base) < 1e-12 && rel(map.base, v(&given)) < 1e-9, "current cell {cur} against base {} and the plain fit {}", map.base, v(&given));
     // and the switch: exact points off gives the tight windows' plain fit
     let off = s.apply_and_analyze(Intent::PadeExact { on: false }).unwrap().unwrap();
     assert!(rel(v(&off), v(&given)) < 1e-9, "{} against {}", v(&off), v(&given));

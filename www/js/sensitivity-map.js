@@ -41,7 +41,7 @@ export function makeMap($, { onUse }) {
     const what = isQ() ? 'q_F' : 'V_F';
     out.textContent = !possible(a, b) ? `[${fmt(map.k[a], 4)}, ${fmt(map.k[b], 4)}]: fewer than ${map.min} tabular k`
       : v === undefined ? `[${fmt(map.k[a], 4)}, ${fmt(map.k[b], 4)}]: computing…`
-        : Number.isFinite(v) ? `window [${fmt(map.k[a], 4)}, ${fmt(map.k[b], 4)}]: ${what} = ${fmt(paramDisplay(v), 6)} ${paramUnit()} (${fmt(100 * (v - map.base) / map.base, 4)} % against the current windows)`
+        : Number.isFinite(v) ? `window [${fmt(map.k[a], 4)}, ${fmt(map.k[b], 4)}]: ${what} = ${fmt(paramDisplay(v), 6)} ${paramUnit()} (${fmt(100 * (v - map.base) / map.base, 4)} % against the current windows, both by plain least squares)`
           : `[${fmt(map.k[a], 4)}, ${fmt(map.k[b], 4)}]: no flutter point in the sweep`;
     invalidate('map');
   }
@@ -146,6 +146,11 @@ export function makeMap($, { onUse }) {
       if (!map || row !== map.row) return;
       if (error) { out.textContent = error; return; }
       map.lines[a] = line;
+      // the reference of the changes is the current window's own cell: every cell, as every
+      // window moved by hand, is a plain least-squares fit (the exact point of the automatic
+      // windows is left out on both sides), as `flutterlab sensitivity --map` compares them
+      const cur = current();
+      if (cur && cur[0] === a && Number.isFinite(line[cur[1]])) { map.base = line[cur[1]]; box.dataset.base = String(map.base); }
       const done = map.lines.filter(Boolean).length;
       box.dataset.lines = String(done);
       box.dataset.complete = String(done === map.k.length - map.min + 1);

@@ -104,7 +104,7 @@ export class Strips {
         <input type="number" step="any" class="kin" data-testid="${px}-kmin-${i}" aria-label="k min of ${escapeHtml(this.label(i))}">
         <input type="number" step="any" class="kin" data-testid="${px}-kmax-${i}" aria-label="k max of ${escapeHtml(this.label(i))}">
         <span class="strip-count"></span>
-        ${px === 'window' ? `<span class="sens" data-testid="sensitivity-${i}" data-kmin-down="" data-kmin-up="" data-kmax-down="" data-kmax-up="" title="change of the flutter point (%) when this row's k_min or k_max moves one tabular k down or up">…</span>` : ''}
+        ${px === 'window' ? `<span class="sens" data-testid="sensitivity-${i}" data-kmin-down="" data-kmin-up="" data-kmax-down="" data-kmax-up="" title="change of the flutter point (%) when this row's k_min or k_max moves one tabular k down or up, against the same windows: both fitted by plain least squares (the automatic windows' exact point left out)">…</span>` : ''}
         ${this.zeroC0 ? `<label class="zc" title="force C0 of this mode's column to zero in every row"><input type="checkbox" class="zero-c0" data-testid="zero-c0-${i}"> C0=0</label>` : '<span class="zc"></span>'}
         <button type="button" class="reset" data-testid="${px}-reset-${i}" title="back to the automatic window">reset</button>`;
       this.root.append(el);
