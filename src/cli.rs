@@ -21,10 +21,12 @@ usage:
       [--from X --to Y] [--points N] [--spline linear|cubic|nastran] [--lags B1,B2,...]
       [--pade-range KMIN,KMAX] [--pade-exact on|off]
       [--closed-loop [--gain G]] [--json | --jsonl] [--roots] [--threads N]
+      [--summary] [--format text|csv|json]
+      (--summary: the flutter and divergence points alone; --format csv: every root's V-g-f)
   flutterlab sensitivity DATA.json [analyze options] [--map ROW] [--json]
       the change of the flutter point (%) when each row's k_min or k_max moves one tabular k;
       --map ROW: the flutter point over every window [k_min, k_max] of that row on the grid
-  flutterlab import nastran --bdf DECK.bdf --op4 QHH.op4 [--f06 RUN.f06] -o OUT.json
+  flutterlab import nastran --bdf DECK.bdf --op4 QHH.op4 [--f06 RUN.f06] [-o OUT.json]
       [--name NAME] [--description TEXT] [--refc C --rhoref RHO --mach M --k K1,K2,...]
       [--units SI|US] [--length-unit m|ft|in]
   flutterlab generate typical-section [--a A --x-theta X --mu MU --r2 R2 --sigma S --b B
@@ -404,11 +406,24 @@ pub fn run(args: &[String]) -> Result<String> {
         "--help" | "-h" | "help" => Ok(USAGE.to_string()),
         "--version" | "-V" => Ok(format!("flutterlab {}\n", env!("CARGO_PKG_VERSION"))),
         "analyze" => {
-            let a = parse_args(&args[1..], ANALYZE_OPTIONS, &["--json", "--jsonl", "--roots", "--closed-loop"])?;
+            let options: Vec<&str> = ANALYZE_OPTIONS.iter().copied().chain(["--format"]).collect();
+            let a = parse_args(&args[1..], &options, &["--json", "--jsonl", "--roots", "--closed-loop", "--summary"])?;
             set_threads(&a)?;
             let roots = a.flags.iter().any(|f| f == "--roots");
-            let json = a.flags.iter().any(|f| f == "--json");
+            let summary = a.flags.iter().any(|f| f == "--summary");
+            let format = a.vals.get("--format").map(String::as_str);
+            if !matches!(format, None | Some("text" | "csv" | "json")) {
+                return Err(Error::Settings(format!("--format {:?}: expected text, csv or json", format.unwrap_or(""))));
+            }
+            let csv = format == Some("csv");
+            let json = a.flags.iter().any(|f| f == "--json") || format == Some("json");
             let jsonl = a.flags.iter().any(|f| f == "--jsonl");
+            if csv && (json || jsonl || roots || summary) {
+                return Err(Error::Settings("--format csv is the V-g-f table of every root (as the page's CSV export): without --json, --jsonl, --roots or --summary".into()));
+            }
+            if summary && (json || jsonl) {
+                return Err(Error::Settings("--summary prints the readable table's answer alone (its flutter and divergence points); the JSON report has them as flutter_point, flutter and divergence".into()));
+            }
             if roots && !(json || jsonl) {
                 return Err(Error::Settings("--roots adds the roots to the JSON report: use it with --json or --jsonl (the readable table always lists every root)".into()));
             }
@@ -446,16 +461,21 @@ pub fn run(args: &[String]) -> Result<String> {
                     let (model, an) = report(p)?;
                     if json {
                         Ok(format!("{}\n", json_of(&an, &model)))
+                    } else if csv {
+                        Ok(crate::report::to_csv(&an, &model))
+                    } else if summary {
+                        Ok(crate::report::to_summary(&an, &model))
                     } else {
                         Ok(crate::report::to_table(&an, &model))
                     }
                 }
+                (_, false) if csv => Err(Error::Settings(format!("--format csv prints one table for one data file; {} files given", a.pos.len()))),
                 (_, false) if json => Err(Error::Settings(format!("--json prints one object for one data file; for {} files use --jsonl (one object per line, each naming its file)", a.pos.len()))),
                 (files, false) => batch(
                     files,
                     |path| {
                         let (model, an) = report(path)?;
-                        Ok(format!("== {path}\n{}\n", crate::report::to_table(&an, &model)))
+                        Ok(format!("== {path}\n{}\n", if summary { crate::report::to_summary(&an, &model) } else { crate::report::to_table(&an, &model) }))
                     },
                     |path, e| format!("== {path}\nerror: {e}\n\n"),
                     "see their tables",
@@ -495,7 +515,8 @@ pub fn run(args: &[String]) -> Result<String> {
             }
             let a = parse_args(&args[2..], &["--bdf", "--op4", "--f06", "-o", "--name", "--description", "--refc", "--rhoref", "--mach", "--k", "--matrix", "--units", "--length-unit"], &[])?;
             let op4 = a.vals.get("--op4").ok_or_else(|| Error::Settings("import nastran needs --op4".into()))?;
-            let out = a.vals.get("-o").ok_or_else(|| Error::Settings("import nastran needs -o OUT.json".into()))?;
+            // (without -o the data set goes to stdout, as `generate` writes it)
+            let out = a.vals.get("-o");
             // every file read, so that the output never replaces one of them
             let mut inputs: Vec<String> = ["--op4", "--bdf", "--f06"].iter().filter_map(|k| a.vals.get(*k)).cloned().collect();
             let mut files = HashMap::new();
@@ -538,7 +559,7 @@ pub fn run(args: &[String]) -> Result<String> {
             if let Some(f) = &f06 {
                 files.insert(f.clone(), read_file(f)?);
             }
-            if let Some(input) = inputs.iter().find(|i| same_file(out, i)) {
+            if let Some((out, input)) = out.and_then(|o| inputs.iter().find(|i| same_file(o, i)).map(|i| (o, i))) {
                 return Err(Error::Settings(format!("-o {out} is the input file {input}; write the JSON to another file")));
             }
             let mut opts = nastran::ImportOptions { name: a.vals.get("--name").cloned(), description: a.vals.get("--description").cloned(), matrix: a.vals.get("--matrix").cloned(), refc: a.num("--refc")?, rhoref: a.num("--rhoref")?, ..Default::default() };
@@ -554,6 +575,9 @@ pub fn run(args: &[String]) -> Result<String> {
                 return Err(Error::Settings("--mach is the Mach number of the --k list; give --k too (a deck's MKAERO cards give both)".into()));
             }
             let model = nastran::import(bdf.as_deref(), op4, f06.as_deref(), &files, &opts)?;
+            let Some(out) = out else {
+                return Ok(model.to_json_string());
+            };
             write_file(out, &model.to_json_string())?;
             let density = match model.density {
                 Some(_) => String::new(),

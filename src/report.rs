@@ -106,57 +106,75 @@ pub fn unstable_at_start(an: &Analysis, model: &Model) -> Vec<usize> {
     crate::flutter::unstable_at_start(an, &crate::flutter::Structure::new(model), &an.windows)
 }
 
-/// The readable report.
-pub fn to_table(an: &Analysis, model: &Model) -> String {
+/// A number to six significant digits, in exponent form below 1e-4 and from 1e9 on (never
+/// `0.000000` for a small density, nor `16794.45729844621`).
+pub fn sig6(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return if x == 0.0 { "0".into() } else { format!("{x}") };
+    }
+    let e = x.abs().log10().floor() as i32;
+    if !(-4..9).contains(&e) {
+        format!("{x:.5e}")
+    } else {
+        format!("{x:.*}", (5 - e).max(0) as usize)
+    }
+}
+
+/// The data's units of velocity, density and dynamic pressure, for the readable outputs.
+pub fn unit_names(model: &Model) -> (String, String, String) {
+    let l = model.length();
+    match model.units {
+        crate::model::Units::SI => ("m/s".into(), model.density_unit(), "Pa".into()),
+        crate::model::Units::US => (format!("{l}/s"), model.density_unit(), format!("lbf/{l}^2")),
+    }
+}
+
+/// The answer of the readable table, alone (`analyze --summary`): the analysis's line, its
+/// warnings, the flutter points, the divergence, the notes and a legend.
+pub fn to_summary(an: &Analysis, model: &Model) -> String {
     let mut s = String::new();
     let two_pi = 2.0 * std::f64::consts::PI;
-    let (pname, punit) = match an.sweep.kind {
-        SweepKind::Velocity => ("VELOCITY", ""),
-        SweepKind::DynamicPressure => ("DYN. PRESSURE", ""),
-    };
+    let (vu, du, qu) = unit_names(model);
     let _ = writeln!(s, "flutterlab {} | {} | Mach {} | {} loop | order {} | {} sweep {} to {} ({} points)", an.method.name(), model.name, an.mach, if an.closed_loop { "closed" } else { "open" }, an.order,
-        match an.sweep.kind { SweepKind::Velocity => format!("velocity (density {})", an.sweep.density), SweepKind::DynamicPressure => format!("dynamic-pressure (velocity {})", an.sweep.velocity) },
-        an.sweep.from, an.sweep.to, an.sweep.points);
+        match an.sweep.kind { SweepKind::Velocity => format!("velocity (density {} {du})", sig6(an.sweep.density)), SweepKind::DynamicPressure => format!("dynamic-pressure (velocity {} {vu})", sig6(an.sweep.velocity)) },
+        sig6(an.sweep.from), sig6(an.sweep.to), an.sweep.points);
     if let Some(r) = an.pade_range {
-        let _ = writeln!(s, "Pade fit range k = {} to {}{}", r.0, r.1, if an.exact_k.is_empty() { String::from(" (plain least squares)") } else { format!(", exact at k = {}", an.exact_k.iter().map(|k| format!("{k:.6}")).collect::<Vec<_>>().join(", ")) });
+        let _ = writeln!(s, "Pade fit range k = {} to {}{}", sig6(r.0), sig6(r.1), if an.exact_k.is_empty() { String::from(" (plain least squares)") } else { format!(", exact at k = {}", an.exact_k.iter().map(|k| sig6(*k)).collect::<Vec<_>>().join(", ")) });
     }
     if an.pade_range.is_none() && !an.exact_k.is_empty() {
-        let _ = writeln!(s, "every row's fit also exact at k = {} (the automatic windows' exact point)", an.exact_k.iter().map(|k| format!("{k:.6}")).collect::<Vec<_>>().join(", "));
+        let _ = writeln!(s, "every row's fit also exact at k = {} (the automatic windows' exact point)", an.exact_k.iter().map(|k| sig6(*k)).collect::<Vec<_>>().join(", "));
     }
     if let Some((it, conv, e)) = an.fit_info {
         let _ = writeln!(s, "minimum-state fit: {it} double least-squares iterations{}, weighted rms error {:.3} %", if conv { "" } else { " (stopped at the cap before converging)" }, 100.0 * e);
     }
-    let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
     let unstable = unstable_at_start(an, model);
     if !unstable.is_empty() {
-        let _ = writeln!(s, "WARNING: root(s) {:?} already have g > 0 at the start of the sweep: their flutter lies below {}", unstable, an.sweep.from);
+        let _ = writeln!(s, "WARNING: root(s) {:?} already have g > 0 at the start of the sweep: their flutter lies below {}", unstable, sig6(an.sweep.from));
     }
     for w in k_warnings(an, model) {
         let _ = writeln!(s, "WARNING: {w}");
     }
-    for (b, br) in an.branches.iter().enumerate() {
-        let first = &br.roots[0];
-        if first.p.im <= 0.0 && br.roots.iter().all(|r| r.p.im.abs() < 1e-9) {
-            let _ = writeln!(s, "\nROOT {b} (real root)");
-        } else {
-            let _ = writeln!(s, "\nROOT {b} (starts at {:.4} Hz)", first.p.im / two_pi);
-        }
-        let _ = writeln!(s, "  {:>14}{punit} {:>12} {:>12} {:>14} {:>14}", pname, "DAMPING g", "FREQ (Hz)", "REAL p", "IMAG p");
-        for (j, r) in br.roots.iter().enumerate() {
-            // a real root has no damping ratio (g = 2 Re p / Im p would be round-off over zero)
-            let g = if real_root(r.p, wmax) { f64::NAN } else { damping(r.p) };
-            let gs = if g.is_finite() { format!("{g:12.5e}") } else { format!("{:>12}", "-") };
-            let _ = writeln!(s, "  {:14.6} {} {:12.6} {:14.6e} {:14.6e}", an.param_of(b, j), gs, r.p.im / two_pi, r.p.re, r.p.im);
-        }
-    }
     let _ = writeln!(s, "\nFLUTTER POINTS");
     if an.flutter_point().is_none() {
         let c = an.sweep.condition(an.sweep.to);
-        let _ = writeln!(s, "  no flutter point up to V = {:.6} (q = {:.6}), the end of the sweep", c.velocity, c.dynamic_pressure());
+        let _ = writeln!(s, "  no flutter point up to V = {} {vu} (q = {} {qu}), the end of the sweep", sig6(c.velocity), sig6(c.dynamic_pressure()));
     }
     for f in &an.flutter {
         let kind = match f.kind { CrossingKind::Onset => "onset", CrossingKind::Recovery => "recovery" };
-        let _ = writeln!(s, "  {kind:8} V = {:.6}  rho = {:.6}  q = {:.6}  omega = {:.6} rad/s ({:.6} Hz)  k = {:.6}  mode {} ({}){}", f.velocity, f.density, f.dynamic_pressure, f.frequency, f.frequency / two_pi, f.k, f.mode, model.modes.get(f.mode).map(|m| m.name.as_str()).unwrap_or(""), if f.rigid_dominated { "  [rigid-body root: flight dynamics, not the flutter point]" } else { "" });
+        let _ = writeln!(s, "  {kind:8} V = {} {vu}  rho = {} {du}  q = {} {qu}  omega = {} rad/s ({} Hz)  k = {}  mode {} ({}){}", sig6(f.velocity), sig6(f.density), sig6(f.dynamic_pressure), sig6(f.frequency), sig6(f.frequency / two_pi), sig6(f.k), f.mode, model.modes.get(f.mode).map(|m| m.name.as_str()).unwrap_or(""), if f.rigid_dominated { "  [rigid]" } else { "" });
+    }
+    let _ = writeln!(s, "\nDIVERGENCE POINTS");
+    if an.divergence.is_empty() && an.root_divergence.is_empty() {
+        let _ = writeln!(s, "  none in the sweep range");
+    }
+    for d in &an.divergence {
+        let _ = writeln!(s, "  static (k = 0)  V = {} {vu}  rho = {} {du}  q = {} {qu}  mode {}", sig6(d.velocity), sig6(d.density), sig6(d.dynamic_pressure), d.mode);
+    }
+    for d in &an.root_divergence {
+        let _ = writeln!(s, "  real root      V = {} {vu}  rho = {} {du}  q = {} {qu}  mode {}", sig6(d.velocity), sig6(d.density), sig6(d.dynamic_pressure), d.mode);
+    }
+    for w in crate::flutter::divergence_disagreements(an) {
+        let _ = writeln!(s, "  WARNING: {w}");
     }
     if !an.notes.is_empty() {
         let _ = writeln!(s, "\nNOTES");
@@ -167,18 +185,36 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
             let _ = writeln!(s, "  ... and {} more", an.notes.len() - 20);
         }
     }
-    let _ = writeln!(s, "\nDIVERGENCE POINTS");
-    if an.divergence.is_empty() {
-        let _ = writeln!(s, "  none in the sweep range");
-    }
-    for d in &an.divergence {
-        let _ = writeln!(s, "  static (k = 0)  V = {:.6}  rho = {:.6}  q = {:.6}  mode {}", d.velocity, d.density, d.dynamic_pressure, d.mode);
-    }
-    for d in &an.root_divergence {
-        let _ = writeln!(s, "  real root      V = {:.6}  rho = {:.6}  q = {:.6}  mode {}", d.velocity, d.density, d.dynamic_pressure, d.mode);
-    }
-    for w in crate::flutter::divergence_disagreements(an) {
-        let _ = writeln!(s, "  WARNING: {w}");
+    let _ = writeln!(s, "\nLEGEND: onset: g from negative to positive (flutter; the flutter point is the lowest onset of a root not dominated by a rigid-body mode); recovery: g back to negative; [rigid]: a root dominated by a rigid-body mode (flight dynamics: listed, not the flutter point); WARNING ... outside: a crossing at a k the table or the fit does not hold (its aerodynamics extrapolated)");
+    s
+}
+
+/// The readable table: the answer first ([`to_summary`]), then every root at every sweep point
+/// (as an f06 FLUTTER SUMMARY: the swept quantity, g, f and p), g shown as 0 where it is
+/// round-off (|g| below 1e-12).
+pub fn to_table(an: &Analysis, model: &Model) -> String {
+    let mut s = to_summary(an, model);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let (vu, _, qu) = unit_names(model);
+    let pname = match an.sweep.kind {
+        SweepKind::Velocity => format!("V ({vu})"),
+        SweepKind::DynamicPressure => format!("q ({qu})"),
+    };
+    let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
+    for (b, br) in an.branches.iter().enumerate() {
+        let first = &br.roots[0];
+        if first.p.im <= 0.0 && br.roots.iter().all(|r| r.p.im.abs() < 1e-9) {
+            let _ = writeln!(s, "\nROOT {b} (real root)");
+        } else {
+            let _ = writeln!(s, "\nROOT {b} (starts at {} Hz)", sig6(first.p.im / two_pi));
+        }
+        let _ = writeln!(s, "  {:>14} {:>12} {:>12} {:>14} {:>14}", pname, "DAMPING g", "FREQ (Hz)", "REAL p (1/s)", "IMAG p (rad/s)");
+        for (j, r) in br.roots.iter().enumerate() {
+            // a real root has no damping ratio (g = 2 Re p / Im p would be round-off over zero)
+            let g = if real_root(r.p, wmax) { f64::NAN } else { damping(r.p) };
+            let gs = if !g.is_finite() { format!("{:>12}", "-") } else if g.abs() < 1e-12 { format!("{:>12}", "0") } else { format!("{g:12.5e}") };
+            let _ = writeln!(s, "  {:>14} {} {:>12} {:14.6e} {:14.6e}", sig6(an.param_of(b, j)), gs, sig6(r.p.im / two_pi), r.p.re, r.p.im);
+        }
     }
     s
 }

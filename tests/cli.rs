@@ -468,9 +468,55 @@ fn a_sweep_without_flutter_says_how_far_it_looked() {
     let vf = far["flutter_point"]["velocity"].as_f64().unwrap();
     assert!(vf > to, "p-k flutters at {vf}, beyond the sweep's {to}");
     let text = String::from_utf8(flutterlab(&["analyze", bah, "--mach", "0.2", "--density", "0.5"]).stdout).unwrap();
-    assert!(text.contains(&format!("no flutter point up to V = {to:.6}")), "{text}");
+    assert!(text.contains(&format!("no flutter point up to V = {} m/s", flutterlab::report::sig6(to))), "{text}");
     let line = String::from_utf8(flutterlab(&["analyze", bah, "/nonexistent.json", "--mach", "0.2", "--density", "0.5", "--jsonl"]).stdout).unwrap();
     let err: serde_json::Value = serde_json::from_str(line.lines().nth(1).unwrap()).unwrap();
     assert!(err["error"].is_string());
     assert_eq!((err["mach"].as_f64(), err["density"].as_f64()), (Some(0.2), Some(0.5)));
+}
+
+/// Six significant digits in the readable outputs, by the definition: never `0.000000` for a
+/// small density nor sixteen digits of round-off.
+#[test]
+fn readable_numbers_have_six_significant_digits() {
+    use flutterlab::report::sig6;
+    assert_eq!(sig6(1.1468e-7), "1.14680e-7");
+    assert_eq!(sig6(16794.45729844621), "16794.5");
+    assert_eq!(sig6(11.000000000000002), "11.0000");
+    assert_eq!(sig6(394.12101412), "394.121");
+    assert_eq!(sig6(0.101334), "0.101334");
+    assert_eq!(sig6(0.0), "0");
+    assert_eq!(sig6(-2.5e9), "-2.50000e9");
+}
+
+/// The readable table gives the answer first (flutter and divergence points, with units), a
+/// legend, then the roots; `--summary` the answer alone; `--format csv` every root's V-g-f as
+/// the page's CSV export; `import` without -o writes the data set to stdout as -o would.
+#[test]
+fn the_readable_report_puts_the_answer_first() {
+    let bah = concat!(env!("CARGO_MANIFEST_DIR"), "/www/data/bah-plane.json");
+    let json: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", bah, "--json"]).stdout).unwrap();
+    let fp = &json["flutter_point"];
+    let table = String::from_utf8(flutterlab(&["analyze", bah]).stdout).unwrap();
+    let (answer, roots) = (table.find("FLUTTER POINTS").unwrap(), table.find("\nROOT 0").unwrap());
+    assert!(answer < roots && table.find("DIVERGENCE POINTS").unwrap() < roots && table.find("LEGEND:").unwrap() < roots, "the answer comes first");
+    let onset = table.lines().find(|l| l.trim_start().starts_with("onset") && !l.contains("[rigid]")).unwrap();
+    let v = flutterlab::report::sig6(fp["velocity"].as_f64().unwrap());
+    assert!(onset.contains(&format!("V = {v} m/s")) && onset.contains("kg/m^3") && onset.contains(" Pa") && onset.contains("rad/s") && onset.contains("Hz"), "{onset}");
+    let summary = String::from_utf8(flutterlab(&["analyze", bah, "--summary"]).stdout).unwrap();
+    assert!(summary.contains(onset) && !summary.contains("ROOT 0"), "{summary}");
+    let csv = String::from_utf8(flutterlab(&["analyze", bah, "--format", "csv"]).stdout).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("branch,mode,velocity,dynamic_pressure,density,g,omega,f,re_p,im_p,k"));
+    let first: Vec<f64> = lines.next().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    assert_eq!(first[2], json["sweep"]["from"].as_f64().unwrap());
+    assert_eq!(flutterlab(&["analyze", bah, "--format", "csv", "--json"]).status.code(), Some(2));
+    assert_eq!(flutterlab(&["analyze", bah, "--summary", "--json"]).status.code(), Some(2));
+    let to = tmp("bah.json");
+    let args = ["import", "nastran", "--bdf", &format!("{BAH}/bah_plane_qhh.bdf"), "--op4", &format!("{BAH}/bah_plane_qhh.op4"), "--f06", &format!("{BAH}/bah_plane_qhh.f06")];
+    let stdout = flutterlab(&args).stdout;
+    let mut with_o: Vec<&str> = args.to_vec();
+    with_o.extend(["-o", to.as_str()]);
+    assert!(flutterlab(&with_o).status.success());
+    assert_eq!(String::from_utf8(stdout).unwrap(), std::fs::read_to_string(&to).unwrap());
 }
