@@ -18,7 +18,7 @@ usage:
   flutterlab analyze DATA.json [DATA2.json ...] [--mach M] [--method nonpade|nonpade-real|pade:N|ms[:N]|pk|k]
       [--windows auto|seed|full|WINDOWS.json] [--zero-c0 I,J,...]
       [--sweep velocity --density RHO | --sweep dynamic-pressure --velocity V]
-      [--from X --to Y] [--points N] [--spline linear|cubic|nastran] [--lags B1,B2,...]
+      [--from X --to Y|auto] [--points N] [--spline linear|cubic|nastran] [--lags B1,B2,...]
       [--pade-range KMIN,KMAX] [--pade-exact on|off]
       [--closed-loop [--gain G]] [--json | --jsonl] [--roots] [--threads N]
       [--summary] [--format text|csv|json]
@@ -373,8 +373,10 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
     if let Some(x) = a.num("--from")? {
         s.sweep.from = x;
     }
-    if let Some(x) = a.num("--to")? {
-        s.sweep.to = x;
+    if a.vals.get("--to").map(String::as_str) != Some("auto") {
+        if let Some(x) = a.num("--to")? {
+            s.sweep.to = x;
+        }
     }
     if let Some(p) = a.vals.get("--points") {
         s.sweep.points = p.parse().ok().filter(|n| (2..=crate::limits::MAX_SWEEP_POINTS).contains(n)).ok_or_else(|| Error::Settings(format!("--points {p:?}: expected a whole number from 2 to the limit of {}", crate::limits::MAX_SWEEP_POINTS)))?;
@@ -433,7 +435,8 @@ pub fn run(args: &[String]) -> Result<String> {
             let report = |path: &str| -> Result<(Model, flutter::Analysis)> {
                 let model = Model::from_json_str(&read_file(path)?, Some(path))?;
                 let settings = settings_from(&a, &model).map_err(|e| e.in_file(path))?;
-                let an = flutter::analyze(&model, &settings).map_err(|e| match (e, a.vals.get("--windows")) {
+                let to_auto = a.vals.get("--to").map(String::as_str) == Some("auto");
+                let an = if to_auto { flutter::analyze_to_flutter(&model, &settings) } else { flutter::analyze(&model, &settings) }.map_err(|e| match (e, a.vals.get("--windows")) {
                     // a window given in a windows file that cannot be fitted: that file, its row
                     (Error::Fit { mode, name, message }, Some(w)) if !matches!(w.as_str(), "auto" | "seed" | "full") && mode < model.n() => {
                         Error::Invalid { file: Some(w.clone()), field: format!("[{mode}]"), message: format!("the window of mode {mode} \"{name}\" of {path}: {message}") }

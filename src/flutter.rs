@@ -194,6 +194,51 @@ pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windo
     })
 }
 
+/// The end of the sweep doubles at most this many times in [`analyze_to_flutter`].
+pub const TO_AUTO_DOUBLINGS: usize = 8;
+
+/// [`analyze`] with the sweep's end extended until a flutter point (`analyze --to auto`): the
+/// end doubles (the points with it, as far as the limit), until the sweep has a flutter point,
+/// until the lowest in-vacuo frequency's k at the end's velocity falls below the table's smallest
+/// positive k (beyond it every root's k is an extrapolation), or [`TO_AUTO_DOUBLINGS`] times; a
+/// note says how far and why it stopped.
+pub fn analyze_to_flutter(model: &Model, settings: &Settings) -> Result<Analysis> {
+    let mut s = settings.clone();
+    let block = &model.aero[model.block_index(settings.mach)?];
+    let kmin = block.k.iter().copied().filter(|&k| k > 0.0).fold(f64::INFINITY, f64::min);
+    let w1 = model.natural_frequencies().into_iter().filter(|&w| w > 1e-6 * model.omega_scale()).fold(f64::INFINITY, f64::min);
+    let mut doublings = 0;
+    loop {
+        let mut an = analyze(model, &s)?;
+        let end = s.sweep.condition(s.sweep.to);
+        let k_end = w1 * model.reference_length / end.velocity;
+        let why = if an.flutter_point().is_some() {
+            None
+        } else if s.sweep.kind == SweepKind::Velocity && w1.is_finite() && k_end < kmin {
+            Some(format!("the lowest in-vacuo frequency's k there, {k_end:.4}, is below the table's smallest k, {kmin}"))
+        } else if doublings == TO_AUTO_DOUBLINGS {
+            Some(format!("the limit of {TO_AUTO_DOUBLINGS} doublings"))
+        } else {
+            let to = s.sweep.to;
+            s.sweep.to = match s.sweep.kind {
+                SweepKind::Velocity => 2.0 * to,
+                // (twice the velocity at the fixed velocity: four times the dynamic pressure)
+                SweepKind::DynamicPressure => 4.0 * to,
+            };
+            s.sweep.points = (2 * s.sweep.points).min(crate::limits::MAX_SWEEP_POINTS);
+            doublings += 1;
+            continue;
+        };
+        if doublings > 0 || why.is_some() {
+            an.notes.push(match why {
+                None => format!("--to auto: the sweep extended to {} (the end doubled {doublings} times) to its flutter point", s.sweep.to),
+                Some(w) => format!("--to auto: no flutter point up to {}, where the extension stopped: {w}", s.sweep.to),
+            });
+        }
+        return Ok(an);
+    }
+}
+
 /// Run an analysis.
 ///
 /// The seed's windows: for a dynamic-pressure sweep the reference velocity is the sweep's

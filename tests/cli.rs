@@ -469,6 +469,13 @@ fn a_sweep_without_flutter_says_how_far_it_looked() {
     assert!(vf > to, "p-k flutters at {vf}, beyond the sweep's {to}");
     let text = String::from_utf8(flutterlab(&["analyze", bah, "--mach", "0.2", "--density", "0.5"]).stdout).unwrap();
     assert!(text.contains(&format!("no flutter point up to V = {} m/s", flutterlab::report::sig6(to))), "{text}");
+    // --to auto doubles the end until the flutter point: the default's within half a percent of
+    // p-k's (the accuracy docs/methods.md states), the extension named in the notes
+    let auto: serde_json::Value = serde_json::from_slice(&flutterlab(&["analyze", bah, "--mach", "0.2", "--density", "0.5", "--to", "auto", "--json"]).stdout).unwrap();
+    let va = auto["flutter_point"]["velocity"].as_f64().unwrap();
+    assert!((va - vf).abs() <= 5e-3 * vf, "--to auto {va} against p-k {vf}");
+    assert!(auto["searched_to"]["velocity"].as_f64().unwrap() >= va);
+    assert!(auto["notes"].as_array().unwrap().iter().any(|n| n.as_str().unwrap().starts_with("--to auto: the sweep extended to")), "{}", auto["notes"]);
     let line = String::from_utf8(flutterlab(&["analyze", bah, "/nonexistent.json", "--mach", "0.2", "--density", "0.5", "--jsonl"]).stdout).unwrap();
     let err: serde_json::Value = serde_json::from_str(line.lines().nth(1).unwrap()).unwrap();
     assert!(err["error"].is_string());
