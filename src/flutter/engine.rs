@@ -236,89 +236,14 @@ impl Engine {
         let base = self.base.as_mut().filter(|b| b.params == params && b.serves(fit))?;
         let n = st.m.nrows();
         let tol = 1e-6 * st.omega_scale;
-        let mut got = base.sweep(st, fit, sweep);
+        let got = base.sweep(st, fit, sweep);
         let audit = self.frames % params.len().max(1);
         let audits = self.frames;
         self.frames += 1;
         let mut newton = self.newton.take().filter(|w| w.size() == n).unwrap_or_else(|| Newton::new(n));
-        let mut quad = Quadratic { m: DMatrix::zeros(n, n), b: DMatrix::zeros(n, n), k: DMatrix::zeros(n, n) };
-        let mut stats = EngineStats::default();
-        let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
-        for (j, &s) in params.iter().enumerate() {
-            let fr = &frame[j];
-            let mine = got[j].take();
-            let need_solve = mine.is_none() || j == audit;
-            let mut roots = mine.clone();
-            if need_solve {
-                super::nonpade::quadratic_into(st, fit, &sweep.condition(s), &mut quad);
-                let full = |quad: &Quadratic| full_roots(quad, fr, st.omega_scale);
-                if let Some(m) = &mine {
-                    // the audit: every reported root of the rank-one form is a root of the
-                    // quadratic (Newton's method on it from the root does not move it by more than
-                    // AUDIT_TOL), and every WATCH_EVERY-th frame the roots are the full solve's
-                    // (the watched ones, never reported, are followed to WATCH_TOL on those frames)
-                    let near = |a: C64, b: C64| cabs(a - b) <= AUDIT_TOL * (cabs(b) + 1e-3 * st.omega_scale);
-                    let agree = if audits % super::rankone::WATCH_EVERY == 0 {
-                        let Ok(f) = full(&quad) else {
-                            self.newton = Some(newton);
-                            return None;
-                        };
-                        stats.full += 1;
-                        let ok = m.len() == f.len() && m.iter().filter(|r| r.p.im > -tol).all(|r| f.iter().any(|q| near(q.p, r.p)));
-                        if !ok {
-                            roots = Some(f);
-                        }
-                        ok
-                    } else {
-                        // (at most AUDIT_ROOTS of them a frame, in turn: Newton factors the
-                        // n x n quadratic for each root, O(n^3), where the frame costs O(n^2) a
-                        // point)
-                        newton.load(&quad);
-                        let reported: Vec<&Root> = m.iter().filter(|r| r.p.im > -tol).collect();
-                        let turns = reported.len().div_ceil(AUDIT_ROOTS).max(1);
-                        let turn = (audits / super::rankone::WATCH_EVERY) % turns;
-                        let ok = reported.iter().skip(turn).step_by(turns).all(|r| newton.root_loaded(r.p, &r.x, CONTINUE_TOL, CONTINUE_STEPS).is_some_and(|(p, _, _)| near(p, r.p)));
-                        if !ok {
-                            let Ok(f) = full(&quad) else {
-                                self.newton = Some(newton);
-                                return None;
-                            };
-                            stats.full += 1;
-                            roots = Some(f);
-                        }
-                        ok
-                    };
-                    if !agree {
-                        base.drop_point(j);
-                    }
-                } else {
-                    // refused by the form: continued from the frame, else the full solve
-                    let preds: Vec<C64> = fr.iter().map(|r| r.p).collect();
-                    roots = Some(match continue_roots(&mut newton, &quad, &preds, None, fr, (st.omega_scale, watch_floor(st)), None) {
-                        Some(r) => {
-                            stats.from_frame += 1;
-                            r
-                        }
-                        None => {
-                            stats.full += 1;
-                            let Ok(f) = full(&quad) else {
-                                self.newton = Some(newton);
-                                return None;
-                            };
-                            f
-                        }
-                    });
-                    // (the base's point goes on from these roots when they are its count)
-                    if let Some(r) = &roots {
-                        base.resume(j, r);
-                    }
-                }
-            } else {
-                stats.rank_one += 1;
-            }
-            carried.push(roots.unwrap_or_default());
-        }
+        let points = rank_one_points(&mut newton, base, st, fit, sweep, params, frame, got, (audit, audits));
         self.newton = Some(newton);
+        let (carried, stats) = points?;
         let out = carried.iter().map(|pt| pt.iter().filter(|r| r.p.im > -tol).cloned().collect()).collect();
         self.last = carried;
         self.last_params = params.to_vec();
@@ -397,6 +322,84 @@ impl Engine {
     fn threads_available(&self) -> usize {
         if self.threads > 0 { self.threads } else { std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1) }
     }
+}
+
+/// The points of a rank-one frame (see [`Engine::rank_one`]): the base's roots where it has them,
+/// the audit point `audit` checked (frame number `audits`), the points the form refuses continued
+/// from the frame or solved in full; None when a full solve fails.
+#[allow(clippy::too_many_arguments)]
+fn rank_one_points(newton: &mut Newton, base: &mut super::rankone::Base, st: &Structure, fit: &NonPadeFit, sweep: &Sweep, params: &[f64], frame: &[Vec<Root>], mut got: Vec<Option<Vec<Root>>>, (audit, audits): (usize, usize)) -> Option<(Vec<Vec<Root>>, EngineStats)> {
+    let n = st.m.nrows();
+    let tol = 1e-6 * st.omega_scale;
+    let mut quad = Quadratic { m: DMatrix::zeros(n, n), b: DMatrix::zeros(n, n), k: DMatrix::zeros(n, n) };
+    let mut stats = EngineStats::default();
+    let mut carried: Vec<Vec<Root>> = Vec::with_capacity(params.len());
+    for (j, &s) in params.iter().enumerate() {
+        let fr = &frame[j];
+        let mine = got[j].take();
+        let need_solve = mine.is_none() || j == audit;
+        let mut roots = mine.clone();
+        if need_solve {
+            super::nonpade::quadratic_into(st, fit, &sweep.condition(s), &mut quad);
+            let full = |quad: &Quadratic| full_roots(quad, fr, st.omega_scale);
+            if let Some(m) = &mine {
+                // the audit: every reported root of the rank-one form is a root of the
+                // quadratic (Newton's method on it from the root does not move it by more than
+                // AUDIT_TOL), and every WATCH_EVERY-th frame the roots are the full solve's
+                // (the watched ones, never reported, are followed to WATCH_TOL on those frames)
+                let near = |a: C64, b: C64| cabs(a - b) <= AUDIT_TOL * (cabs(b) + 1e-3 * st.omega_scale);
+                let agree = if audits % super::rankone::WATCH_EVERY == 0 {
+                    let f = full(&quad).ok()?;
+                    stats.full += 1;
+                    let ok = m.len() == f.len() && m.iter().filter(|r| r.p.im > -tol).all(|r| f.iter().any(|q| near(q.p, r.p)));
+                    if !ok {
+                        roots = Some(f);
+                    }
+                    ok
+                } else {
+                    // (at most AUDIT_ROOTS of them a frame, in turn: Newton factors the
+                    // n x n quadratic for each root, O(n^3), where the frame costs O(n^2) a
+                    // point)
+                    newton.load(&quad);
+                    let reported: Vec<&Root> = m.iter().filter(|r| r.p.im > -tol).collect();
+                    let turns = reported.len().div_ceil(AUDIT_ROOTS).max(1);
+                    let turn = (audits / super::rankone::WATCH_EVERY) % turns;
+                    let ok = reported.iter().skip(turn).step_by(turns).all(|r| newton.root_loaded(r.p, &r.x, CONTINUE_TOL, CONTINUE_STEPS).is_some_and(|(p, _, _)| near(p, r.p)));
+                    if !ok {
+                        let f = full(&quad).ok()?;
+                        stats.full += 1;
+                        roots = Some(f);
+                    }
+                    ok
+                };
+                if !agree {
+                    base.drop_point(j);
+                }
+            } else {
+                // refused by the form: continued from the frame, else the full solve
+                let preds: Vec<C64> = fr.iter().map(|r| r.p).collect();
+                roots = Some(match continue_roots(newton, &quad, &preds, None, fr, (st.omega_scale, watch_floor(st)), None) {
+                    Some(r) => {
+                        stats.from_frame += 1;
+                        r
+                    }
+                    None => {
+                        stats.full += 1;
+                        let f = full(&quad).ok()?;
+                        f
+                    }
+                });
+                // (the base's point goes on from these roots when they are its count)
+                if let Some(r) = &roots {
+                    base.resume(j, r);
+                }
+            }
+        } else {
+            stats.rank_one += 1;
+        }
+        carried.push(roots.unwrap_or_default());
+    }
+    Some((carried, stats))
 }
 
 /// The threads of a computation over a model of `n` rows outside an engine (p-k's roots): one on
