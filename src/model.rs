@@ -239,25 +239,25 @@ impl Model {
     }
     /// Sea level's density (ISA) in the data's units.
     pub fn sea_level_density(&self) -> f64 {
-        let l = self.metres_per_length();
-        match self.units {
-            Units::SI => crate::units::SEA_LEVEL_DENSITY,
-            Units::US => crate::units::SEA_LEVEL_DENSITY * l.powi(4) / crate::units::LBF,
-        }
+        crate::units::SEA_LEVEL_DENSITY / crate::units::density_to_si(self.units == Units::US, self.metres_per_length())
     }
     /// A sweep's density is in the data's units: refused, naming the unit, when it lies outside
     /// [`crate::units::DENSITY_RANGE`] times sea level or more than
     /// [`crate::units::DENSITY_FROM_OWN`] from the data's own density.
     pub fn check_density(&self, rho: f64) -> Result<()> {
-        let (sl, unit) = (self.sea_level_density(), self.density_unit());
+        let sl = self.sea_level_density();
         let r = rho / sl;
         let (lo, hi) = crate::units::DENSITY_RANGE;
+        // (the unit's name is made for a message only: the check runs at every analysis, a
+        // drag's frames included)
         if !(r >= lo && r <= hi) {
+            let unit = self.density_unit();
             return Err(Error::Settings(format!("density {rho} is {r:.3e} times sea level in the data's units ({unit}, sea level {sl:.5e}): give the density in {unit}")));
         }
         if let Some(own) = self.density {
             let f = rho / own;
             if !(f <= crate::units::DENSITY_FROM_OWN && f >= 1.0 / crate::units::DENSITY_FROM_OWN) {
+                let unit = self.density_unit();
                 return Err(Error::Settings(format!("density {rho} is {f:.3e} times the data's own ({own} {unit}): give the density in {unit}")));
             }
         }

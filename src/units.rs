@@ -37,12 +37,18 @@ pub fn metres_per(length_unit: &str) -> f64 {
     }
 }
 
+/// Kilograms per cubic metre per stored density unit: 1 for SI, lbf s^2 L^-4 for US data with
+/// length L in metres.
+pub fn density_to_si(us: bool, metres_per_length: f64) -> f64 {
+    if us { LBF / metres_per_length.powi(4) } else { 1.0 }
+}
+
 /// Factors from the data's stored units to SI: `{length, velocity, density, pressure}`. US data
 /// is in lbf, s and its length unit L (slug L^-3 would be lbf s^2 L^-4).
 pub fn to_si(us: bool, metres_per_length: f64) -> Value {
     let l = metres_per_length;
     if us {
-        json!({"length": l, "velocity": l, "density": LBF / l.powi(4), "pressure": LBF / (l * l)})
+        json!({"length": l, "velocity": l, "density": density_to_si(true, l), "pressure": LBF / (l * l)})
     } else {
         json!({"length": l, "velocity": l, "density": 1.0, "pressure": 1.0})
     }
