@@ -121,8 +121,11 @@ fn base_of(model: &Model, settings: &Settings, what: &str, none: &str) -> Result
     }
     let base = flutter::analyze(model, settings)?;
     let none = || Error::Settings(format!("no flutter point in the sweep range: {none}"));
-    point_of(&base, settings).ok_or_else(none)?;
-    let reference = point_plain(model, settings, &base.windows)?.ok_or_else(none)?;
+    let own = point_of(&base, settings).ok_or_else(none)?;
+    // (given windows fitted without an exact point are that plain fit already: the page's
+    // windows once one has moved)
+    let plain = matches!(settings.windows, Windows::Given(_)) && base.exact_k.is_empty();
+    let reference = if plain { own } else { point_plain(model, settings, &base.windows)?.ok_or_else(none)? };
     let k = model.aero[model.block_index(settings.mach)?].k.clone();
     Ok((base, k, reference))
 }
