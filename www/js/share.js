@@ -68,14 +68,13 @@ function unb64url(s) {
 }
 
 /** The link of a view: {sample} or {packed (the model's JSON text deflated by `deflateUpTo`,
- *  null when it is over SHARE_DATA_LIMIT) or data (that text), name}, state, units. */
+ *  in the live worker; null when it is over SHARE_DATA_LIMIT), name}, state, units. */
 export async function makeLink(view) {
   const body = { v: 1, state: view.state, units: view.units };
   if (view.lab) body.lab = view.lab;
   if (view.sample) body.sample = view.sample;
   else {
-    const packed = view.packed !== undefined ? view.packed : await deflateUpTo(view.data, SHARE_DATA_LIMIT);
-    if (packed) body.data = b64url(packed);
+    if (view.packed) body.data = b64url(view.packed);
     body.name = view.name;
   }
   const url = new URL(location.href);
