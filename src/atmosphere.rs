@@ -53,6 +53,46 @@ pub fn isa(h: f64) -> Result<Air> {
     Ok(Air { altitude: h, temperature: t, pressure: p, density: p / (R * t), speed_of_sound: (1.4 * R * t).sqrt() })
 }
 
+/// The standard atmosphere at an altitude given in a data set's altitude unit (m for SI
+/// data, ft for US; geopotential), its density, speed of sound and sea-level density in the
+/// data's units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DataAir {
+    /// The air in SI.
+    pub si: Air,
+    /// Density in the data's units.
+    pub density: f64,
+    /// Speed of sound in the data's velocity unit.
+    pub speed_of_sound: f64,
+    /// Sea level's density in the data's units (the reference of EAS).
+    pub sea_level: f64,
+    /// The altitude as given.
+    pub altitude: f64,
+    /// Its unit: m or ft.
+    pub unit: &'static str,
+    /// Knots per unit of the data's velocity (US data).
+    pub knots_per: Option<f64>,
+}
+
+impl DataAir {
+    /// The air at altitude `h` in the data's altitude unit (m for SI, ft for US).
+    pub fn at(model: &crate::Model, h: f64) -> Result<DataAir> {
+        let us = model.units == crate::model::Units::US;
+        let (metres, unit) = if us { (h * crate::units::FT, "ft") } else { (h, "m") };
+        let si = isa(metres).map_err(|_| Error::Settings(format!("altitude {h} {unit}: the standard atmosphere here serves 0 to 20,000 m (65,617 ft) of geopotential altitude")))?;
+        // a density in lbf s^2 / L^4 for US data of length L; speeds in L/s
+        let ml = model.metres_per_length();
+        let rho = |r: f64| r / crate::units::density_to_si(us, ml);
+        let knots_per = us.then(|| ml / (1852.0 / 3600.0));
+        Ok(DataAir { si, density: rho(si.density), speed_of_sound: si.speed_of_sound / ml, sea_level: rho(RHO0), altitude: h, unit, knots_per })
+    }
+
+    /// The equivalent airspeed of a true airspeed `v` here: v sqrt(rho / rho_0).
+    pub fn eas(&self, v: f64) -> f64 {
+        v * (self.density / self.sea_level).sqrt()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -331,65 +331,12 @@ fn set_threads(a: &Args) -> Result<()> {
     Ok(())
 }
 
-/// The standard atmosphere at `--altitude H` (m for SI data, ft for US; geopotential), in the
-/// data's units: `(air in SI, density, speed of sound, sea-level density)`, the last three in
-/// the data's units.
-struct DataAir {
-    si: crate::atmosphere::Air,
-    density: f64,
-    speed_of_sound: f64,
-    sea_level: f64,
-    altitude: f64,
-    unit: &'static str,
-    // knots per unit of the data's velocity (US data)
-    knots_per: Option<f64>,
-}
-
-fn altitude_of(a: &Args, model: &Model) -> Result<Option<DataAir>> {
-    let Some(h) = a.num("--altitude")? else { return Ok(None) };
-    let (metres, unit) = match model.units {
-        crate::model::Units::SI => (h, "m"),
-        crate::model::Units::US => (h * crate::units::FT, "ft"),
-    };
-    let si = crate::atmosphere::isa(metres).map_err(|_| Error::Settings(format!("--altitude {h} {unit}: the standard atmosphere here serves 0 to 20,000 m (65,617 ft) of geopotential altitude")))?;
-    // a density in lbf s^2 / L^4 for US data of length L; speeds in L/s
-    let ml = model.metres_per_length();
-    let rho = |r: f64| match model.units {
-        crate::model::Units::SI => r,
-        crate::model::Units::US => r * ml.powi(4) / crate::units::LBF,
-    };
-    let knots_per = (model.units == crate::model::Units::US).then(|| ml / (1852.0 / 3600.0));
-    Ok(Some(DataAir { si, density: rho(si.density), speed_of_sound: si.speed_of_sound / ml, sea_level: rho(crate::atmosphere::RHO0), altitude: h, unit, knots_per }))
-}
-
-/// The report with the atmosphere of `--altitude`: `"atmosphere"` (the altitude, its unit,
-/// density, speed of sound, pressure in Pa, temperature in K) and each flutter point's flight
-/// Mach number V / a and equivalent airspeed V sqrt(rho / rho_0) (and for US data both airspeeds
-/// in knots, `ktas` and `keas`).
-fn with_atmosphere(mut v: serde_json::Value, air: &DataAir) -> serde_json::Value {
-    v["atmosphere"] = serde_json::json!({
-        "altitude": air.altitude, "altitude_unit": air.unit, "density": air.density, "speed_of_sound": air.speed_of_sound,
-        "pressure_pa": air.si.pressure, "temperature_k": air.si.temperature, "model": "ISA 1976, geopotential altitude",
-    });
-    let add = |p: &mut serde_json::Value| {
-        if let Some(vel) = p.get("velocity").and_then(|x| x.as_f64()) {
-            let eas = vel * (air.density / air.sea_level).sqrt();
-            p["flight_mach"] = serde_json::json!(vel / air.speed_of_sound);
-            p["eas"] = serde_json::json!(eas);
-            // US data: the airspeeds in knots too (1 kn = 1852 m / 3600 s)
-            if let Some(m_per_l) = air.knots_per {
-                p["ktas"] = serde_json::json!(vel * m_per_l);
-                p["keas"] = serde_json::json!(eas * m_per_l);
-            }
-        }
-    };
-    if let Some(list) = v.get_mut("flutter").and_then(|f| f.as_array_mut()) {
-        list.iter_mut().for_each(add);
+/// `--mach M` between the data's blocks: the block at M interpolated ([`Model::insert_mach`]).
+fn at_mach(a: &Args, model: &mut Model) -> Result<()> {
+    if let Some(m) = a.num("--mach")? {
+        model.insert_mach(m)?;
     }
-    if let Some(p) = v.get_mut("flutter_point").filter(|p| p.is_object()) {
-        add(p);
-    }
-    v
+    Ok(())
 }
 
 /// Build analysis settings from command-line options.
@@ -476,14 +423,14 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
     if let Some(d) = a.num("--density")? {
         s.sweep.density = d;
     }
-    if let Some(air) = altitude_of(a, model)? {
+    if let Some(h) = a.num("--altitude")? {
         if a.vals.contains_key("--density") {
             return Err(Error::Settings("--altitude gives the sweep's density by the standard atmosphere, and --density gives it too: give one".into()));
         }
         if s.sweep.kind == SweepKind::DynamicPressure {
             return Err(Error::Settings("--altitude gives the density of a velocity sweep; a dynamic-pressure sweep runs at the fixed --velocity, its density 2 q / V^2 at each q".into()));
         }
-        s.sweep.density = air.density;
+        s.sweep.set_altitude(model, Some(h)).map_err(|e| Error::Settings(format!("--{}", e.to_string().trim_start_matches("settings: "))))?;
     }
     if let Some(v) = a.num("--velocity")? {
         s.sweep.velocity = v;
@@ -551,7 +498,8 @@ pub fn run(args: &[String]) -> Result<String> {
                 return Err(Error::Settings("--json and --jsonl: choose one (--jsonl is one JSON object per line, one line per data file)".into()));
             }
             let report = |path: &str| -> Result<(Model, flutter::Analysis)> {
-                let model = Model::from_json_str(&read_file(path)?, Some(path))?;
+                let mut model = Model::from_json_str(&read_file(path)?, Some(path))?;
+                at_mach(&a, &mut model).map_err(|e| e.in_file(path))?;
                 let settings = settings_from(&a, &model).map_err(|e| e.in_file(path))?;
                 let to_auto = a.vals.get("--to").map(String::as_str) == Some("auto");
                 let an = if to_auto { flutter::analyze_to_flutter(&model, &settings) } else { flutter::analyze(&model, &settings) }.map_err(|e| match (e, a.vals.get("--windows")) {
@@ -565,9 +513,9 @@ pub fn run(args: &[String]) -> Result<String> {
             };
             let json_of = |an: &flutter::Analysis, model: &Model| {
                 let v = if roots { crate::report::to_json_with_roots(an, model) } else { crate::report::to_json(an, model) };
-                match altitude_of(&a, model) {
-                    Ok(Some(air)) => with_atmosphere(v, &air),
-                    _ => v,
+                match crate::report::atmosphere_of(an, model) {
+                    Some(air) => crate::report::with_atmosphere(v, &air),
+                    None => v,
                 }
             };
             match (a.pos.as_slice(), jsonl) {
@@ -617,7 +565,8 @@ pub fn run(args: &[String]) -> Result<String> {
             let [path] = a.pos.as_slice() else {
                 return Err(Error::Settings("sensitivity needs one DATA.json file".into()));
             };
-            let model = Model::from_json_str(&read_file(path)?, Some(path))?;
+            let mut model = Model::from_json_str(&read_file(path)?, Some(path))?;
+            at_mach(&a, &mut model).map_err(|e| e.in_file(path))?;
             let settings = settings_from(&a, &model).map_err(|e| e.in_file(path))?;
             if let Some(r) = a.vals.get("--map") {
                 let row: usize = r.parse().map_err(|_| Error::Settings(format!("--map {r:?}: expected a row number (0, 1, ...)")))?;

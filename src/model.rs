@@ -96,12 +96,15 @@ pub struct AeroBlock {
     /// The table's interpolants, made at their first use (a block's k and q do not change once
     /// it is made: [`AeroBlock::new`]).
     interp: InterpCache,
+    /// A block made by [`Model::insert_mach`] between two of the data's blocks: their Mach
+    /// numbers (lower, upper). Not data: the writer leaves it out.
+    pub between: Option<(f64, f64)>,
 }
 
 impl AeroBlock {
     /// A block of tabulated Q at `mach` (no check: [`Model::validate`] checks a model's blocks).
     pub fn new(mach: f64, k: Vec<f64>, q: Vec<DMatrix<C64>>) -> AeroBlock {
-        AeroBlock { mach, k, q, interp: InterpCache::default() }
+        AeroBlock { mach, k, q, interp: InterpCache::default(), between: None }
     }
 
     /// The table's interpolant by `spline`, made once per block and scheme (p-k, the k-method,
@@ -299,6 +302,56 @@ impl Model {
                 }),
         }
     }
+    /// The data's own blocks (not those [`Model::insert_mach`] made).
+    pub fn data_blocks(&self) -> impl Iterator<Item = &AeroBlock> {
+        self.aero.iter().filter(|b| b.between.is_none())
+    }
+
+    /// Make the block at Mach `m` when the data has none there: Q interpolated linearly in Mach
+    /// between the two data blocks around `m`, at every k of both tables inside the k range
+    /// they share (where their k differ, each table is read at the other's k by its cubic
+    /// spline). Blocks made before are removed first, so at most one stands. A Mach outside the
+    /// data's range is refused: the tables are interpolated, never extrapolated. Returns the
+    /// Mach numbers of the two blocks when a block was made.
+    pub fn insert_mach(&mut self, m: f64) -> Result<Option<(f64, f64)>> {
+        if self.aero.iter().any(|b| b.between.is_none() && (b.mach - m).abs() <= 1e-6 * (1.0 + m.abs())) {
+            self.aero.retain(|b| b.between.is_none());
+            return Ok(None);
+        }
+        self.aero.retain(|b| b.between.is_none());
+        let list = || self.aero.iter().map(|b| format!("{}", b.mach)).collect::<Vec<_>>().join(", ");
+        if !m.is_finite() || m < 0.0 {
+            return Err(Error::Settings(format!("Mach {m}: expected a Mach number >= 0 (the data has Mach {})", list())));
+        }
+        let lo = self.aero.iter().filter(|b| b.mach < m).max_by(|a, b| a.mach.total_cmp(&b.mach));
+        let hi = self.aero.iter().filter(|b| b.mach > m).min_by(|a, b| a.mach.total_cmp(&b.mach));
+        let (Some(lo), Some(hi)) = (lo, hi) else {
+            return Err(Error::Settings(format!(
+                "no aero block at Mach {m}, and it lies outside the data's Mach numbers ({}): the tables are interpolated in Mach between blocks, never extrapolated",
+                list()
+            )));
+        };
+        let (k0, k1) = (lo.k[0].max(hi.k[0]), lo.k[lo.k.len() - 1].min(hi.k[hi.k.len() - 1]));
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
+        let mut ks: Vec<f64> = lo.k.iter().chain(hi.k.iter()).copied().filter(|&k| k >= k0 - 1e-12 * (1.0 + k0) && k <= k1 + 1e-12 * (1.0 + k1)).collect();
+        ks.sort_by(f64::total_cmp);
+        ks.dedup_by(|a, b| same(*a, *b));
+        if ks.len() < 2 {
+            return Err(Error::Settings(format!("Mach {m}: the blocks at Mach {} and {} share fewer than two k (their k ranges [{}, {}] and [{}, {}]), so they cannot be interpolated", lo.mach, hi.mach, lo.k[0], lo.k[lo.k.len() - 1], hi.k[0], hi.k[hi.k.len() - 1])));
+        }
+        let read = |b: &AeroBlock, k: f64| match b.k.iter().position(|&t| same(t, k)) {
+            Some(i) => b.q[i].clone(),
+            None => b.interpolant(Spline::Cubic).eval(k),
+        };
+        let w = (m - lo.mach) / (hi.mach - lo.mach);
+        let q: Vec<DMatrix<C64>> = ks.iter().map(|&k| read(lo, k) * C64::from(1.0 - w) + read(hi, k) * C64::from(w)).collect();
+        let between = (lo.mach, hi.mach);
+        let mut b = AeroBlock::new(m, ks, q);
+        b.between = Some(between);
+        self.aero.push(b);
+        Ok(Some(between))
+    }
+
     /// The frequency scale of the roots' rules (real root, bands): the highest natural
     /// frequency, at least 1e-6 rad/s.
     pub fn omega_scale(&self) -> f64 {
@@ -553,8 +606,7 @@ impl Model {
             o.insert("damping".into(), matrix_value(&self.damping));
         }
         let blocks: Vec<Value> = self
-            .aero
-            .iter()
+            .data_blocks()
             .map(|b| {
                 let q: Vec<Value> = b
                     .q

@@ -56,7 +56,63 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
         "divergence_warnings": crate::flutter::divergence_disagreements(an),
         "unstable_at_start": unstable_at_start(an, model),
         "k_warnings": k_warnings(an, model),
+        "atmosphere": Value::Null,
+        "mach_interpolation": mach_between(an, model).map_or(Value::Null, |(lo, hi)| json!({
+            "mach": an.mach, "between": [lo, hi], "weight_upper": (an.mach - lo) / (hi - lo),
+            "scheme": "linear in Mach between the two blocks, at the k of both tables inside their shared range",
+        })),
     })
+}
+
+/// [`to_json`] with the standard atmosphere of the sweep's altitude ([`atmosphere_of`]).
+pub fn to_json_at_altitude(an: &Analysis, model: &Model) -> Value {
+    let v = to_json(an, model);
+    match atmosphere_of(an, model) {
+        Some(air) => with_atmosphere(v, &air),
+        None => v,
+    }
+}
+
+/// The air of a velocity sweep at an altitude ([`crate::flutter::Sweep::altitude`]).
+pub fn atmosphere_of(an: &Analysis, model: &Model) -> Option<crate::atmosphere::DataAir> {
+    let h = an.sweep.altitude.filter(|_| an.sweep.kind == SweepKind::Velocity)?;
+    crate::atmosphere::DataAir::at(model, h).ok()
+}
+
+/// The report with the atmosphere of an altitude: `"atmosphere"` (the altitude, its unit,
+/// density, speed of sound, pressure in Pa, temperature in K) and each flutter point's flight
+/// Mach number V / a and equivalent airspeed V sqrt(rho / rho_0) (and for US data both airspeeds
+/// in knots, `ktas` and `keas`).
+pub fn with_atmosphere(mut v: Value, air: &crate::atmosphere::DataAir) -> Value {
+    v["atmosphere"] = json!({
+        "altitude": air.altitude, "altitude_unit": air.unit, "density": air.density, "speed_of_sound": air.speed_of_sound,
+        "pressure_pa": air.si.pressure, "temperature_k": air.si.temperature, "model": "ISA 1976, geopotential altitude",
+    });
+    let add = |p: &mut Value| {
+        if let Some(vel) = p.get("velocity").and_then(|x| x.as_f64()) {
+            let eas = air.eas(vel);
+            p["flight_mach"] = json!(vel / air.speed_of_sound);
+            p["eas"] = json!(eas);
+            // US data: the airspeeds in knots too (1 kn = 1852 m / 3600 s)
+            if let Some(m_per_l) = air.knots_per {
+                p["ktas"] = json!(vel * m_per_l);
+                p["keas"] = json!(eas * m_per_l);
+            }
+        }
+    };
+    if let Some(list) = v.get_mut("flutter").and_then(|f| f.as_array_mut()) {
+        list.iter_mut().for_each(add);
+    }
+    if let Some(p) = v.get_mut("flutter_point").filter(|p| p.is_object()) {
+        add(p);
+    }
+    v
+}
+
+/// The two data blocks the analysed block was interpolated between ([`Model::insert_mach`]),
+/// when it was.
+pub fn mach_between(an: &Analysis, model: &Model) -> Option<(f64, f64)> {
+    model.block_index(Some(an.mach)).ok().and_then(|b| model.aero[b].between)
 }
 
 /// The flutter crossings at a k where the method's aerodynamics are not checked by the data
@@ -194,6 +250,15 @@ pub fn to_summary(an: &Analysis, model: &Model) -> String {
     let _ = writeln!(s, "flutterlab {} | {} | Mach {} | {} loop | order {} | {} sweep {} to {} ({} points)", an.method.name(), model.name, an.mach, if an.closed_loop { "closed" } else { "open" }, an.order,
         match an.sweep.kind { SweepKind::Velocity => format!("velocity (density {} {du})", sig6(an.sweep.density)), SweepKind::DynamicPressure => format!("dynamic-pressure (velocity {} {vu})", sig6(an.sweep.velocity)) },
         sig6(an.sweep.from), sig6(an.sweep.to), an.sweep.points);
+    if let Some(air) = atmosphere_of(an, model) {
+        let _ = writeln!(s, "standard atmosphere (ISA 1976) at {} {}: density {} {du}, speed of sound {} {vu}, {} K, {} Pa", sig6(air.altitude), air.unit, sig6(air.density), sig6(air.speed_of_sound), sig6(air.si.temperature), sig6(air.si.pressure));
+        if let Some(f) = an.flutter_point() {
+            let _ = writeln!(s, "flutter point: flight Mach {}, EAS {} {vu}{}", sig6(f.velocity / air.speed_of_sound), sig6(air.eas(f.velocity)), air.knots_per.map_or(String::new(), |kn| format!(" (KTAS {}, KEAS {})", sig6(f.velocity * kn), sig6(air.eas(f.velocity) * kn))));
+        }
+    }
+    if let Some((lo, hi)) = mach_between(an, model) {
+        let _ = writeln!(s, "Mach {}: Q interpolated linearly in Mach between the data's blocks at Mach {lo} and {hi} (weight {} on Mach {hi})", an.mach, sig6((an.mach - lo) / (hi - lo)));
+    }
     if let Some(r) = an.pade_range {
         let _ = writeln!(s, "Pade fit range k = {} to {}{}", sig6(r.0), sig6(r.1), if an.exact_k.is_empty() { String::from(" (plain least squares)") } else { format!(", exact at k = {}", an.exact_k.iter().map(|k| sig6(*k)).collect::<Vec<_>>().join(", ")) });
     }
@@ -311,7 +376,7 @@ pub fn model_info(model: &Model) -> Value {
         "modes": model.modes.iter().map(|m| json!({"name": m.name, "kind": m.kind.as_str()})).collect::<Vec<_>>(),
         "mode_labels": (0..model.modes.len()).map(|i| mode_label(model, i)).collect::<Vec<_>>(),
         "natural_frequencies": model.natural_frequencies(),
-        "blocks": model.aero.iter().map(|b| json!({"mach": b.mach, "k": b.k})).collect::<Vec<_>>(),
+        "blocks": model.data_blocks().map(|b| json!({"mach": b.mach, "k": b.k})).collect::<Vec<_>>(),
         "has_control": model.control.is_some(),
         "to_si": crate::units::to_si(model.units == crate::model::Units::US, model.metres_per_length()),
         "display": crate::units::display_systems(),

@@ -225,7 +225,7 @@ fn set(o: &Object, key: &str, v: &JsValue) {
 /// typed arrays `param`, `re`, `im`, `g`, `velocity`, `dynamic_pressure`, `extrapolated` (1 where
 /// the point's aerodynamics are extrapolated) and its `start` and `mode`.
 fn analysis_js(an: &crate::flutter::Analysis, model: &Model) -> Result<JsValue, JsError> {
-    let out = to_js(&crate::report::to_json(an, model))?;
+    let out = to_js(&crate::report::to_json_at_altitude(an, model))?;
     let obj: Object = out.clone().into();
     // every column of every branch in one Float64Array, each column a view into it (one buffer
     // to copy out of wasm memory, and one for the worker to transfer to the page)
@@ -515,7 +515,7 @@ impl Session {
     #[wasm_bindgen(js_name = reportJson)]
     pub fn report_json(&mut self) -> Result<String, JsError> {
         let an = self.inner.analyze().map_err(err)?;
-        Ok(format!("{}\n", crate::report::to_json(&an, &self.inner.model)))
+        Ok(format!("{}\n", crate::report::to_json_at_altitude(&an, &self.inner.model)))
     }
 
     /// Every root of the live result at every sweep point as CSV ([`crate::report::to_csv`]).

@@ -35,7 +35,7 @@ fn altitude_gives_the_tabulated_density_and_the_same_flutter_point() {
     // the same point as --density at that density
     let d = report(&["analyze", "www/data/bah-plane.json", "--mach", "0.2", "--density", &format!("{rho}"), "--to", "1500", "--json"]);
     assert_eq!(d["flutter_point"]["velocity"], f["velocity"]);
-    assert!(d.get("atmosphere").is_none());
+    assert!(d["atmosphere"].is_null());
     // Goland (US, feet) at the tropopause, 36,089.24 ft: the same air in slug/ft^3 and ft/s
     let g = report(&["analyze", "www/data/goland.json", "--method", "pk", "--altitude", &format!("{}", 11000.0 / 0.3048), "--json"]);
     let air = &g["atmosphere"];

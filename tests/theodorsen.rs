@@ -65,7 +65,7 @@ fn dynamic_pressure_sweep_finds_the_same_flutter_point() {
     // at V = V_F the density at flutter must be the model's density
     for method in [Method::PK, Method::K] {
         let mut s = settings(&model, method, Windows::Full);
-        s.sweep = flutter::Sweep { kind: flutterlab::model::SweepKind::DynamicPressure, from: 0.0, to: 2.0 * qf, points: 40, density: ts.density, velocity: vpk };
+        s.sweep = flutter::Sweep { kind: flutterlab::model::SweepKind::DynamicPressure, from: 0.0, to: 2.0 * qf, points: 40, density: ts.density, velocity: vpk, altitude: None };
         let an = flutter::analyze(&model, &s).unwrap();
         let f = an.flutter_point().expect("flutter");
         assert!(rel(f.dynamic_pressure, qf) < 2e-4, "{method:?}: q_F {} vs {qf}", f.dynamic_pressure);

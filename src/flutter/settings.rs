@@ -92,6 +92,10 @@ pub struct Sweep {
     pub density: f64,
     /// Velocity of a dynamic-pressure sweep.
     pub velocity: f64,
+    /// The standard atmosphere's altitude that gave a velocity sweep's density, in the data's
+    /// altitude unit (m for SI data, ft for US; [`Sweep::set_altitude`]); the report then
+    /// gives the atmosphere and each flutter point's flight Mach number and EAS.
+    pub altitude: Option<f64>,
 }
 
 /// A flight condition.
@@ -140,6 +144,7 @@ impl Sweep {
             return s;
         }
         s.kind = kind;
+        s.altitude = None;
         match kind {
             SweepKind::DynamicPressure => {
                 s.from = 0.0;
@@ -152,6 +157,20 @@ impl Sweep {
             }
         }
         s
+    }
+
+    /// The density of a velocity sweep from the standard atmosphere at `altitude` (the data's
+    /// altitude unit), or (None) no altitude, the density as it is. A dynamic-pressure sweep
+    /// refuses an altitude: its density varies.
+    pub fn set_altitude(&mut self, model: &Model, altitude: Option<f64>) -> Result<()> {
+        self.altitude = None;
+        let Some(h) = altitude else { return Ok(()) };
+        if self.kind == SweepKind::DynamicPressure {
+            return Err(Error::Settings("an altitude gives the density of a velocity sweep; a dynamic-pressure sweep runs at a fixed velocity, its density 2 q / V^2 at each q".into()));
+        }
+        self.density = crate::atmosphere::DataAir::at(model, h)?.density;
+        self.altitude = Some(h);
+        Ok(())
     }
 
     /// [`Sweep::check`], and a velocity sweep's density against the data's units and density
@@ -258,10 +277,11 @@ pub fn default_sweep(model: &Model) -> Sweep {
             points: s.points,
             density: s.density.unwrap_or(density),
             velocity: s.velocity.or(model.velocity).unwrap_or(1.0),
+            altitude: None,
         };
     }
     let w1 = model.natural_frequencies().into_iter().filter(|&w| w > 0.0).fold(f64::INFINITY, f64::min);
     let w1 = if w1.is_finite() { w1 } else { 1.0 };
     let vstar = w1 * model.reference_length / 0.1;
-    Sweep { kind: SweepKind::Velocity, from: 0.02 * vstar, to: 2.0 * vstar, points: 50, density, velocity: model.velocity.unwrap_or(vstar) }
+    Sweep { kind: SweepKind::Velocity, from: 0.02 * vstar, to: 2.0 * vstar, points: 50, density, velocity: model.velocity.unwrap_or(vstar), altitude: None }
 }

@@ -25,6 +25,10 @@ pub struct SweepState {
     pub density: f64,
     /// Velocity of a dynamic-pressure sweep.
     pub velocity: f64,
+    /// The standard atmosphere's altitude of a velocity sweep, in the data's altitude unit (m
+    /// for SI data, ft for US), which then gives the density (None: the density as given).
+    #[serde(default)]
+    pub altitude: Option<f64>,
 }
 
 /// Every setting of a session that an analysis depends on: one serde struct across the
@@ -182,7 +186,7 @@ impl Session {
         let s = &self.settings;
         State {
             mach: s.mach.unwrap_or(self.model.aero[0].mach),
-            sweep: SweepState { kind: s.sweep.kind.as_str().into(), from: s.sweep.from, to: s.sweep.to, points: s.sweep.points, density: s.sweep.density, velocity: s.sweep.velocity },
+            sweep: SweepState { kind: s.sweep.kind.as_str().into(), from: s.sweep.from, to: s.sweep.to, points: s.sweep.points, density: s.sweep.density, velocity: s.sweep.velocity, altitude: s.sweep.altitude },
             windows: self.windows.clone(),
             zero_c0: fit::pad_flags(&s.zero_c0, self.model.ncols()),
             pade_range: s.pade_range,
@@ -284,10 +288,11 @@ impl Session {
                 s.sweep = if carry && kind != s.sweep.kind {
                     // the range carried over as --sweep does; the rest as the page gives it
                     let c = s.sweep.with_kind(kind, self.model.density.unwrap_or(s.sweep.density));
-                    Sweep { kind, from: c.from, to: c.to, points: sweep.points, density: sweep.density, velocity: sweep.velocity }
+                    Sweep { kind, from: c.from, to: c.to, points: sweep.points, density: sweep.density, velocity: sweep.velocity, altitude: None }
                 } else {
-                    Sweep { kind, from: sweep.from, to: sweep.to, points: sweep.points, density: sweep.density, velocity: sweep.velocity }
+                    Sweep { kind, from: sweep.from, to: sweep.to, points: sweep.points, density: sweep.density, velocity: sweep.velocity, altitude: None }
                 };
+                s.sweep.set_altitude(&self.model, sweep.altitude)?;
                 s.mach = Some(mach);
                 if let Some(sp) = spline {
                     s.spline = crate::interp::Spline::parse(&sp)?;
@@ -326,7 +331,8 @@ impl Session {
         }
         let kind = SweepKind::parse(&state.sweep.kind).ok_or_else(|| Error::Settings(format!("sweep kind {:?}", state.sweep.kind)))?;
         let mut s = self.settings.clone();
-        s.sweep = Sweep { kind, from: state.sweep.from, to: state.sweep.to, points: state.sweep.points, density: state.sweep.density, velocity: state.sweep.velocity };
+        s.sweep = Sweep { kind, from: state.sweep.from, to: state.sweep.to, points: state.sweep.points, density: state.sweep.density, velocity: state.sweep.velocity, altitude: None };
+        s.sweep.set_altitude(&self.model, state.sweep.altitude)?;
         s.mach = Some(state.mach);
         s.zero_c0 = state.zero_c0.clone();
         s.spline = crate::interp::Spline::parse(&state.spline)?;

@@ -140,6 +140,10 @@ impl Session {
     fn restore(&mut self, s: Snapshot) {
         (self.settings, self.windows, self.model.control) = (s.settings, s.windows, s.control);
         (self.auto, self.seed, self.auto_analysis, self.auto_k, self.auto_exact) = s.rules;
+        // the Mach block of the settings put back (made again when it was interpolated)
+        if let Some(m) = self.settings.mach {
+            let _ = self.model.insert_mach(m);
+        }
         self.sys = None;
     }
 
@@ -195,7 +199,13 @@ impl Session {
     /// When `keep_windows` is false the current windows become the new automatic ones.
     pub(crate) fn set_settings(&mut self, settings: Settings, keep_windows: bool) -> Result<()> {
         settings.sweep.check_for(&self.model)?;
-        self.model.block_index(settings.mach)?;
+        // a Mach between the data's blocks: its block interpolated (Model::insert_mach)
+        match settings.mach {
+            Some(m) => {
+                self.model.insert_mach(m)?;
+            }
+            None => self.model.aero.retain(|b| b.between.is_none()),
+        }
         self.settings = settings;
         self.refresh_rules()?;
         if !keep_windows {

@@ -346,7 +346,9 @@ function wire() {
   $('w-log').addEventListener('change', () => { store.log = $('w-log').checked; strips.setLog(store.log); padeStrip.setLog(store.log); });
   control = makeControlPanel($, send);
   $('sweep-form').addEventListener('submit', (ev) => { ev.preventDefault(); const i = sweepIntent($); if (i) send(i, 'sweep'); });
-  $('sw-kind').addEventListener('change', () => { $('sw-density-l').hidden = $('sw-kind').value !== 'velocity'; $('sw-velocity-l').hidden = $('sw-kind').value === 'velocity'; });
+  $('sw-kind').addEventListener('change', () => { $('sw-density-l').hidden = $('sw-kind').value !== 'velocity'; $('sw-altitude-l').hidden = $('sw-kind').value !== 'velocity'; $('sw-velocity-l').hidden = $('sw-kind').value === 'velocity'; });
+  // an altitude gives the density (the standard atmosphere's, in Rust): the density field waits
+  $('sw-altitude').addEventListener('input', () => { $('sw-density').disabled = $('sw-altitude').value.trim() !== ''; });
   $('units').addEventListener('change', () => { store.system = $('units').value; fillSweepForm($); invalidate('summary', 'table', 'units'); });
   fit = new FitEntry($, rpc, () => live.idle);
   $('sample').addEventListener('change', async () => {

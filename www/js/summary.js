@@ -62,6 +62,11 @@ export function makeSummary($, strips) {
       setField('fv', none, null); setField('fq', none, null); setField('fw', none, null);
       $('fk').textContent = '—'; $('fm').textContent = '—';
     }
+    // at an altitude (the standard atmosphere): the flight Mach number and EAS, Rust's
+    const air = an && an.atmosphere;
+    $('fa').hidden = $('fa-l').hidden = !air;
+    $('fa').textContent = air && f ? `Mach ${fmt(f.flight_mach, 4)}, EAS ${vText(velSI(f.eas))} at ${fmt(air.altitude, 6)} ${air.altitude_unit}` : air ? `${fmt(air.altitude, 6)} ${air.altitude_unit}` : '';
+    $('fa').dataset.mach = air && f ? String(f.flight_mach) : '';
     const r = store.pk && store.pk.flutter_point;
     $('pk-spline').textContent = store.view ? splineNote(store.view.state.spline) : '';
     $('rv').textContent = r ? vText(velSI(r.velocity)) : store.pk ? 'no flutter in the sweep range' : 'computing…';

@@ -20,10 +20,22 @@ export function fillSweepForm($) {
   $('sw-velocity-u').textContent = display(1, 'velocity', store.system)[1];
   $('sw-density-l').hidden = !isV;
   $('sw-velocity-l').hidden = isV;
-  const mach = $('sw-mach');
-  mach.replaceChildren(...store.info.blocks.map((b) => { const o = document.createElement('option'); o.value = String(b.mach); o.textContent = String(b.mach); return o; }));
-  mach.value = String(store.view.state.mach);
+  const h = s.altitude;
+  $('sw-altitude').value = h == null ? '' : +(h * altitudeFactor(store.info.units, store.system)).toPrecision(8);
+  $('sw-altitude-u').textContent = store.system === 'US' ? 'ft' : 'm';
+  $('sw-altitude-l').hidden = !isV;
+  $('sw-density').disabled = h != null;
+  // the data's Mach numbers offered; one between them interpolates their tables (in Rust)
+  $('sw-mach-list').replaceChildren(...store.info.blocks.map((b) => { const o = document.createElement('option'); o.value = String(b.mach); return o; }));
+  $('sw-mach').value = String(store.view.state.mach);
   $('sw-spline').value = store.view.state.spline;
+}
+
+const FT = 0.3048;
+/** Display altitude units per data altitude unit (m for SI data, ft for US; display m or ft). */
+function altitudeFactor(dataUnits, system) {
+  const metresPerData = dataUnits === 'US' ? FT : 1;
+  return metresPerData / (system === 'US' ? FT : 1);
 }
 
 /** The interpolation's name beside the p-k card's title ('' for the default natural cubic). */
@@ -39,6 +51,9 @@ export function sweepIntent($) {
   const fields = [['sw-from', 'from'], ['sw-to', 'to'], ['sw-points', 'points'], [isV ? 'sw-density' : 'sw-velocity', isV ? 'density' : 'velocity']];
   const bad = fields.find(([id]) => !Number.isFinite(num(id)));
   if (bad) { showError(`sweep: “${bad[1]}” is not a number`); return null; }
+  const alt = $('sw-altitude').value.trim();
+  if (isV && alt !== '' && !Number.isFinite(parseFloat(alt))) { showError('sweep: “altitude” is not a number'); return null; }
+  if (!Number.isFinite(num('sw-mach'))) { showError('sweep: “Mach” is not a number'); return null; }
   const c = store.info.to_si;
   const back = (x) => (isV ? fromDisplay(x, 'velocity', store.system) / c.velocity : fromDisplay(x, 'pressure', store.system) / c.pressure);
   const sweep = {
@@ -48,6 +63,8 @@ export function sweepIntent($) {
     points: parseInt($('sw-points').value, 10),
     density: fromDisplay(num('sw-density'), 'density', store.system) / c.density,
     velocity: fromDisplay(num('sw-velocity'), 'velocity', store.system) / c.velocity,
+    // (the density then comes from the standard atmosphere, in Rust)
+    altitude: isV && alt !== '' ? parseFloat(alt) / altitudeFactor(store.info.units, store.system) : null,
   };
   // switching kind: the range is carried over by the core, as `--sweep` does
   return { type: 'sweep', sweep, mach: parseFloat($('sw-mach').value), carry: kind !== store.view.state.sweep.kind, spline: $('sw-spline').value };
