@@ -23,6 +23,11 @@ usage:
       [--closed-loop [--gain G]] [--json | --jsonl] [--roots] [--threads N]
       [--summary] [--format text|csv|json]
       (--summary: the flutter and divergence points alone; --format csv: every root's V-g-f)
+  flutterlab envelope DATA.json [DATA2.json ...] --altitudes H1,H2,...|FROM:TO:STEP [--vd V] [--md M]
+      [--margin 0.15] [--method ...] [analyze options but --mach, --density, --altitude] [--json | --jsonl]
+      at each altitude (m for SI data, ft for US; ISA 1976) the matched point: the flutter point
+      whose flight Mach V_F/a equals the Mach of its aerodynamics (interpolated between the data's
+      blocks); with --vd (EAS) or --md the margin of V_F over the dive speed's (1 + margin) times
   flutterlab sensitivity DATA.json [analyze options] [--map ROW] [--json]
       the change of the flutter point (%) when each row's k_min or k_max moves one tabular k;
       --map ROW: the flutter point over every window [k_min, k_max] of that row on the grid
@@ -555,6 +560,73 @@ pub fn run(args: &[String]) -> Result<String> {
                     |path, e| format!("== {path}\nerror: {e}\n\n"),
                     "see their tables",
                 ),
+            }
+        }
+        "envelope" => {
+            let options: Vec<&str> = ANALYZE_OPTIONS.iter().copied().chain(["--altitudes", "--vd", "--md", "--margin"]).collect();
+            let a = parse_args(&args[1..], &options, &["--json", "--jsonl", "--closed-loop"])?;
+            set_threads(&a)?;
+            for (o, why) in [
+                ("--mach", "the envelope finds the Mach at each altitude (the matched point)"),
+                ("--density", "each altitude gives its density (--altitudes)"),
+                ("--altitude", "the envelope's altitudes are --altitudes H1,H2,... or FROM:TO:STEP"),
+                ("--velocity", "the envelope sweeps the velocity at each altitude's density"),
+            ] {
+                if a.vals.contains_key(o) {
+                    return Err(Error::Settings(format!("envelope: {o} does not apply: {why}")));
+                }
+            }
+            if a.vals.get("--sweep").is_some_and(|k| k != "velocity") {
+                return Err(Error::Settings("envelope: --sweep dynamic-pressure does not apply: the envelope sweeps the velocity at each altitude's density".into()));
+            }
+            let altitudes = crate::envelope::parse_altitudes(a.vals.get("--altitudes").ok_or_else(|| Error::Settings("envelope needs --altitudes H1,H2,... or FROM:TO:STEP (m for SI data, ft for US)".into()))?)?;
+            let positive = |key: &str| -> Result<Option<f64>> {
+                match a.num(key)? {
+                    Some(x) if !(x > 0.0) => Err(Error::Settings(format!("{key} {x}: expected a number > 0"))),
+                    x => Ok(x),
+                }
+            };
+            let margin = a.num("--margin")?.unwrap_or(0.15);
+            if !(0.0..=10.0).contains(&margin) {
+                return Err(Error::Settings(format!("--margin {margin}: expected a fraction from 0 to 10 (0.15 is 15 %)")));
+            }
+            let limits = crate::envelope::Limits { vd: positive("--vd")?, md: positive("--md")?, margin };
+            if a.vals.contains_key("--margin") && limits.vd.is_none() && limits.md.is_none() {
+                return Err(Error::Settings("--margin is kept above the dive speed: give --vd V (EAS) or --md M".into()));
+            }
+            let json = a.flags.iter().any(|f| f == "--json");
+            let jsonl = a.flags.iter().any(|f| f == "--jsonl");
+            if json && jsonl {
+                return Err(Error::Settings("--json and --jsonl: choose one (--jsonl is one JSON object per line, one line per altitude of each data file)".into()));
+            }
+            let run = |path: &str| -> Result<(Model, Settings, Vec<crate::envelope::EnvelopePoint>)> {
+                let model = Model::from_json_str(&read_file(path)?, Some(path))?;
+                let settings = settings_from(&a, &model).map_err(|e| e.in_file(path))?;
+                let points = crate::envelope::envelope(&model, &settings, &altitudes).map_err(|e| e.in_file(path))?;
+                Ok((model, settings, points))
+            };
+            match (a.pos.as_slice(), jsonl) {
+                ([], _) => Err(Error::Settings("envelope needs a DATA.json file".into())),
+                (files, true) => batch(
+                    files,
+                    |path| {
+                        let (model, _, points) = run(path)?;
+                        let mut out = String::new();
+                        for p in &points {
+                            let mut v = crate::envelope::point_json(&model, p, &limits);
+                            v["file"] = serde_json::Value::String(path.to_string());
+                            out.push_str(&format!("{v}\n"));
+                        }
+                        Ok(out)
+                    },
+                    |path, e| format!("{}\n", serde_json::json!({"file": path, "error": e.to_string()})),
+                    "their lines carry \"error\"",
+                ),
+                ([p], false) => {
+                    let (model, settings, points) = run(p)?;
+                    Ok(if json { format!("{}\n", crate::envelope::to_json(&model, &settings, &points, &limits)) } else { crate::envelope::to_table(&model, &settings, &points, &limits) })
+                }
+                (_, false) => Err(Error::Settings(format!("envelope prints one table or object for one data file; for {} files use --jsonl (one object per line, each naming its file)", a.pos.len()))),
             }
         }
         "sensitivity" => {

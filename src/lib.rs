@@ -16,6 +16,7 @@ pub mod aero;
 pub mod assemble;
 pub mod atmosphere;
 pub mod eigen;
+pub mod envelope;
 pub mod error;
 pub mod examples;
 pub mod fem;
