@@ -325,7 +325,7 @@ fn batch(files: &[String], ok: impl Fn(&str) -> Result<String>, failed: impl Fn(
 
 /// The options of `analyze` that take a value; `sensitivity` takes all but the last three (the
 /// rational fits' options, which its non-Padé analysis has no use for).
-const ANALYZE_OPTIONS: &[&str] = &["--mach", "--method", "--windows", "--sweep", "--density", "--altitude", "--velocity", "--from", "--to", "--points", "--spline", "--zero-c0", "--gain", "--threads", "--lags", "--pade-range", "--pade-exact"];
+const ANALYZE_OPTIONS: &[&str] = &["--mach", "--method", "--windows", "--sweep", "--density", "--altitude", "--velocity", "--from", "--to", "--points", "--spline", "--zero-c0", "--gain", "--threads", "--damping", "--damping-table", "--damping-type", "--kdamp", "--lags", "--pade-range", "--pade-exact"];
 
 /// `--threads N`: the worker threads of the sweep engine for this process.
 fn set_threads(a: &Args) -> Result<()> {
@@ -334,6 +334,46 @@ fn set_threads(a: &Args) -> Result<()> {
         crate::flutter::set_default_threads(n);
     }
     Ok(())
+}
+
+/// The structural damping of `--damping G`, `--damping-table F1:V1,...` (`--damping-type G|CRIT|Q`)
+/// and `--kdamp 1|-1`, over the data's own `structural_damping`.
+fn damping_of(a: &Args, model: &Model) -> Result<Option<crate::damping::StructuralDamping>> {
+    use crate::damping::{DampingUnit, Kdamp, StructuralDamping};
+    let kdamp = match a.vals.get("--kdamp").map(String::as_str) {
+        None => None,
+        Some("1") => Some(Kdamp::Viscous),
+        Some("-1") => Some(Kdamp::ComplexStiffness),
+        Some(x) => return Err(Error::Settings(format!("--kdamp {x:?}: expected 1 (viscous, B = g omega M) or -1 (complex stiffness, K (1 + i g)), as Nastran's PARAM KDAMP"))),
+    };
+    let unit = match a.vals.get("--damping-type") {
+        None => None,
+        Some(t) => Some(DampingUnit::parse(t).filter(|_| !t.trim().is_empty()).ok_or_else(|| Error::Settings(format!("--damping-type {t:?}: expected G, CRIT or Q (TABDMP1's TYPE)")))?),
+    };
+    let own = model.structural_damping.as_ref().map(|d| d.kdamp);
+    let k = kdamp.or(own).unwrap_or(Kdamp::Viscous);
+    let d = match (a.num("--damping")?, a.vals.get("--damping-table")) {
+        (Some(_), Some(_)) => return Err(Error::Settings("--damping gives one g for every mode and --damping-table a table: give one".into())),
+        (Some(g), None) => {
+            if unit.is_some() {
+                return Err(Error::Settings("--damping-type is the unit of --damping-table's values; --damping is a structural damping g".into()));
+            }
+            Some(StructuralDamping::new(DampingUnit::G, vec![0.0], vec![g], k, "--damping")?)
+        }
+        (None, Some(t)) => Some(StructuralDamping::parse_table(t, unit.unwrap_or(DampingUnit::G), k)?),
+        (None, None) => {
+            if unit.is_some() {
+                return Err(Error::Settings("--damping-type is the unit of --damping-table's values: give --damping-table F1:V1,F2:V2,...".into()));
+            }
+            match (&model.structural_damping, kdamp) {
+                (Some(d), Some(k)) => Some(crate::damping::StructuralDamping { kdamp: k, ..d.clone() }),
+                (Some(d), None) => Some(d.clone()),
+                (None, Some(_)) => return Err(Error::Settings("--kdamp sets how structural damping enters the structure, and the data has none: give --damping G or --damping-table F1:G1,...".into())),
+                (None, None) => None,
+            }
+        }
+    };
+    Ok(d)
 }
 
 /// `--mach M` between the data's blocks: the block at M interpolated ([`Model::insert_mach`]).
@@ -461,6 +501,7 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
             return Err(Error::Settings(format!("--lags: {} is given twice (the lag roots must be distinct)", w[0])));
         }
     }
+    s.structural_damping = damping_of(a, model)?;
     if s.lags.is_some() && !matches!(s.method, Method::Pade(_) | Method::MinState(_)) {
         return Err(Error::Settings(format!("--lags sets the roots of the Padé and minimum-state fits; --method {} has none", s.method.name())));
     }

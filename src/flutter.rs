@@ -151,6 +151,8 @@ pub struct Analysis {
     /// [`set_aside_extrapolated`]): not flutter points nor recoveries, named in `k_warnings`
     /// only.
     pub set_aside: Vec<FlutterPoint>,
+    /// The modal structural damping the structure carried (the settings').
+    pub structural_damping: Option<crate::damping::StructuralDamping>,
 }
 
 impl Analysis {
@@ -365,6 +367,7 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
         }
     };
     Ok(Analysis {
+        structural_damping: settings.structural_damping.clone(),
         method: settings.method,
         spline: settings.spline,
         mach: block.mach,

@@ -15,6 +15,7 @@
 pub mod aero;
 pub mod assemble;
 pub mod atmosphere;
+pub mod damping;
 pub mod eigen;
 pub mod envelope;
 pub mod error;

@@ -218,6 +218,9 @@ pub struct Model {
     /// Optional geometry for the 3-D view (the deck-alone import writes it); nothing computes
     /// with it.
     pub geometry: Option<crate::geometry::Geometry>,
+    /// Optional modal structural damping (Nastran's SDAMP / TABDMP1 with PARAM KDAMP), applied
+    /// by every analysis on top of `damping` ([`crate::damping`]).
+    pub structural_damping: Option<crate::damping::StructuralDamping>,
 }
 
 impl Model {
@@ -550,10 +553,13 @@ impl Model {
             None | Some(Value::Null) => None,
             Some(s) => Some(parse_sweep(s)?),
         };
-        let mut model = Model { name, description, units, length_unit, reference_length, density, velocity, modes, mass, stiffness, damping, aero, sweep, control: None, geometry: None };
+        let mut model = Model { name, description, units, length_unit, reference_length, density, velocity, modes, mass, stiffness, damping, aero, sweep, control: None, geometry: None, structural_damping: None };
         // the stored sweep's Mach names a block (the same match as --mach)
         if let Some(m) = model.sweep.as_ref().and_then(|s| s.mach) {
             model.block_index(Some(m)).map_err(|e| Error::invalid("sweep.mach", e.to_string().trim_start_matches("settings: ").to_string()))?;
+        }
+        if let Some(d) = obj.get("structural_damping").filter(|d| !d.is_null()) {
+            model.structural_damping = Some(crate::damping::StructuralDamping::from_value(d, "structural_damping")?);
         }
         if let Some(g) = obj.get("geometry").filter(|g| !g.is_null()) {
             model.geometry = Some(crate::geometry::Geometry::from_value(g, model.n())?);
@@ -619,6 +625,9 @@ impl Model {
         o.insert("aero".into(), Value::Array(blocks));
         if let Some(c) = &self.control {
             o.insert("control".into(), c.source.clone());
+        }
+        if let Some(d) = &self.structural_damping {
+            o.insert("structural_damping".into(), d.to_value());
         }
         if let Some(g) = &self.geometry {
             o.insert("geometry".into(), g.to_value());

@@ -57,6 +57,11 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
         "unstable_at_start": unstable_at_start(an, model),
         "k_warnings": k_warnings(an, model),
         "atmosphere": Value::Null,
+        "structural_damping": an.structural_damping.as_ref().map_or(Value::Null, |d| {
+            let mut v = d.to_value();
+            v["modal_g"] = json!(modal_g(d, model));
+            v
+        }),
         "mach_interpolation": mach_between(an, model).map_or(Value::Null, |(lo, hi)| json!({
             "mach": an.mach, "between": [lo, hi], "weight_upper": (an.mach - lo) / (hi - lo),
             "scheme": "linear in Mach between the two blocks, at the k of both tables inside their shared range",
@@ -107,6 +112,13 @@ pub fn with_atmosphere(mut v: Value, air: &crate::atmosphere::DataAir) -> Value 
         add(p);
     }
     v
+}
+
+/// The structural damping g of each row at its natural frequency (0 for a row without one),
+/// as [`crate::flutter::Structure::add_damping`] applies it.
+pub fn modal_g(d: &crate::damping::StructuralDamping, model: &Model) -> Vec<f64> {
+    let st = crate::flutter::Structure::new(model);
+    (0..model.n()).map(|i| if st.zero_frequency(i) { 0.0 } else { d.g_at(st.omega[i] / (2.0 * std::f64::consts::PI)) }).collect()
 }
 
 /// The two data blocks the analysed block was interpolated between ([`Model::insert_mach`]),
@@ -250,6 +262,10 @@ pub fn to_summary(an: &Analysis, model: &Model) -> String {
     let _ = writeln!(s, "flutterlab {} | {} | Mach {} | {} loop | order {} | {} sweep {} to {} ({} points)", an.method.name(), model.name, an.mach, if an.closed_loop { "closed" } else { "open" }, an.order,
         match an.sweep.kind { SweepKind::Velocity => format!("velocity (density {} {du})", sig6(an.sweep.density)), SweepKind::DynamicPressure => format!("dynamic-pressure (velocity {} {vu})", sig6(an.sweep.velocity)) },
         sig6(an.sweep.from), sig6(an.sweep.to), an.sweep.points);
+    if let Some(d) = &an.structural_damping {
+        let g = modal_g(d, model);
+        let _ = writeln!(s, "structural damping ({}, KDAMP = {}): g = {} on the modes from 1", match d.kdamp { crate::damping::Kdamp::Viscous => "viscous, B = g omega M", crate::damping::Kdamp::ComplexStiffness => "complex stiffness, K (1 + i g)" }, d.kdamp.value(), g.iter().map(|x| sig6(*x)).collect::<Vec<_>>().join(", "));
+    }
     if let Some(air) = atmosphere_of(an, model) {
         let _ = writeln!(s, "standard atmosphere (ISA 1976) at {} {}: density {} {du}, speed of sound {} {vu}, {} K, {} Pa", sig6(air.altitude), air.unit, sig6(air.density), sig6(air.speed_of_sound), sig6(air.si.temperature), sig6(air.si.pressure));
         if let Some(f) = an.flutter_point() {

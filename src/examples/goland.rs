@@ -411,6 +411,7 @@ impl Goland {
             sweep: Some(SweepSpec { kind: SweepKind::Velocity, from: vf / 4.5, to: vf * 1.5, points: 60, density: Some(rho), velocity: None, mach: None }),
             control: None,
             geometry: None,
+            structural_damping: None,
         }, control, "goland")
     }
 }

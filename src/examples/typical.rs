@@ -299,6 +299,7 @@ impl TypicalSection {
             sweep: Some(SweepSpec { kind: SweepKind::Velocity, from: 0.1 * uf_guess, to: 1.6 * uf_guess, points: 60, density: Some(self.density), velocity: None, mach: None }),
             control: None,
             geometry: None,
+            structural_damping: None,
         }, control, "typical section")
     }
 

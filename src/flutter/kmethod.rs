@@ -26,7 +26,7 @@ impl<'a> KSolver<'a> {
         let full = self.interp.eval(k);
         let q = square(&full, n);
         let base = cplx(&st.m) + q * C64::new(0.5 * self.density * st.reference_length * st.reference_length / (k * k), 0.0);
-        let kc = cplx(&st.k);
+        let kc = st.k_complex();
         let solve = |a: &DMatrix<C64>| -> Result<Vec<(C64, DVector<C64>)>> {
             let lu = a.clone().lu();
             let ak = lu.solve(&kc).ok_or_else(|| Error::Numeric(format!("k-method: singular aero-inertia matrix at k = {k}")))?;
@@ -202,6 +202,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
         }
     };
     Ok(Analysis {
+        structural_damping: settings.structural_damping.clone(),
         closed_loop: st.control.is_some(),
         method: Method::K,
         spline: settings.spline,

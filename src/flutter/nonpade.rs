@@ -34,6 +34,11 @@ pub(crate) fn quadratic_into(st: &Structure, fit: &NonPadeFit, c: &Condition, q:
     term(&mut q.m, &st.m, &fit.c2, h * b * b);
     term(&mut q.b, &st.b, &fit.c1, h * b * v);
     term(&mut q.k, &st.k, &fit.c0, h * v * v);
+    if let Some(ki) = &st.k_imag {
+        for (o, x) in q.k.as_mut_slice().iter_mut().zip(ki.as_slice()) {
+            o.im += x;
+        }
+    }
 }
 
 impl FlutterSystem for NonPadeFit {

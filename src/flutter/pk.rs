@@ -152,6 +152,12 @@ pub(crate) fn pk_quadratic_into(st: &Structure, interp: &Interpolant, kfloor: f6
             w.quad.k[(i, j)] = C64::new(st.k[(i, j)] - w.full[(i, j)].re * fk, 0.0);
         }
     }
+    // (Q^I enters through B above; the complex stiffness's i g K stays as it is)
+    if let Some(ki) = &st.k_imag {
+        for (o, x) in w.quad.k.as_mut_slice().iter_mut().zip(ki.as_slice()) {
+            o.im += x;
+        }
+    }
     if let Some(ctl) = &st.control {
         // the loop at the current root: - q_D Q_c(ik) h(p) shape^T
         w.quad.k -= ctl.loop_matrix(&w.full.column(ctl.surface).into_owned(), ctl.h(p) * c.dynamic_pressure());

@@ -251,6 +251,8 @@ pub struct Settings {
     pub closed_loop: bool,
     /// Gain of the closed loop (the data's gain when None).
     pub gain: Option<f64>,
+    /// Modal structural damping (the data's `structural_damping` by default; None: none).
+    pub structural_damping: Option<crate::damping::StructuralDamping>,
 }
 
 impl Settings {
@@ -260,7 +262,7 @@ impl Settings {
     pub fn defaults(model: &Model) -> Settings {
         let sweep = default_sweep(model);
         let mach = model.sweep.as_ref().and_then(|s| s.mach);
-        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Cubic, lags: None, pade_range: None, pade_exact: true, exact_k: None, closed_loop: false, gain: None }
+        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Cubic, lags: None, pade_range: None, pade_exact: true, exact_k: None, closed_loop: false, gain: None, structural_damping: model.structural_damping.clone() }
     }
 }
 

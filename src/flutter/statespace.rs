@@ -117,7 +117,7 @@ fn plant<R: Rational + ?Sized>(fit: &R, st: &Structure, c: &Condition, col: usiz
     Plant {
         m: cplx(&st.m) - sq(a2) * C64::new(h * b * b, 0.0),
         b: cplx(&st.b) - sq(a1) * C64::new(h * b * v, 0.0),
-        k: cplx(&st.k) - sq(a0) * C64::new(h * v * v, 0.0),
+        k: st.k_complex() - sq(a0) * C64::new(h * v * v, 0.0),
         a0c: colv(a0),
         a1c: colv(a1),
         a2c: colv(a2),

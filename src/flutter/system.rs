@@ -86,6 +86,9 @@ pub struct Structure {
     pub b: DMatrix<f64>,
     /// Stiffness.
     pub k: DMatrix<f64>,
+    /// The imaginary part of a complex stiffness K (1 + i g) (structural damping with KDAMP =
+    /// -1, [`crate::damping`]); None: the stiffness is real.
+    pub k_imag: Option<DMatrix<f64>>,
     /// The reference length b of k = omega b / V (the data's `reference_length`; Nastran's
     /// REFC / 2).
     pub reference_length: f64,
@@ -104,6 +107,9 @@ impl Structure {
     /// (and the settings' gain) when the settings ask for it.
     pub fn for_settings(model: &Model, settings: &Settings) -> Result<Structure> {
         let mut st = Structure::new(model);
+        if let Some(d) = &settings.structural_damping {
+            st.add_damping(d, settings.method)?;
+        }
         if settings.closed_loop {
             let mut c = Control::from_model(model)?;
             if let Some(g) = settings.gain {
@@ -118,6 +124,44 @@ impl Structure {
             st.control = Some(c);
         }
         Ok(st)
+    }
+
+    /// Modal structural damping on each row with a natural frequency, g_i read at f_i =
+    /// omega_i / 2 pi: viscous (B_ii += g_i omega_i M_ii) or complex stiffness (K_ii i g_i as
+    /// the stiffness's imaginary part). Complex stiffness has no time-domain form, so the
+    /// methods whose state matrices are real (Padé, minimum-state, real non-Padé) refuse it.
+    pub fn add_damping(&mut self, d: &crate::damping::StructuralDamping, method: Method) -> Result<()> {
+        let n = self.m.nrows();
+        let g: Vec<f64> = (0..n).map(|i| if self.zero_frequency(i) { 0.0 } else { d.g_at(self.omega[i] / (2.0 * std::f64::consts::PI)) }).collect();
+        match d.kdamp {
+            crate::damping::Kdamp::Viscous => {
+                for i in 0..n {
+                    self.b[(i, i)] += g[i] * self.omega[i] * self.m[(i, i)];
+                }
+            }
+            crate::damping::Kdamp::ComplexStiffness => {
+                if matches!(method, Method::NonPadeReal | Method::Pade(_) | Method::MinState(_)) {
+                    return Err(Error::Settings(format!(
+                        "structural damping as complex stiffness (KDAMP = -1) has no time-domain form, and --method {} builds a real state matrix: use KDAMP = 1 (viscous, B = g omega M), or the methods nonpade, pk, k",
+                        method.name()
+                    )));
+                }
+                let mut ki = DMatrix::zeros(n, n);
+                for i in 0..n {
+                    ki[(i, i)] = g[i] * self.k[(i, i)];
+                }
+                self.k_imag = Some(ki);
+            }
+        }
+        Ok(())
+    }
+
+    /// The stiffness as a complex matrix (with the complex stiffness's imaginary part).
+    pub fn k_complex(&self) -> DMatrix<C64> {
+        match &self.k_imag {
+            Some(ki) => self.k.zip_map(ki, |a, b| C64::new(a, b)),
+            None => cplx(&self.k),
+        }
     }
 
     /// The eigenvector is dominated ([`dominant_row`]) by a rigid-body row.
@@ -142,7 +186,7 @@ impl Structure {
         let omega = model.natural_frequencies();
         let omega_scale = model.omega_scale();
         let rigid = model.modes.iter().map(|m| m.kind == ModeKind::Rigid).collect();
-        Structure { m: model.mass.clone(), b: model.damping.clone(), k: model.stiffness.clone(), reference_length: model.reference_length, omega_scale, omega, control: None, rigid }
+        Structure { m: model.mass.clone(), b: model.damping.clone(), k: model.stiffness.clone(), k_imag: None, reference_length: model.reference_length, omega_scale, omega, control: None, rigid }
     }
 }
 
@@ -166,7 +210,7 @@ impl AeroStates {
 /// at s = p b / V (its first n columns are used).
 pub(crate) fn open_transfer(st: &Structure, c: &Condition, p: C64, qf: &DMatrix<C64>) -> DMatrix<C64> {
     let n = st.m.nrows();
-    cplx(&st.m) * (p * p) + cplx(&st.b) * p + cplx(&st.k) - square(qf, n) * C64::new(c.dynamic_pressure(), 0.0)
+    cplx(&st.m) * (p * p) + cplx(&st.b) * p + st.k_complex() - square(qf, n) * C64::new(c.dynamic_pressure(), 0.0)
 }
 
 pub(crate) fn cplx(m: &DMatrix<f64>) -> DMatrix<C64> {

@@ -400,6 +400,7 @@ fn local_onset(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64], br: 
 /// point and flutter point, and no roots (only its flutter point is known).
 fn local_analysis(prev: &Analysis, f: FlutterPoint, windows: Vec<Window>, exact: Option<f64>, pass: usize) -> Analysis {
     Analysis {
+        structural_damping: prev.structural_damping.clone(),
         method: prev.method,
         mach: prev.mach,
         order: prev.order,

@@ -184,3 +184,69 @@ pub(super) fn flfact_values(card: &Card, id: i64) -> Result<Vec<f64>> {
         .map(|(i, s)| finite(s).ok_or_else(|| nerr(&card.file, card.line, format!("FLFACT {id}: value {} {:?} is not a finite number (within 1e100)", i + 1, s.trim()))))
         .collect()
 }
+
+/// The modal structural damping a deck's case control selects: `SDAMP(ING) = TID` names a
+/// TABDMP1 (TID, TYPE G/CRIT/Q, then pairs f_i g_i from field 10 on, to ENDT; SKIP pairs left
+/// out), entering as PARAM KDAMP says (1 or absent: viscous; -1: complex stiffness). None
+/// without SDAMP. Each error names its card and field.
+pub(crate) fn structural_damping(cards: &[Card], bdf: &str, text: &str) -> Result<Option<crate::damping::StructuralDamping>> {
+    use crate::damping::{DampingUnit, Kdamp, StructuralDamping};
+    let mut sdamp = None;
+    for (i, l) in text.lines().enumerate() {
+        let u = l.split('$').next().unwrap_or("").trim().to_uppercase();
+        if u.starts_with("BEGIN BULK") {
+            break;
+        }
+        let Some((key, value)) = u.split_once('=') else { continue };
+        let key = key.split('(').next().unwrap_or("").trim();
+        // (case control commands are read by their first four letters)
+        if key.len() >= 4 && "SDAMPING".starts_with(key) {
+            let v = value.trim();
+            let id = v.parse::<i64>().map_err(|_| nerr(bdf, i + 1, format!("{key} = {v:?}: expected the id of a TABDMP1 (an integer)")))?;
+            sdamp.get_or_insert((id, i + 1));
+        }
+    }
+    let Some((id, line)) = sdamp else { return Ok(None) };
+    let card = cards
+        .iter()
+        .find(|c| c.name == "TABDMP1" && c.fields.first().and_then(|f| f.trim().parse::<i64>().ok()) == Some(id))
+        .ok_or_else(|| nerr(bdf, line, format!("SDAMP = {id}: no TABDMP1 {id} in the deck")))?;
+    let at = |m: String| nerr(&card.file, card.line, format!("TABDMP1 {id}: {m}"));
+    let ty = card.fields.get(1).map(|s| s.trim()).unwrap_or("");
+    let unit = DampingUnit::parse(ty).ok_or_else(|| at(format!("field 3 (TYPE) {ty:?} is not G, CRIT or Q")))?;
+    let (mut f, mut g) = (vec![], vec![]);
+    let mut j = 8;
+    let mut ended = false;
+    while j < card.fields.len() {
+        let (a, b) = (card.fields[j].trim(), card.fields.get(j + 1).map(|s| s.trim()).unwrap_or(""));
+        if a.eq_ignore_ascii_case("ENDT") || b.eq_ignore_ascii_case("ENDT") {
+            ended = true;
+            break;
+        }
+        if a.eq_ignore_ascii_case("SKIP") || b.eq_ignore_ascii_case("SKIP") || (a.is_empty() && b.is_empty()) {
+            j += 2;
+            continue;
+        }
+        let num = |s: &str, k: usize| parse_real(s).ok_or_else(|| at(format!("field {} of the table ({} of pair {}) {s:?} is not a number", k - 7, if k % 2 == 0 { "f" } else { "g" }, (k - 8) / 2 + 1)));
+        f.push(num(a, j)?);
+        g.push(num(b, j + 1)?);
+        j += 2;
+    }
+    if !ended {
+        return Err(at("no ENDT: the table's end is marked by ENDT after its last pair".into()));
+    }
+    let kdamp = match cards.iter().find(|c| c.name == "PARAM" && c.fields.first().is_some_and(|k| k.trim().eq_ignore_ascii_case("KDAMP"))) {
+        None => Kdamp::Viscous,
+        Some(c) => {
+            let v = c.fields.get(1).map(|s| s.trim()).unwrap_or("");
+            match v.parse::<i64>() {
+                Ok(x) => Kdamp::from_value(x),
+                Err(_) => return Err(nerr(&c.file, c.line, format!("PARAM KDAMP: field 3 (V1) {v:?} is not an integer (1: viscous, -1: complex stiffness)"))),
+            }
+        }
+    };
+    StructuralDamping::new(unit, f, g, kdamp, &format!("TABDMP1 {id}")).map(Some).map_err(|e| match e {
+        Error::Settings(m) => nerr(&card.file, card.line, m),
+        e => e,
+    })
+}

@@ -130,6 +130,7 @@ pub struct DeckImport {
     basis: Option<String>,
     replaced_pairs: Option<usize>,
     sweep_moved: Option<f64>,
+    damping: Option<crate::damping::StructuralDamping>,
 }
 
 /// The lattice's scheme a deck asks: `NASTRAN QUARTICDLM = 1` among its NASTRAN statements
@@ -181,9 +182,7 @@ impl DeckImport {
             let why = DECK_REFUSED.iter().find(|(n, _)| *n == c.name).map_or("", |x| x.1);
             return Err(nerr(&c.file, c.line, format!("{} {}: {why}, which the deck's import does not model; give the modes and Q(k) by --op4", c.name, c.fields.first().map(|s| s.trim()).unwrap_or(""))));
         }
-        if let Some((i, _)) = text.lines().enumerate().take_while(|(_, l)| !l.trim_start().to_uppercase().starts_with("BEGIN BULK")).find(|(_, l)| l.trim_start().to_uppercase().starts_with("SDAMP")) {
-            return Err(nerr(bdf, i + 1, "SDAMP: the structural damping of a TABDMP1 is not applied by the deck's import; leave SDAMP out (the flutter point is then undamped), or give the modes and Q(k) by --op4"));
-        }
+        let damping = structural_damping(&cards, bdf, text)?;
         let mut sweep = flutter_sweep(&cards, text, rhoref)?;
         // pairs asked in place of the MKAERO cards' may leave out the FLUTTER card's Mach: its
         // sweep then runs on the first block (the description says so)
@@ -213,7 +212,17 @@ impl DeckImport {
         let motions = crate::assemble::box_motions(&cards, &lattice, frames, &modes)?;
         let geometry = crate::assemble::view_geometry(&cards, &lattice, frames, &modes, &motions)?;
         let q = vec![None; pairs.len()];
-        let unused = structure.unused.iter().filter(|(n, _)| !DECK_AERO_CARDS.contains(&n.as_str())).cloned().collect();
+        // (the TABDMP1 that SDAMP selects is used; others are not)
+        let unused = structure
+            .unused
+            .iter()
+            .filter(|(n, _)| !DECK_AERO_CARDS.contains(&n.as_str()))
+            .filter_map(|(n, c)| match (n.as_str(), &damping) {
+                ("TABDMP1", Some(_)) if *c <= 1 => None,
+                ("TABDMP1", Some(_)) => Some((n.clone(), c - 1)),
+                _ => Some((n.clone(), *c)),
+            })
+            .collect();
         let scheme = dlm_scheme(text);
         let splines = crate::assemble::SPLINES
             .iter()
@@ -223,7 +232,7 @@ impl DeckImport {
             })
             .collect::<Vec<_>>()
             .join(", ");
-        Ok(DeckImport { bdf: bdf.to_string(), opts: opts.clone(), geometry, lattice, motions, modes, pairs, pair_card, refc, rhoref, sweep, q, unused, scheme, splines, basis, replaced_pairs, sweep_moved })
+        Ok(DeckImport { bdf: bdf.to_string(), opts: opts.clone(), geometry, lattice, motions, modes, pairs, pair_card, refc, rhoref, sweep, q, unused, scheme, splines, basis, replaced_pairs, sweep_moved, damping })
     }
 
     /// The number of (Mach, k) pairs, the steps.
@@ -330,6 +339,7 @@ impl DeckImport {
         let mut model = build_model(Built { name: bdf, description, refc: self.refc, rhoref: self.rhoref, sweep: self.sweep, structure: generalized, pairs: self.pairs, pair_card: self.pair_card, q_list, ncols: n }, &self.opts, &whole)?;
         // (the view's lengths in the data's unit, as the reference length is)
         model.geometry = Some(self.geometry);
+        model.structural_damping = self.damping;
         Ok(model)
     }
 }

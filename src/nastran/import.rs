@@ -18,6 +18,10 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
         Some(bdf) => flutter_sweep(&cards, lookup(files, bdf).map(|s| s.as_str()).unwrap_or(""), rhoref)?,
         None => None,
     };
+    let damping = match bdf {
+        Some(bdf) => structural_damping(&cards, bdf, lookup(files, bdf).map(|s| s.as_str()).unwrap_or(""))?,
+        None => None,
+    };
     // what the messages about the deck as a whole name: the deck, else the OUTPUT4 file
     let deck = bdf.unwrap_or(op4);
     let whole = |m: String| Error::Nastran { file: deck.to_string(), line: None, message: m };
@@ -112,7 +116,9 @@ pub fn import(bdf: Option<&str>, op4: &str, f06: Option<&str>, files: &HashMap<S
     let description = if others.is_empty() { format!("Imported from Nastran: {op4} (QHH).") } else { format!("Imported from Nastran: {op4} (QHH), {others}.") };
     let name = bdf.unwrap_or(op4);
     let structure = Generalized { mass, stiffness, omega };
-    build_model(Built { name, description, refc, rhoref, sweep, structure, pairs, pair_card, q_list, ncols }, opts, &whole)
+    let mut model = build_model(Built { name, description, refc, rhoref, sweep, structure, pairs, pair_card, q_list, ncols }, opts, &whole)?;
+    model.structural_damping = damping;
+    Ok(model)
 }
 
 /// The generalized structure of the modes: mass, stiffness (diagonal for normal modes) and the
@@ -197,6 +203,7 @@ pub(super) fn build_model(b: Built, opts: &ImportOptions, whole: &dyn Fn(String)
         sweep,
         control: None,
         geometry: None,
+        structural_damping: None,
     };
     // validate through the format itself; what it finds is named as a field of the imported data
     Model::from_value(&model.to_value()).map_err(|e| match e {

@@ -89,7 +89,8 @@ impl Session {
     /// Open a data set: defaults from the data, then the automatic windows.
     pub fn new(model: Model) -> Result<Session> {
         let settings = Settings::defaults(&model);
-        let st = Structure::new(&model);
+        // (the open-loop structure with the data's structural damping)
+        let st = Structure::for_settings(&model, &settings)?;
         let mut s = Session { windows: vec![], auto: vec![], seed: None, auto_analysis: None, pade_plot: None, auto_k: None, auto_exact: None, sys: None, engine: flutter::Engine::new(), st, settings, model, last_move: None };
         s.refresh_rules()?;
         s.windows = s.auto.clone();
@@ -143,6 +144,9 @@ impl Session {
         // the Mach block of the settings put back (made again when it was interpolated)
         if let Some(m) = self.settings.mach {
             let _ = self.model.insert_mach(m);
+        }
+        if let Ok(st) = Structure::for_settings(&self.model, &Settings { closed_loop: false, ..self.settings.clone() }) {
+            self.st = st;
         }
         self.sys = None;
     }
@@ -205,6 +209,9 @@ impl Session {
                 self.model.insert_mach(m)?;
             }
             None => self.model.aero.retain(|b| b.between.is_none()),
+        }
+        if settings.structural_damping != self.settings.structural_damping {
+            self.st = Structure::for_settings(&self.model, &Settings { closed_loop: false, ..settings.clone() })?;
         }
         self.settings = settings;
         self.refresh_rules()?;
