@@ -21,8 +21,11 @@ usage:
       [--from X --to Y|auto] [--points N] [--spline linear|cubic|nastran] [--lags B1,B2,...]
       [--pade-range KMIN,KMAX] [--pade-exact on|off]
       [--closed-loop [--gain G]] [--json | --jsonl] [--roots] [--threads N]
-      [--summary] [--format text|csv|json]
-      (--summary: the flutter and divergence points alone; --format csv: every root's V-g-f)
+      [--damping G | --damping-table F1:G1,F2:G2,... [--damping-type G|CRIT|Q]] [--kdamp 1|-1]
+      [--summary] [--format text|csv|json|f06]
+      (--summary: the flutter and divergence points alone; --format csv: every root's V-g-f;
+      --format f06: Nastran's FLUTTER SUMMARY tables; --damping: modal structural damping as
+      TABDMP1, --kdamp 1 viscous B = g omega M, -1 complex stiffness K (1 + i g))
   flutterlab envelope DATA.json [DATA2.json ...] --altitudes H1,H2,...|FROM:TO:STEP [--vd V] [--md M]
       [--margin 0.15] [--method ...] [analyze options but --mach, --density, --altitude] [--json | --jsonl]
       at each altitude (m for SI data, ft for US; ISA 1976) the matched point: the flutter point
@@ -525,8 +528,12 @@ pub fn run(args: &[String]) -> Result<String> {
             let roots = a.flags.iter().any(|f| f == "--roots");
             let summary = a.flags.iter().any(|f| f == "--summary");
             let format = a.vals.get("--format").map(String::as_str);
-            if !matches!(format, None | Some("text" | "csv" | "json")) {
-                return Err(Error::Settings(format!("--format {:?}: expected text, csv or json", format.unwrap_or(""))));
+            if !matches!(format, None | Some("text" | "csv" | "json" | "f06")) {
+                return Err(Error::Settings(format!("--format {:?}: expected text, csv, json or f06", format.unwrap_or(""))));
+            }
+            let f06 = format == Some("f06");
+            if f06 && (a.flags.iter().any(|f| f == "--json" || f == "--jsonl" || f == "--roots" || f == "--summary")) {
+                return Err(Error::Settings("--format f06 is Nastran's FLUTTER SUMMARY tables of every root: without --json, --jsonl, --roots or --summary".into()));
             }
             let csv = format == Some("csv");
             let json = a.flags.iter().any(|f| f == "--json") || format == Some("json");
@@ -584,12 +591,15 @@ pub fn run(args: &[String]) -> Result<String> {
                         Ok(format!("{}\n", json_of(&an, &model)))
                     } else if csv {
                         Ok(crate::report::to_csv(&an, &model))
+                    } else if f06 {
+                        crate::report::f06::to_f06(&an, &model).map_err(|e| e.in_file(p))
                     } else if summary {
                         Ok(crate::report::to_summary(&an, &model))
                     } else {
                         Ok(crate::report::to_table(&an, &model))
                     }
                 }
+                (_, false) if f06 => Err(Error::Settings(format!("--format f06 prints the tables of one data file; {} files given", a.pos.len()))),
                 (_, false) if csv => Err(Error::Settings(format!("--format csv prints one table for one data file; {} files given", a.pos.len()))),
                 (_, false) if json => Err(Error::Settings(format!("--json prints one object for one data file; for {} files use --jsonl (one object per line, each naming its file)", a.pos.len()))),
                 (files, false) => batch(

@@ -2,6 +2,8 @@
 //! table (per root: V, g and f of each sweep point, as an f06 FLUTTER SUMMARY, then the
 //! flutter and divergence points).
 
+pub mod f06;
+
 use crate::flutter::{damping, real_root, Analysis, CrossingKind};
 use crate::model::{Model, SweepKind};
 use serde_json::{json, Value};
