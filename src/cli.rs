@@ -22,9 +22,10 @@ usage:
       [--pade-range KMIN,KMAX] [--pade-exact on|off]
       [--closed-loop [--gain G]] [--json | --jsonl] [--roots] [--threads N]
       [--damping G | --damping-table F1:G1,F2:G2,... [--damping-type G|CRIT|Q]] [--kdamp 1|-1]
-      [--summary] [--format text|csv|json|f06]
+      [--summary] [--format text|csv|csv-pynastran|json|f06]
       (--summary: the flutter and divergence points alone; --format csv: every root's V-g-f;
-      --format f06: Nastran's FLUTTER SUMMARY tables; --damping: modal structural damping as
+      --format f06: Nastran's FLUTTER SUMMARY tables; csv-pynastran: V-g-f with the column names
+      of pyNastran's flutter exporter, one column set per root; --damping: modal structural damping as
       TABDMP1, --kdamp 1 viscous B = g omega M, -1 complex stiffness K (1 + i g))
   flutterlab envelope DATA.json [DATA2.json ...] --altitudes H1,H2,...|FROM:TO:STEP [--vd V] [--md M]
       [--margin 0.15] [--method ...] [analyze options but --mach, --density, --altitude] [--json | --jsonl]
@@ -528,10 +529,11 @@ pub fn run(args: &[String]) -> Result<String> {
             let roots = a.flags.iter().any(|f| f == "--roots");
             let summary = a.flags.iter().any(|f| f == "--summary");
             let format = a.vals.get("--format").map(String::as_str);
-            if !matches!(format, None | Some("text" | "csv" | "json" | "f06")) {
-                return Err(Error::Settings(format!("--format {:?}: expected text, csv, json or f06", format.unwrap_or(""))));
+            if !matches!(format, None | Some("text" | "csv" | "csv-pynastran" | "json" | "f06")) {
+                return Err(Error::Settings(format!("--format {:?}: expected text, csv, csv-pynastran, json or f06", format.unwrap_or(""))));
             }
-            let f06 = format == Some("f06");
+            let pyn = format == Some("csv-pynastran");
+            let f06 = format == Some("f06") || pyn;
             if f06 && (a.flags.iter().any(|f| f == "--json" || f == "--jsonl" || f == "--roots" || f == "--summary")) {
                 return Err(Error::Settings("--format f06 is Nastran's FLUTTER SUMMARY tables of every root: without --json, --jsonl, --roots or --summary".into()));
             }
@@ -591,6 +593,8 @@ pub fn run(args: &[String]) -> Result<String> {
                         Ok(format!("{}\n", json_of(&an, &model)))
                     } else if csv {
                         Ok(crate::report::to_csv(&an, &model))
+                    } else if pyn {
+                        crate::report::f06::to_pynastran_csv(&an, &model).map_err(|e| e.in_file(p))
                     } else if f06 {
                         crate::report::f06::to_f06(&an, &model).map_err(|e| e.in_file(p))
                     } else if summary {

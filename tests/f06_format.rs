@@ -94,3 +94,38 @@ fn pynastran_reads_our_f06() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_pynastran_csv_has_its_exporters_columns_and_our_roots() {
+    let out = run(&["analyze", "www/data/goland.json", "--method", "pk", "--format", "csv-pynastran"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let report: serde_json::Value = serde_json::from_slice(&run(&["analyze", "www/data/goland.json", "--method", "pk", "--json", "--roots"]).stdout).unwrap();
+    let roots = report["roots"].as_array().unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // pyNastran's export_to_csv: "# subcase = 1", the five unit lines, the header
+    assert_eq!(lines[0], "# subcase = 1");
+    assert_eq!(&lines[1..6], &["# velocity = ft/s", "# density = slug/ft^3", "# altitude = ft", "# dynamic_pressure = lbf/ft^2", "# eas = ft/s"]);
+    let head: Vec<&str> = lines[6].split(',').collect();
+    let n = roots.len();
+    assert_eq!(head.len(), 1 + 7 * n);
+    assert_eq!(head[0], "# ipoint");
+    for (q, name) in ["kfreq", "1/kfreq", "velocity", "damping", "freq", "eigr", "eigi"].iter().enumerate() {
+        for i in 0..n {
+            assert_eq!(head[1 + q * n + i], format!("{name}_imode={i}"));
+        }
+    }
+    let rows: Vec<Vec<f64>> = lines[7..].iter().map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), report["sweep"]["points"].as_u64().unwrap() as usize);
+    for (i, r) in roots.iter().enumerate() {
+        for (j, p) in r["points"].as_array().unwrap().iter().enumerate() {
+            let row = &rows[j];
+            assert_eq!(row[0], (j + 1) as f64);
+            assert_eq!(row[1 + 2 * n + i], p["velocity"].as_f64().unwrap());
+            if let Some(g) = p["g"].as_f64() {
+                assert!((row[1 + 3 * n + i] - g).abs() <= 1e-12 * g.abs().max(1e-9));
+                assert!((row[1 + 6 * n + i] / p["im"].as_f64().unwrap() - 1.0).abs() < 1e-14);
+            }
+        }
+    }
+}

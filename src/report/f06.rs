@@ -66,16 +66,8 @@ pub fn to_f06(an: &Analysis, model: &Model) -> Result<String> {
             let _ = writeln!(s);
             let _ = writeln!(s, "       KFREQ            1./KFREQ         VELOCITY            DAMPING         FREQUENCY            COMPLEX   EIGENVALUE");
             for (j, r) in br.roots.iter().enumerate() {
-                let v = an.param_of(bi, j);
-                let v = if an.sweep.kind == SweepKind::Velocity || an.method == Method::K { v } else { an.sweep.velocity };
-                let (k, kinv, g, f) = if real_root(r.p, wmax) {
-                    (0.0, 9.999_999_6e24, 2.0 * r.p.re * b / (v * std::f64::consts::LN_2), 0.0)
-                } else {
-                    let k = r.p.im * b / v;
-                    (k, 1.0 / k, crate::flutter::damping(r.p), r.p.im / (2.0 * std::f64::consts::PI))
-                };
-                let im = if real_root(r.p, wmax) { 0.0 } else { r.p.im };
-                let _ = writeln!(s, "{:14.4}{}{}{}{}{}{}", k, fortran_e(kinv, 20), fortran_e(v, 18), fortran_e(g, 18), fortran_e(f, 18), fortran_e(r.p.re, 18), fortran_e(im, 18));
+                let [k, kinv, v, g, f, re, im] = row(an, bi, j, r.p, b, wmax);
+                let _ = writeln!(s, "{:14.4}{}{}{}{}{}{}", k, fortran_e(kinv, 20), fortran_e(v, 18), fortran_e(g, 18), fortran_e(f, 18), fortran_e(re, 18), fortran_e(im, 18));
             }
         }
     }
@@ -83,6 +75,66 @@ pub fn to_f06(an: &Analysis, model: &Model) -> Result<String> {
         return Err(Error::Settings("--format f06: the analysis has no roots to print".into()));
     }
     let _ = writeln!(s);
+    Ok(s)
+}
+
+/// One root's row as Nastran prints it: KFREQ, 1./KFREQ, VELOCITY, DAMPING, FREQUENCY (Hz),
+/// Re p, Im p; a real root with KFREQ 0, 1./KFREQ 9.9999996E+24, frequency 0 and the damping
+/// 2 p b / (V ln 2).
+fn row(an: &Analysis, bi: usize, j: usize, p: num_complex::Complex64, b: f64, wmax: f64) -> [f64; 7] {
+    let v = an.param_of(bi, j);
+    let v = if an.sweep.kind == SweepKind::Velocity || an.method == Method::K { v } else { an.sweep.velocity };
+    if real_root(p, wmax) {
+        [0.0, 9.999_999_6e24, v, 2.0 * p.re * b / (v * std::f64::consts::LN_2), 0.0, p.re, 0.0]
+    } else {
+        let k = p.im * b / v;
+        [k, 1.0 / k, v, crate::flutter::damping(p), p.im / (2.0 * std::f64::consts::PI), p.re, p.im]
+    }
+}
+
+/// `x` as NumPy's `%.18e`: `1.000000000000000000e+02`, `nan` where it is not finite.
+fn numpy_e(x: f64) -> String {
+    if !x.is_finite() {
+        return "nan".into();
+    }
+    let s = format!("{x:.18e}");
+    let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+    let e: i32 = e.parse().unwrap_or(0);
+    format!("{m}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
+}
+
+/// The V-g-f table as pyNastran's flutter exporter (`FlutterResponse.export_to_csv`) writes it:
+/// `#` lines with the subcase and the units, the header `# ipoint,kfreq_imode=0,...` grouped
+/// by quantity then by root (numbered from 0), one row per sweep point in `%.18e`, `nan` where
+/// a root is not tracked. The quantities are [`to_f06`]'s columns.
+pub fn to_pynastran_csv(an: &Analysis, model: &Model) -> Result<String> {
+    if an.sweep.kind != SweepKind::Velocity && an.method != Method::K {
+        return Err(Error::Settings("--format csv-pynastran is pyNastran's PK table, a velocity sweep at one density: use --sweep velocity".into()));
+    }
+    let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
+    let b = model.reference_length;
+    let (vu, du, qu) = crate::report::unit_names(model);
+    let mut s = String::new();
+    let _ = writeln!(s, "# subcase = 1");
+    for (key, unit) in [("velocity", vu.as_str()), ("density", du.as_str()), ("altitude", if model.units == crate::model::Units::US { "ft" } else { "m" }), ("dynamic_pressure", qu.as_str()), ("eas", vu.as_str())] {
+        let _ = writeln!(s, "# {key} = {unit}");
+    }
+    let names = ["kfreq", "1/kfreq", "velocity", "damping", "freq", "eigr", "eigi"];
+    let nb = an.branches.len();
+    let mut head = vec!["# ipoint".to_string()];
+    for n in names {
+        head.extend((0..nb).map(|i| format!("{n}_imode={i}")));
+    }
+    let _ = writeln!(s, "{}", head.join(","));
+    let npoints = an.branches.iter().map(|br| br.start + br.roots.len()).max().unwrap_or(0);
+    for t in 0..npoints {
+        let rows: Vec<Option<[f64; 7]>> = an.branches.iter().enumerate().map(|(bi, br)| (t >= br.start && t < br.start + br.roots.len()).then(|| row(an, bi, t - br.start, br.roots[t - br.start].p, b, wmax))).collect();
+        let mut line = vec![numpy_e((t + 1) as f64)];
+        for q in 0..7 {
+            line.extend(rows.iter().map(|r| numpy_e(r.map_or(f64::NAN, |r| r[q]))));
+        }
+        let _ = writeln!(s, "{}", line.join(","));
+    }
     Ok(s)
 }
 
@@ -97,5 +149,7 @@ mod tests {
         assert_eq!(fortran_e(9.9999996e24, 20), "       9.9999996E+24");
         assert_eq!(fortran_e(1e-100, 18), "    1.0000000E-100");
         assert_eq!(fortran_ep(1.0, 11, 4), " 1.0000E+00");
+        assert_eq!(numpy_e(100.0), "1.000000000000000000e+02");
+        assert_eq!(numpy_e(-0.03), "-2.999999999999999889e-02");
     }
 }
