@@ -329,7 +329,7 @@ fn batch(files: &[String], ok: impl Fn(&str) -> Result<String>, failed: impl Fn(
 
 /// The options of `analyze` that take a value; `sensitivity` takes all but the last three (the
 /// rational fits' options, which its non-Padé analysis has no use for).
-const ANALYZE_OPTIONS: &[&str] = &["--mach", "--method", "--windows", "--sweep", "--density", "--altitude", "--velocity", "--from", "--to", "--points", "--spline", "--zero-c0", "--gain", "--threads", "--damping", "--damping-table", "--damping-type", "--kdamp", "--lags", "--pade-range", "--pade-exact"];
+const ANALYZE_OPTIONS: &[&str] = &["--mach", "--method", "--windows", "--sweep", "--density", "--altitude", "--velocity", "--from", "--to", "--points", "--spline", "--zero-c0", "--gain", "--threads", "--damping", "--damping-table", "--damping-type", "--kdamp", "--hump-margin", "--lags", "--pade-range", "--pade-exact"];
 
 /// `--threads N`: the worker threads of the sweep engine for this process.
 fn set_threads(a: &Args) -> Result<()> {
@@ -506,6 +506,12 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
         }
     }
     s.structural_damping = damping_of(a, model)?;
+    if let Some(m) = a.num("--hump-margin")? {
+        if !(0.0..=1.0).contains(&m) {
+            return Err(Error::Settings(format!("--hump-margin {m}: expected a structural damping g from 0 to 1 (0.03 is the 3 % line; 0 lists none)")));
+        }
+        s.hump_margin = m;
+    }
     if s.lags.is_some() && !matches!(s.method, Method::Pade(_) | Method::MinState(_)) {
         return Err(Error::Settings(format!("--lags sets the roots of the Padé and minimum-state fits; --method {} has none", s.method.name())));
     }

@@ -153,6 +153,8 @@ pub struct Analysis {
     pub set_aside: Vec<FlutterPoint>,
     /// The modal structural damping the structure carried (the settings').
     pub structural_damping: Option<crate::damping::StructuralDamping>,
+    /// The damping margin of the humps the report lists ([`Settings::hump_margin`]).
+    pub hump_margin: f64,
 }
 
 impl Analysis {
@@ -368,6 +370,7 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
     };
     Ok(Analysis {
         structural_damping: settings.structural_damping.clone(),
+        hump_margin: settings.hump_margin,
         method: settings.method,
         spline: settings.spline,
         mach: block.mach,

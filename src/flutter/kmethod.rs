@@ -203,6 +203,7 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
     };
     Ok(Analysis {
         structural_damping: settings.structural_damping.clone(),
+        hump_margin: settings.hump_margin,
         closed_loop: st.control.is_some(),
         method: Method::K,
         spline: settings.spline,

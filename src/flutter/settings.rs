@@ -253,7 +253,13 @@ pub struct Settings {
     pub gain: Option<f64>,
     /// Modal structural damping (the data's `structural_damping` by default; None: none).
     pub structural_damping: Option<crate::damping::StructuralDamping>,
+    /// A hump is listed when a root's damping rises to within this of zero (g) and falls
+    /// back ([`HUMP_MARGIN`] by default: the 3 % damping line).
+    pub hump_margin: f64,
 }
+
+/// The default damping margin of a hump: g = 0.03, the damping line of military practice.
+pub const HUMP_MARGIN: f64 = 0.03;
 
 impl Settings {
     /// Defaults for a model: non-Padé, auto windows, the model's stored sweep or a velocity
@@ -262,7 +268,7 @@ impl Settings {
     pub fn defaults(model: &Model) -> Settings {
         let sweep = default_sweep(model);
         let mach = model.sweep.as_ref().and_then(|s| s.mach);
-        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Cubic, lags: None, pade_range: None, pade_exact: true, exact_k: None, closed_loop: false, gain: None, structural_damping: model.structural_damping.clone() }
+        Settings { method: Method::NonPade, windows: Windows::Auto, sweep, mach, zero_c0: vec![], spline: Spline::Cubic, lags: None, pade_range: None, pade_exact: true, exact_k: None, closed_loop: false, gain: None, structural_damping: model.structural_damping.clone(), hump_margin: HUMP_MARGIN }
     }
 }
 

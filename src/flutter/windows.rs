@@ -401,6 +401,7 @@ fn local_onset(st: &Structure, sys: &System, sweep: &Sweep, params: &[f64], br: 
 fn local_analysis(prev: &Analysis, f: FlutterPoint, windows: Vec<Window>, exact: Option<f64>, pass: usize) -> Analysis {
     Analysis {
         structural_damping: prev.structural_damping.clone(),
+        hump_margin: prev.hump_margin,
         method: prev.method,
         mach: prev.mach,
         order: prev.order,

@@ -58,6 +58,11 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
         "divergence_warnings": crate::flutter::divergence_disagreements(an),
         "unstable_at_start": unstable_at_start(an, model),
         "k_warnings": k_warnings(an, model),
+        "humps": humps(an, model).iter().map(|h| json!({
+            "branch": h.branch, "root": h.branch + 1, "root_label": root_label(an, h.branch), "mode": h.mode, "mode_label": mode_label(model, h.mode),
+            "velocity": h.velocity, "dynamic_pressure": h.dynamic_pressure, "g": h.g, "frequency": h.frequency, "frequency_hz": h.frequency / (2.0 * std::f64::consts::PI),
+        })).collect::<Vec<_>>(),
+        "hump_margin": an.hump_margin,
         "atmosphere": Value::Null,
         "structural_damping": an.structural_damping.as_ref().map_or(Value::Null, |d| {
             let mut v = d.to_value();
@@ -121,6 +126,84 @@ pub fn with_atmosphere(mut v: Value, air: &crate::atmosphere::DataAir) -> Value 
 pub fn modal_g(d: &crate::damping::StructuralDamping, model: &Model) -> Vec<f64> {
     let st = crate::flutter::Structure::new(model);
     (0..model.n()).map(|i| if st.zero_frequency(i) { 0.0 } else { d.g_at(st.omega[i] / (2.0 * std::f64::consts::PI)) }).collect()
+}
+
+/// A hump: a root whose damping rises to within the margin of zero without crossing it, and
+/// falls back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hump {
+    /// The root (branch).
+    pub branch: usize,
+    /// The mode dominating it at the peak.
+    pub mode: usize,
+    /// Velocity, dynamic pressure, g and frequency (rad/s) at the peak (the parabola through
+    /// the highest sweep point and its neighbours).
+    pub velocity: f64,
+    /// Dynamic pressure at the peak.
+    pub dynamic_pressure: f64,
+    /// The peak's damping, in (-margin, 0].
+    pub g: f64,
+    /// Frequency at the peak, rad/s.
+    pub frequency: f64,
+}
+
+/// The humps of an analysis: on each oscillatory root, every interior maximum of g with
+/// -margin < g < 0 whose prominence (its height above the higher of the lowest points on
+/// either side before a higher one) is at least a tenth of the margin, so that a flat or
+/// noisy curve gives none. Rigid-body roots are left out, as for the flutter point.
+pub fn humps(an: &Analysis, model: &Model) -> Vec<Hump> {
+    let margin = an.hump_margin;
+    if !(margin > 0.0) {
+        return vec![];
+    }
+    let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
+    let st = crate::flutter::Structure::new(model);
+    let mut out = vec![];
+    for (b, br) in an.branches.iter().enumerate() {
+        let g: Vec<f64> = br.roots.iter().map(|r| if real_root(r.p, wmax) { f64::NAN } else { damping(r.p) }).collect();
+        let n = g.len();
+        for j in 1..n.saturating_sub(1) {
+            if !(g[j] > g[j - 1] && g[j] >= g[j + 1] && g[j] < 0.0 && g[j] > -margin) {
+                continue;
+            }
+            // the lowest point on each side before a higher one (the curve's end, or NaN)
+            let side = |it: &mut dyn Iterator<Item = usize>| {
+                let mut lo = g[j];
+                for i in it {
+                    if !g[i].is_finite() || g[i] > g[j] {
+                        break;
+                    }
+                    lo = lo.min(g[i]);
+                }
+                lo
+            };
+            let left = side(&mut (0..j).rev());
+            let right = side(&mut (j + 1..n));
+            if g[j] - left.max(right) < 0.1 * margin {
+                continue;
+            }
+            // the peak of the parabola through the three points (in the sweep's parameter)
+            let (x0, x1, x2) = (an.param_of(b, j - 1), an.param_of(b, j), an.param_of(b, j + 1));
+            let (y0, y1, y2) = (g[j - 1], g[j], g[j + 1]);
+            let d = (x0 - x1) * (x0 - x2) * (x1 - x2);
+            let a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d;
+            let bb = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d;
+            let (xp, gp) = if a < 0.0 {
+                let xp = (-bb / (2.0 * a)).clamp(x0.min(x2), x0.max(x2));
+                let c = y1 - a * x1 * x1 - bb * x1;
+                (xp, (a * xp * xp + bb * xp + c).min(0.0))
+            } else {
+                (x1, y1)
+            };
+            let c = if an.method == crate::flutter::Method::K { crate::flutter::Condition { velocity: xp, density: an.sweep.density } } else { an.sweep.condition(xp) };
+            let r = &br.roots[j];
+            if st.rigid_dominated(&r.x) {
+                continue;
+            }
+            out.push(Hump { branch: b, mode: crate::flutter::dominant_row(&st.m, &r.x), velocity: c.velocity, dynamic_pressure: c.dynamic_pressure(), g: gp, frequency: r.p.im });
+        }
+    }
+    out
 }
 
 /// The two data blocks the analysed block was interpolated between ([`Model::insert_mach`]),
@@ -302,6 +385,13 @@ pub fn to_summary(an: &Analysis, model: &Model) -> String {
     for f in &an.flutter {
         let kind = match f.kind { CrossingKind::Onset => "onset", CrossingKind::Recovery => "recovery" };
         let _ = writeln!(s, "  {kind:8} V = {} {vu}  rho = {} {du}  q = {} {qu}  omega = {} rad/s ({} Hz)  k = {}  {}, there dominated by {}{}", sig6(f.velocity), sig6(f.density), sig6(f.dynamic_pressure), sig6(f.frequency), sig6(f.frequency / two_pi), sig6(f.k), root_label(an, f.branch), mode_label(model, f.mode), if f.rigid_dominated { "  [rigid]" } else { "" });
+    }
+    let hs = humps(an, model);
+    if !hs.is_empty() {
+        let _ = writeln!(s, "\nHUMPS (damping rising to within g = {} of zero and falling back)", sig6(an.hump_margin));
+        for h in &hs {
+            let _ = writeln!(s, "  hump     V = {} {vu}  q = {} {qu}  g = {}  omega = {} rad/s ({} Hz)  {}, there dominated by {}", sig6(h.velocity), sig6(h.dynamic_pressure), sig6(h.g), sig6(h.frequency), sig6(h.frequency / two_pi), root_label(an, h.branch), mode_label(model, h.mode));
+        }
     }
     let _ = writeln!(s, "\nDIVERGENCE POINTS");
     if an.divergence.is_empty() && an.root_divergence.is_empty() {

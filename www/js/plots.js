@@ -90,7 +90,9 @@ function drawPlots() {
   const marks = (f, y, label, color) => (f ? [{ x: px(f), y, label, color }] : []);
   // pinned curves stay as faded ghosts
   const g = store.pinned || { vg: [], vf: [], loc: [] };
-  plots.vg.setData([...g.vg, ...ref.vg, ...live.vg], [...marks(fp, 0, 'non-Padé', '#000'), ...marks(rp, 0, 'p-k', '#777')]);
+  // humps (Rust's: damping rising to within the margin of zero and falling back), at their peak
+  const humps = (an.humps || []).map((h) => ({ x: px(h), y: h.g, label: 'hump', color: '#9a4a00' }));
+  plots.vg.setData([...g.vg, ...ref.vg, ...live.vg], [...marks(fp, 0, 'non-Padé', '#000'), ...marks(rp, 0, 'p-k', '#777'), ...humps]);
   plots.vf.setData([...g.vf, ...ref.vf, ...live.vf], [...marks(fp, fp ? fp.frequency / TWO_PI : 0, 'flutter', '#000')]);
   // the locus's labels: nice values of V or q_D (display units) along every structural branch
   const byQ = document.getElementById('locus-param').value === 'q';
