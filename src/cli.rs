@@ -22,7 +22,7 @@ usage:
       [--pade-range KMIN,KMAX] [--pade-exact on|off]
       [--closed-loop [--gain G]] [--json | --jsonl] [--roots] [--threads N]
       [--damping G | --damping-table F1:G1,F2:G2,... [--damping-type G|CRIT|Q]] [--kdamp 1|-1]
-      [--summary] [--format text|csv|csv-pynastran|json|f06]
+      [--summary] [--format text|csv|csv-pynastran|json|f06] [--speed-unit m/s|ft/s|kt]
       (--summary: the flutter and divergence points alone; --format csv: every root's V-g-f;
       --format f06: Nastran's FLUTTER SUMMARY tables; csv-pynastran: V-g-f with the column names
       of pyNastran's flutter exporter, one column set per root; --damping: modal structural damping as
@@ -31,7 +31,8 @@ usage:
       [--margin 0.15] [--method ...] [analyze options but --mach, --density, --altitude] [--json | --jsonl]
       at each altitude (m for SI data, ft for US; ISA 1976) the matched point: the flutter point
       whose flight Mach V_F/a equals the Mach of its aerodynamics (interpolated between the data's
-      blocks); with --vd (EAS) or --md the margin of V_F over the dive speed's (1 + margin) times
+      blocks); with --vd (EAS, in --speed-unit or the data's unit) or --md the margin of V_F over
+      (1 + margin) times the dive speed (the lower of V_D and M_D a); --speed-unit m/s|ft/s|kt
   flutterlab sensitivity DATA.json [analyze options] [--map ROW] [--json]
       the change of the flutter point (%) when each row's k_min or k_max moves one tabular k;
       --map ROW: the flutter point over every window [k_min, k_max] of that row on the grid
@@ -529,7 +530,7 @@ pub fn run(args: &[String]) -> Result<String> {
         "--help" | "-h" | "help" => Ok(USAGE.to_string()),
         "--version" | "-V" => Ok(format!("flutterlab {}\n", env!("CARGO_PKG_VERSION"))),
         "analyze" => {
-            let options: Vec<&str> = ANALYZE_OPTIONS.iter().copied().chain(["--format"]).collect();
+            let options: Vec<&str> = ANALYZE_OPTIONS.iter().copied().chain(["--format", "--speed-unit"]).collect();
             let a = parse_args(&args[1..], &options, &["--json", "--jsonl", "--roots", "--closed-loop", "--summary"])?;
             set_threads(&a)?;
             let roots = a.flags.iter().any(|f| f == "--roots");
@@ -544,6 +545,10 @@ pub fn run(args: &[String]) -> Result<String> {
                 return Err(Error::Settings("--format f06 is Nastran's FLUTTER SUMMARY tables of every root: without --json, --jsonl, --roots or --summary".into()));
             }
             let csv = format == Some("csv");
+            if a.vals.contains_key("--speed-unit") && (csv || f06 || format == Some("json") || a.flags.iter().any(|f| f == "--json" || f == "--jsonl")) {
+                return Err(Error::Settings("--speed-unit sets the readable table's speeds; the JSON, CSV and f06 outputs keep the data's units (the JSON report at an altitude adds ktas and keas for US data)".into()));
+            }
+            let speed = |model: &Model| a.vals.get("--speed-unit").map_or(Ok(crate::report::SpeedUnit::data(model)), |u| crate::report::SpeedUnit::parse(u, model));
             let json = a.flags.iter().any(|f| f == "--json") || format == Some("json");
             let jsonl = a.flags.iter().any(|f| f == "--jsonl");
             if csv && (json || jsonl || roots || summary) {
@@ -604,9 +609,9 @@ pub fn run(args: &[String]) -> Result<String> {
                     } else if f06 {
                         crate::report::f06::to_f06(&an, &model).map_err(|e| e.in_file(p))
                     } else if summary {
-                        Ok(crate::report::to_summary(&an, &model))
+                        Ok(crate::report::to_summary_in(&an, &model, &speed(&model)?))
                     } else {
-                        Ok(crate::report::to_table(&an, &model))
+                        Ok(crate::report::to_table_in(&an, &model, &speed(&model)?))
                     }
                 }
                 (_, false) if f06 => Err(Error::Settings(format!("--format f06 prints the tables of one data file; {} files given", a.pos.len()))),
@@ -616,7 +621,8 @@ pub fn run(args: &[String]) -> Result<String> {
                     files,
                     |path| {
                         let (model, an) = report(path)?;
-                        Ok(format!("== {path}\n{}\n", if summary { crate::report::to_summary(&an, &model) } else { crate::report::to_table(&an, &model) }))
+                        let sp = speed(&model)?;
+                        Ok(format!("== {path}\n{}\n", if summary { crate::report::to_summary_in(&an, &model, &sp) } else { crate::report::to_table_in(&an, &model, &sp) }))
                     },
                     |path, e| format!("== {path}\nerror: {e}\n\n"),
                     "see their tables",
@@ -624,7 +630,7 @@ pub fn run(args: &[String]) -> Result<String> {
             }
         }
         "envelope" => {
-            let options: Vec<&str> = ANALYZE_OPTIONS.iter().copied().chain(["--altitudes", "--vd", "--md", "--margin"]).collect();
+            let options: Vec<&str> = ANALYZE_OPTIONS.iter().copied().chain(["--altitudes", "--vd", "--md", "--margin", "--speed-unit"]).collect();
             let a = parse_args(&args[1..], &options, &["--json", "--jsonl", "--closed-loop"])?;
             set_threads(&a)?;
             for (o, why) in [
@@ -660,18 +666,25 @@ pub fn run(args: &[String]) -> Result<String> {
             if json && jsonl {
                 return Err(Error::Settings("--json and --jsonl: choose one (--jsonl is one JSON object per line, one line per altitude of each data file)".into()));
             }
-            let run = |path: &str| -> Result<(Model, Settings, Vec<crate::envelope::EnvelopePoint>)> {
+            if a.vals.contains_key("--speed-unit") && (json || jsonl) {
+                return Err(Error::Settings("--speed-unit sets the readable table's speeds; the JSON keeps the data's units".into()));
+            }
+            // (--vd in --speed-unit when given, else in the data's velocity unit)
+            let speed_of = |model: &Model| a.vals.get("--speed-unit").map_or(Ok(crate::report::SpeedUnit::data(model)), |u| crate::report::SpeedUnit::parse(u, model));
+            let run = |path: &str| -> Result<(Model, Settings, Vec<crate::envelope::EnvelopePoint>, crate::envelope::Limits)> {
                 let model = Model::from_json_str(&read_file(path)?, Some(path))?;
                 let settings = settings_from(&a, &model).map_err(|e| e.in_file(path))?;
+                let sp = speed_of(&model)?;
+                let limits = crate::envelope::Limits { vd: limits.vd.map(|v| v / sp.per_data), ..limits };
                 let points = crate::envelope::envelope(&model, &settings, &altitudes).map_err(|e| e.in_file(path))?;
-                Ok((model, settings, points))
+                Ok((model, settings, points, limits))
             };
             match (a.pos.as_slice(), jsonl) {
                 ([], _) => Err(Error::Settings("envelope needs a DATA.json file".into())),
                 (files, true) => batch(
                     files,
                     |path| {
-                        let (model, _, points) = run(path)?;
+                        let (model, _, points, limits) = run(path)?;
                         let mut out = String::new();
                         for p in &points {
                             let mut v = crate::envelope::point_json(&model, p, &limits);
@@ -684,8 +697,9 @@ pub fn run(args: &[String]) -> Result<String> {
                     "their lines carry \"error\"",
                 ),
                 ([p], false) => {
-                    let (model, settings, points) = run(p)?;
-                    Ok(if json { format!("{}\n", crate::envelope::to_json(&model, &settings, &points, &limits)) } else { crate::envelope::to_table(&model, &settings, &points, &limits) })
+                    let (model, settings, points, limits) = run(p)?;
+                    let sp = speed_of(&model)?;
+                    Ok(if json { format!("{}\n", crate::envelope::to_json(&model, &settings, &points, &limits)) } else { crate::envelope::to_table(&model, &settings, &points, &limits, &sp) })
                 }
                 (_, false) => Err(Error::Settings(format!("envelope prints one table or object for one data file; for {} files use --jsonl (one object per line, each naming its file)", a.pos.len()))),
             }

@@ -249,13 +249,15 @@ pub fn to_json(model: &Model, settings: &Settings, points: &[EnvelopePoint], lim
 }
 
 /// The envelope as a readable table.
-pub fn to_table(model: &Model, settings: &Settings, points: &[EnvelopePoint], limits: &Limits) -> String {
-    let (vu, du, _) = crate::report::unit_names(model);
+pub fn to_table(model: &Model, settings: &Settings, points: &[EnvelopePoint], limits: &Limits, speed: &crate::report::SpeedUnit) -> String {
+    let (_, du, _) = crate::report::unit_names(model);
+    let vu = speed.name.clone();
     let sig = crate::report::sig6;
+    let sv = |v: f64| sig(v * speed.per_data);
     let mut s = String::new();
     let _ = writeln!(s, "flutterlab envelope | {} | {} | ISA 1976 | matched points (|V_F / a - M| <= {MATCH_TOL})", model.name, settings.method.name());
     if limits.vd.is_some() || limits.md.is_some() {
-        let _ = writeln!(s, "dive speed: {}{}{}; required V_F >= (1 + {}) x the dive speed at each altitude (its true airspeed: the lower of V_D and M_D a)", limits.vd.map_or(String::new(), |v| format!("V_D = {} {vu} EAS", sig(v))), if limits.vd.is_some() && limits.md.is_some() { ", " } else { "" }, limits.md.map_or(String::new(), |m| format!("M_D = {m}")), limits.margin);
+        let _ = writeln!(s, "dive speed: {}{}{}; required V_F >= (1 + {}) x the dive speed at each altitude (its true airspeed: the lower of V_D and M_D a)", limits.vd.map_or(String::new(), |v| format!("V_D = {} {vu} EAS", sv(v))), if limits.vd.is_some() && limits.md.is_some() { ", " } else { "" }, limits.md.map_or(String::new(), |m| format!("M_D = {m}")), limits.margin);
     }
     let _ = writeln!(s, "\n{:>10} {:>12} {:>10} {:>9} {:>9} {:>12} {:>12} {:>10} {:>12} {:>8}  {}", "ALTITUDE", format!("RHO ({du})"), "A", "MACH", "FLIGHT M", format!("V_F ({vu})"), "EAS", "F (Hz)", "REQUIRED", "MARGIN", "MATCHING");
     for p in points {
@@ -271,13 +273,13 @@ pub fn to_table(model: &Model, settings: &Settings, points: &[EnvelopePoint], li
             "{:>10} {:>12} {:>10} {:>9} {:>9} {:>12} {:>12} {:>10} {:>12} {:>8}  {}",
             sig(p.altitude),
             sig(p.air.density),
-            sig(p.air.speed_of_sound),
+            sv(p.air.speed_of_sound),
             format!("{:.4}", p.mach),
             p.flight_mach().map_or("-".into(), |m| format!("{m:.4}")),
-            f.map_or("-".into(), |f| sig(f.velocity)),
-            f.map_or("-".into(), |f| sig(p.air.eas(f.velocity))),
+            f.map_or("-".into(), |f| sv(f.velocity)),
+            f.map_or("-".into(), |f| sv(p.air.eas(f.velocity))),
             f.map_or("-".into(), |f| sig(f.frequency / (2.0 * std::f64::consts::PI))),
-            req.map_or("-".into(), sig),
+            req.map_or("-".into(), sv),
             ok,
             matching_text(p)
         );

@@ -68,3 +68,24 @@ fn altitude_refused_where_it_would_not_take_effect() {
         assert!(e.contains(says), "{args:?}: {e}");
     }
 }
+
+#[test]
+fn speed_unit_gives_the_readable_tables_speeds_in_knots() {
+    // Goland (US, ft/s) at 20,000 ft: the summary's V in kt equals the JSON's ktas (1 kt =
+    // 1852/3600 m/s, 1 ft = 0.3048 m)
+    let v = report(&["analyze", "www/data/goland.json", "--method", "pk", "--altitude", "20000", "--json"]);
+    let ktas = v["flutter_point"]["ktas"].as_f64().unwrap();
+    assert!(rel(ktas, v["flutter_point"]["velocity"].as_f64().unwrap() * 0.3048 * 3600.0 / 1852.0) < 1e-12);
+    let out = run(&["analyze", "www/data/goland.json", "--method", "pk", "--altitude", "20000", "--speed-unit", "kt", "--summary"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text.lines().find(|l| l.trim_start().starts_with("onset")).unwrap();
+    let shown: f64 = line.split("V = ").nth(1).unwrap().split_whitespace().next().unwrap().parse().unwrap();
+    assert!(line.contains(" kt "), "{line}");
+    assert!(rel(shown, ktas) < 1e-5, "{shown} {ktas}");
+    // the JSON keeps the data's units: refused there
+    let out = run(&["analyze", "www/data/goland.json", "--speed-unit", "kt", "--json"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = run(&["analyze", "www/data/goland.json", "--speed-unit", "mph"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--speed-unit \"mph\""));
+}

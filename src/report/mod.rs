@@ -338,23 +338,57 @@ pub fn unit_names(model: &Model) -> (String, String, String) {
     }
 }
 
+/// The unit the readable tables give speeds in (`--speed-unit m/s|ft/s|kt`): its name and
+/// its value per unit of the data's velocity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedUnit {
+    /// The unit's name.
+    pub name: String,
+    /// Its value of one data velocity unit.
+    pub per_data: f64,
+}
+
+impl SpeedUnit {
+    /// The data's own velocity unit.
+    pub fn data(model: &Model) -> SpeedUnit {
+        SpeedUnit { name: unit_names(model).0, per_data: 1.0 }
+    }
+    /// `m/s`, `ft/s` or `kt` (the knot, 1852 m per hour).
+    pub fn parse(s: &str, model: &Model) -> crate::Result<SpeedUnit> {
+        let metres = match s {
+            "m/s" => 1.0,
+            "ft/s" => crate::units::FT,
+            "kt" => 1852.0 / 3600.0,
+            _ => return Err(crate::Error::Settings(format!("--speed-unit {s:?}: expected m/s, ft/s or kt"))),
+        };
+        Ok(SpeedUnit { name: s.to_string(), per_data: model.metres_per_length() / metres })
+    }
+}
+
 /// The answer of the readable table, alone (`analyze --summary`): the analysis's line, its
 /// warnings, the flutter points, the divergence, the notes and a legend.
 pub fn to_summary(an: &Analysis, model: &Model) -> String {
+    to_summary_in(an, model, &SpeedUnit::data(model))
+}
+
+/// [`to_summary`] with its speeds in `speed` (`--speed-unit`).
+pub fn to_summary_in(an: &Analysis, model: &Model, speed: &SpeedUnit) -> String {
     let mut s = String::new();
     let two_pi = 2.0 * std::f64::consts::PI;
-    let (vu, du, qu) = unit_names(model);
+    let (_, du, qu) = unit_names(model);
+    let vu = &speed.name;
+    let sv = |v: f64| sig6(v * speed.per_data);
     let _ = writeln!(s, "flutterlab {} | {} | Mach {} | {} loop | order {} | {} sweep {} to {} ({} points)", an.method.name(), model.name, an.mach, if an.closed_loop { "closed" } else { "open" }, an.order,
-        match an.sweep.kind { SweepKind::Velocity => format!("velocity (density {} {du})", sig6(an.sweep.density)), SweepKind::DynamicPressure => format!("dynamic-pressure (velocity {} {vu})", sig6(an.sweep.velocity)) },
-        sig6(an.sweep.from), sig6(an.sweep.to), an.sweep.points);
+        match an.sweep.kind { SweepKind::Velocity => format!("velocity (density {} {du})", sig6(an.sweep.density)), SweepKind::DynamicPressure => format!("dynamic-pressure (velocity {} {vu})", sv(an.sweep.velocity)) },
+        if an.sweep.kind == SweepKind::Velocity { sv(an.sweep.from) } else { sig6(an.sweep.from) }, if an.sweep.kind == SweepKind::Velocity { sv(an.sweep.to) } else { sig6(an.sweep.to) }, an.sweep.points);
     if let Some(d) = &an.structural_damping {
         let g = modal_g(d, model);
         let _ = writeln!(s, "structural damping ({}, KDAMP = {}): g = {} on the modes from 1", match d.kdamp { crate::damping::Kdamp::Viscous => "viscous, B = g omega M", crate::damping::Kdamp::ComplexStiffness => "complex stiffness, K (1 + i g)" }, d.kdamp.value(), g.iter().map(|x| sig6(*x)).collect::<Vec<_>>().join(", "));
     }
     if let Some(air) = atmosphere_of(an, model) {
-        let _ = writeln!(s, "standard atmosphere (ISA 1976) at {} {}: density {} {du}, speed of sound {} {vu}, {} K, {} Pa", sig6(air.altitude), air.unit, sig6(air.density), sig6(air.speed_of_sound), sig6(air.si.temperature), sig6(air.si.pressure));
+        let _ = writeln!(s, "standard atmosphere (ISA 1976) at {} {}: density {} {du}, speed of sound {} {vu}, {} K, {} Pa", sig6(air.altitude), air.unit, sig6(air.density), sv(air.speed_of_sound), sig6(air.si.temperature), sig6(air.si.pressure));
         if let Some(f) = an.flutter_point() {
-            let _ = writeln!(s, "flutter point: flight Mach {}, EAS {} {vu}{}", sig6(f.velocity / air.speed_of_sound), sig6(air.eas(f.velocity)), air.knots_per.map_or(String::new(), |kn| format!(" (KTAS {}, KEAS {})", sig6(f.velocity * kn), sig6(air.eas(f.velocity) * kn))));
+            let _ = writeln!(s, "flutter point: flight Mach {}, EAS {} {vu}{}", sig6(f.velocity / air.speed_of_sound), sv(air.eas(f.velocity)), air.knots_per.map_or(String::new(), |kn| format!(" (KTAS {}, KEAS {})", sig6(f.velocity * kn), sig6(air.eas(f.velocity) * kn))));
         }
     }
     if let Some((lo, hi)) = mach_between(an, model) {
@@ -380,17 +414,17 @@ pub fn to_summary(an: &Analysis, model: &Model) -> String {
     let _ = writeln!(s, "\nFLUTTER POINTS");
     if an.flutter_point().is_none() {
         let c = an.sweep.condition(an.sweep.to);
-        let _ = writeln!(s, "  no flutter point up to V = {} {vu} (q = {} {qu}), the end of the sweep", sig6(c.velocity), sig6(c.dynamic_pressure()));
+        let _ = writeln!(s, "  no flutter point up to V = {} {vu} (q = {} {qu}), the end of the sweep", sv(c.velocity), sig6(c.dynamic_pressure()));
     }
     for f in &an.flutter {
         let kind = match f.kind { CrossingKind::Onset => "onset", CrossingKind::Recovery => "recovery" };
-        let _ = writeln!(s, "  {kind:8} V = {} {vu}  rho = {} {du}  q = {} {qu}  omega = {} rad/s ({} Hz)  k = {}  {}, there dominated by {}{}", sig6(f.velocity), sig6(f.density), sig6(f.dynamic_pressure), sig6(f.frequency), sig6(f.frequency / two_pi), sig6(f.k), root_label(an, f.branch), mode_label(model, f.mode), if f.rigid_dominated { "  [rigid]" } else { "" });
+        let _ = writeln!(s, "  {kind:8} V = {} {vu}  rho = {} {du}  q = {} {qu}  omega = {} rad/s ({} Hz)  k = {}  {}, there dominated by {}{}", sv(f.velocity), sig6(f.density), sig6(f.dynamic_pressure), sig6(f.frequency), sig6(f.frequency / two_pi), sig6(f.k), root_label(an, f.branch), mode_label(model, f.mode), if f.rigid_dominated { "  [rigid]" } else { "" });
     }
     let hs = humps(an, model);
     if !hs.is_empty() {
         let _ = writeln!(s, "\nHUMPS (damping rising to within g = {} of zero and falling back)", sig6(an.hump_margin));
         for h in &hs {
-            let _ = writeln!(s, "  hump     V = {} {vu}  q = {} {qu}  g = {}  omega = {} rad/s ({} Hz)  {}, there dominated by {}", sig6(h.velocity), sig6(h.dynamic_pressure), sig6(h.g), sig6(h.frequency), sig6(h.frequency / two_pi), root_label(an, h.branch), mode_label(model, h.mode));
+            let _ = writeln!(s, "  hump     V = {} {vu}  q = {} {qu}  g = {}  omega = {} rad/s ({} Hz)  {}, there dominated by {}", sv(h.velocity), sig6(h.dynamic_pressure), sig6(h.g), sig6(h.frequency), sig6(h.frequency / two_pi), root_label(an, h.branch), mode_label(model, h.mode));
         }
     }
     let _ = writeln!(s, "\nDIVERGENCE POINTS");
@@ -398,10 +432,10 @@ pub fn to_summary(an: &Analysis, model: &Model) -> String {
         let _ = writeln!(s, "  none in the sweep range");
     }
     for d in &an.divergence {
-        let _ = writeln!(s, "  static (k = 0)  V = {} {vu}  rho = {} {du}  q = {} {qu}  {}", sig6(d.velocity), sig6(d.density), sig6(d.dynamic_pressure), mode_label(model, d.mode));
+        let _ = writeln!(s, "  static (k = 0)  V = {} {vu}  rho = {} {du}  q = {} {qu}  {}", sv(d.velocity), sig6(d.density), sig6(d.dynamic_pressure), mode_label(model, d.mode));
     }
     for d in &an.root_divergence {
-        let _ = writeln!(s, "  real root      V = {} {vu}  rho = {} {du}  q = {} {qu}  {}", sig6(d.velocity), sig6(d.density), sig6(d.dynamic_pressure), mode_label(model, d.mode));
+        let _ = writeln!(s, "  real root      V = {} {vu}  rho = {} {du}  q = {} {qu}  {}", sv(d.velocity), sig6(d.density), sig6(d.dynamic_pressure), mode_label(model, d.mode));
     }
     for w in crate::flutter::divergence_disagreements(an) {
         let _ = writeln!(s, "  WARNING: {w}");
@@ -423,9 +457,16 @@ pub fn to_summary(an: &Analysis, model: &Model) -> String {
 /// (as an f06 FLUTTER SUMMARY: the swept quantity, g, f and p), g shown as 0 where it is
 /// round-off (|g| below 1e-12).
 pub fn to_table(an: &Analysis, model: &Model) -> String {
-    let mut s = to_summary(an, model);
+    to_table_in(an, model, &SpeedUnit::data(model))
+}
+
+/// [`to_table`] with its speeds in `speed` (`--speed-unit`).
+pub fn to_table_in(an: &Analysis, model: &Model, speed: &SpeedUnit) -> String {
+    let mut s = to_summary_in(an, model, speed);
     let two_pi = 2.0 * std::f64::consts::PI;
-    let (vu, _, qu) = unit_names(model);
+    let (_, _, qu) = unit_names(model);
+    let vu = &speed.name;
+    let sv = |v: f64| sig6(v * speed.per_data);
     let pname = match an.sweep.kind {
         SweepKind::Velocity => format!("V ({vu})"),
         SweepKind::DynamicPressure => format!("q ({qu})"),
@@ -445,7 +486,7 @@ pub fn to_table(an: &Analysis, model: &Model) -> String {
             let g = if real_root(r.p, wmax) { f64::NAN } else { damping(r.p) };
             let gs = if !g.is_finite() { format!("{:>12}", "-") } else if g.abs() < 1e-12 { format!("{:>12}", "0") } else { format!("{g:12.5e}") };
             let aero = if point_extrapolated(an, model, k_table, b, j) { "extrapolated" } else { "" };
-            let _ = writeln!(s, "  {:>14} {} {:>12} {:14.6e} {:14.6e}  {aero}", sig6(an.param_of(b, j)), gs, sig6(r.p.im / two_pi), r.p.re, r.p.im);
+            let _ = writeln!(s, "  {:>14} {} {:>12} {:14.6e} {:14.6e}  {aero}", if an.sweep.kind == SweepKind::Velocity || an.method == crate::flutter::Method::K { sv(an.param_of(b, j)) } else { sig6(an.param_of(b, j)) }, gs, sig6(r.p.im / two_pi), r.p.re, r.p.im);
         }
     }
     s
