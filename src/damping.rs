@@ -181,6 +181,33 @@ impl StructuralDamping {
         })
     }
 
+    /// The page's text form: `G` (one value), `F1:V1, F2:V2, ...` (Hz and values), either after
+    /// an optional unit word `G`, `CRIT` or `Q`; empty: none.
+    pub fn parse_text(text: &str, kdamp: Kdamp) -> Result<Option<StructuralDamping>> {
+        let t = text.trim();
+        if t.is_empty() {
+            return Ok(None);
+        }
+        let (unit, rest) = match t.split_once(char::is_whitespace) {
+            Some((w, rest)) if DampingUnit::parse(w).is_some() && w.chars().all(|c| c.is_ascii_alphabetic()) => (DampingUnit::parse(w).unwrap_or(DampingUnit::G), rest.trim()),
+            _ => (DampingUnit::G, t),
+        };
+        if rest.contains(':') {
+            return StructuralDamping::parse_table(rest, unit, kdamp).map(Some).map_err(|e| Error::Settings(e.to_string().trim_start_matches("settings: ").replace("--damping-table", "structural damping")));
+        }
+        let v = crate::limits::number_option("structural damping", rest)?;
+        StructuralDamping::new(unit, vec![0.0], vec![v], kdamp, "structural damping").map(Some)
+    }
+
+    /// The text form of [`StructuralDamping::parse_text`].
+    pub fn to_text(&self) -> String {
+        let unit = if self.unit == DampingUnit::G { String::new() } else { format!("{} ", self.unit.as_str()) };
+        if self.f.len() == 1 && self.f[0] == 0.0 {
+            return format!("{unit}{}", self.value[0]);
+        }
+        format!("{unit}{}", self.f.iter().zip(&self.value).map(|(f, v)| format!("{f}:{v}")).collect::<Vec<_>>().join(", "))
+    }
+
     /// Parse `--damping-table F1:V1,F2:V2,...` (Hz and values of `unit`).
     pub fn parse_table(s: &str, unit: DampingUnit, kdamp: Kdamp) -> Result<StructuralDamping> {
         let mut f = vec![];

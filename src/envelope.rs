@@ -222,6 +222,7 @@ pub fn point_json(model: &Model, p: &EnvelopePoint, limits: &Limits) -> Value {
         "velocity": f.map(|f| f.velocity), "eas": f.map(|f| p.air.eas(f.velocity)),
         "searched_to": searched,
         "dive_speed": dive, "required": required, "margin_ok": margin_ok,
+        "dive_speed_eas": dive.map(|d| p.air.eas(d)), "required_eas": required.map(|r| p.air.eas(r)),
         "margin": match (f, dive) { (Some(f), Some(d)) => json!(f.velocity / d - 1.0), _ => Value::Null },
     })
 }

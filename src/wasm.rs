@@ -108,6 +108,13 @@ fn lab_wing(params: &JsValue) -> Result<crate::examples::wing::Wing, JsError> {
 
 /// The wing lab's defaults: `{params: {name: value}, parameters: [[name, what], ...], boxes,
 /// modes, k}` ([`crate::examples::wing::Wing::lab`], [`crate::examples::wing::LAB_PARAMETERS`]).
+#[wasm_bindgen(js_name = envelopeAltitudes)]
+/// The altitudes of `H1,H2,...` or `FROM:TO:STEP` (`flutterlab envelope --altitudes`).
+pub fn envelope_altitudes(text: &str) -> Result<Float64Array, JsError> {
+    let v = crate::envelope::parse_altitudes(text).map_err(err)?;
+    Ok(Float64Array::from(&v[..]))
+}
+
 #[wasm_bindgen(js_name = wingDefaults)]
 pub fn wing_defaults() -> Result<JsValue, JsError> {
     use crate::examples::wing::{Wing, LAB_PARAMETERS};
@@ -557,6 +564,19 @@ impl Session {
     pub fn engine_stats(&self) -> Result<JsValue, JsError> {
         let s = self.inner.engine_stats();
         to_js(&serde_json::json!({ "full": s.full, "continued": s.continued, "from_frame": s.from_frame }))
+    }
+
+    /// The flight envelope's matched point at `altitude` (m for SI data, ft for US) by `method`,
+    /// with the dive speed `vd` (EAS, NaN: none), `md` (NaN: none) and the margin
+    /// ([`crate::session::Session::envelope_point`]; `flutterlab envelope --jsonl`'s line).
+    #[wasm_bindgen(js_name = envelopePoint)]
+    pub fn envelope_point(&mut self, altitude: f64, method: &str, vd: f64, md: f64, margin: f64) -> Result<JsValue, JsError> {
+        let some = |x: f64| (x.is_finite() && x > 0.0).then_some(x);
+        if !(0.0..=10.0).contains(&margin) {
+            return Err(JsError::new(&format!("envelope: margin {margin}: expected a fraction from 0 to 10 (0.15 is 15 %)")));
+        }
+        let limits = crate::envelope::Limits { vd: some(vd), md: some(md), margin };
+        to_js(&self.inner.envelope_point(altitude, method, &limits).map_err(err)?)
     }
 
     /// A comparison row: `pk`, `nonpade`, `nonpade-auto`, `nonpade-fixed`, `nonpade-full`, `nonpade-real`, `pade:N` or `k`,

@@ -58,6 +58,13 @@ pub struct State {
     /// `--spline`.
     #[serde(default = "cubic")]
     pub spline: String,
+    /// Modal structural damping as the data format writes it (`structural_damping`; None:
+    /// none).
+    #[serde(default)]
+    pub damping: Option<serde_json::Value>,
+    /// Its text form for the page's field (written by [`Session::state`]; not read).
+    #[serde(default)]
+    pub damping_text: String,
 }
 
 fn cubic() -> String {
@@ -107,6 +114,12 @@ pub enum Intent {
         /// `cubic`, `linear` or `nastran` (None: as it is).
         #[serde(default)]
         spline: Option<String>,
+        /// Modal structural damping in its text form ([`crate::damping::StructuralDamping::parse_text`]; "" none; None: as it is).
+        #[serde(default)]
+        damping: Option<String>,
+        /// Nastran's KDAMP for it: 1 viscous, -1 complex stiffness (None: 1).
+        #[serde(default)]
+        kdamp: Option<i64>,
     },
     /// Zero C0 of a column (or not).
     ZeroC0 {
@@ -195,6 +208,8 @@ impl Session {
             gain: s.gain,
             control: self.model.control.as_ref().map(|c| c.source.clone()),
             spline: s.spline.as_str().into(),
+            damping: s.structural_damping.as_ref().map(|d| d.to_value()),
+            damping_text: s.structural_damping.as_ref().map(|d| d.to_text()).unwrap_or_default(),
         }
     }
 
@@ -277,7 +292,7 @@ impl Session {
                 let w = *self.auto.get(row).ok_or_else(|| Error::Settings(format!("window row {row} does not exist")))?;
                 self.set_window(row, w)
             }
-            Intent::Sweep { sweep, mach, carry, spline } => {
+            Intent::Sweep { sweep, mach, carry, spline, damping, kdamp } => {
                 let kind = SweepKind::parse(&sweep.kind).ok_or_else(|| Error::Settings(format!("sweep kind {:?}: expected velocity or dynamic-pressure", sweep.kind)))?;
                 for (name, v) in [("density", sweep.density), ("velocity", sweep.velocity)] {
                     if !(v > 0.0 && crate::limits::in_range(v)) {
@@ -296,6 +311,9 @@ impl Session {
                 s.mach = Some(mach);
                 if let Some(sp) = spline {
                     s.spline = crate::interp::Spline::parse(&sp)?;
+                }
+                if let Some(t) = damping {
+                    s.structural_damping = crate::damping::StructuralDamping::parse_text(&t, crate::damping::Kdamp::from_value(kdamp.unwrap_or(1)))?;
                 }
                 self.set_settings(s, false)
             }
@@ -336,6 +354,7 @@ impl Session {
         s.mach = Some(state.mach);
         s.zero_c0 = state.zero_c0.clone();
         s.spline = crate::interp::Spline::parse(&state.spline)?;
+        s.structural_damping = state.damping.as_ref().map(|v| crate::damping::StructuralDamping::from_value(v, "damping")).transpose()?;
         if s != self.settings {
             self.set_settings(s, true)?;
         }

@@ -322,6 +322,19 @@ impl Session {
         s
     }
 
+    /// The envelope's point at `altitude` (the data's altitude unit) by `method` (`pk`, `k`,
+    /// `nonpade`: its automatic windows at each Mach and altitude, ...), the session's sweep
+    /// scaled to each altitude's density ([`crate::envelope::matched_point`]), as `flutterlab
+    /// envelope --jsonl` gives it.
+    pub fn envelope_point(&self, altitude: f64, method: &str, limits: &crate::envelope::Limits) -> Result<serde_json::Value> {
+        let s = self.settings_for(Method::parse(method)?, Windows::Auto);
+        let mut data = self.model.clone();
+        data.aero.retain(|b| b.between.is_none());
+        let p = crate::envelope::matched_point(&mut data, &s, altitude)?;
+        data.aero.retain(|b| b.between.is_none());
+        Ok(crate::envelope::point_json(&data, &p, limits))
+    }
+
     /// The live settings: non-Padé over the current windows.
     pub fn live_settings(&self) -> Settings {
         let mut s = self.settings_for(Method::NonPade, Windows::Given(self.windows.clone()));

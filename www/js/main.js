@@ -18,6 +18,7 @@ import { makeControlPanel } from './control-panel.js';
 import { makeLink, readLink, SHARE_DATA_LIMIT } from './share.js';
 import { makeLab } from './lab.js';
 import { makeWingLab } from './wing-lab.js';
+import { makeEnvelope } from './envelope.js';
 import { makeViewPanel } from './view-panel.js';
 import { makeMap } from './sensitivity-map.js';
 import { Settle } from './settle.js';
@@ -30,7 +31,7 @@ const rpc = new Rpc(false, { adopt: true });
 const wingHelper = new Rpc(true);
 // the format's file limit, from the worker's first answer
 let helloP = null;
-let strips, padeStrip, tableApi, control, lab, wingLab, map, fit, op4Form, viewPanel;
+let strips, padeStrip, tableApi, control, lab, wingLab, map, fit, op4Form, viewPanel, envelope;
 // the rows that follow the windows' sensitivity: the four numbers a row, and the map's lines
 const sensKeys = () => ['sensitivity', ...map.keys()];
 let tableTok = 0;
@@ -114,7 +115,7 @@ function handle(res, ms, kinds) {
   store.stats = res.stats;
   showError(store.error);
   const has = (...k) => k.some((x) => kinds.has(x));
-  if (has('sweep')) { buildStrips(); fillSweepForm($); }
+  if (has('sweep')) { buildStrips(); fillSweepForm($); if (envelope) envelope.units(); }
   if (live.idle) strips.setWindows(store.view.state.windows);
   strips.drawHeld();
   strips.setCounts(store.view.window_points, store.info.min_window_points);
@@ -349,7 +350,7 @@ function wire() {
   $('sw-kind').addEventListener('change', () => { $('sw-density-l').hidden = $('sw-kind').value !== 'velocity'; $('sw-altitude-l').hidden = $('sw-kind').value !== 'velocity'; $('sw-velocity-l').hidden = $('sw-kind').value === 'velocity'; });
   // an altitude gives the density (the standard atmosphere's, in Rust): the density field waits
   $('sw-altitude').addEventListener('input', () => { $('sw-density').disabled = $('sw-altitude').value.trim() !== ''; });
-  $('units').addEventListener('change', () => { store.system = $('units').value; fillSweepForm($); invalidate('summary', 'table', 'units'); });
+  $('units').addEventListener('change', () => { store.system = $('units').value; fillSweepForm($); if (envelope) envelope.units(); invalidate('summary', 'table', 'units'); });
   fit = new FitEntry($, rpc, () => live.idle);
   $('sample').addEventListener('change', async () => {
     const f = $('sample').value;
@@ -405,6 +406,7 @@ function wire() {
   makePlots($);
   makeSummary($, strips);
   tableApi = makeTable($, table);
+  envelope = makeEnvelope($, table.rpc);
 }
 
 async function main() {

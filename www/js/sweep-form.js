@@ -29,6 +29,9 @@ export function fillSweepForm($) {
   $('sw-mach-list').replaceChildren(...store.info.blocks.map((b) => { const o = document.createElement('option'); o.value = String(b.mach); return o; }));
   $('sw-mach').value = String(store.view.state.mach);
   $('sw-spline').value = store.view.state.spline;
+  // the structural damping in its text form, Rust's
+  $('sw-damping').value = store.view.state.damping_text || '';
+  $('sw-kdamp').value = store.view.state.damping && store.view.state.damping.kdamp === -1 ? '-1' : '1';
 }
 
 const FT = 0.3048;
@@ -67,5 +70,5 @@ export function sweepIntent($) {
     altitude: isV && alt !== '' ? parseFloat(alt) / altitudeFactor(store.info.units, store.system) : null,
   };
   // switching kind: the range is carried over by the core, as `--sweep` does
-  return { type: 'sweep', sweep, mach: parseFloat($('sw-mach').value), carry: kind !== store.view.state.sweep.kind, spline: $('sw-spline').value };
+  return { type: 'sweep', sweep, mach: parseFloat($('sw-mach').value), carry: kind !== store.view.state.sweep.kind, spline: $('sw-spline').value, damping: $('sw-damping').value, kdamp: parseInt($('sw-kdamp').value, 10) };
 }

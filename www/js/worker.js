@@ -3,7 +3,7 @@
 // file passes intents in and results out, and decides when a drag's next step is computed
 // ahead (below).
 import { deflateUpTo } from './share.js';
-import init, { Session, DeckJob, lastPanic, version, maxFileBytes, labDefaults, labExact, labStudy, nastranNeeds, wingDefaults, wingDeck, wingPoint, wingStripReference, WingJob } from '../pkg/flutterlab.js';
+import init, { Session, DeckJob, lastPanic, version, maxFileBytes, labDefaults, labExact, labStudy, nastranNeeds, wingDefaults, wingDeck, wingPoint, wingStripReference, WingJob, envelopeAltitudes } from '../pkg/flutterlab.js';
 
 // the compiled module: the page compiles it once (js/boot.js) and boots every worker
 // with it (the first message), so that a worker ended by a cancel comes back in a few
@@ -174,6 +174,9 @@ const ops = {
   },
   // a table row at a given state (the live worker's): the state is applied first when it differs
   method: (name, closed, state) => at(state).analyzeMethod(name, closed),
+  // the flight envelope: its altitudes, then one matched point a call (envelope.js)
+  envelopeAltitudes: (text) => envelopeAltitudes(text),
+  envelopePoint: (h, method, vd, md, margin, state) => at(state).envelopePoint(h, method, vd, md, margin),
   // a row of another data set, a sample of data/ (the deck sample's reference: the OUTPUT4
   // sample), at the sweep, Mach and interpolation of the given state; the sample stays open in
   // this worker for the next row
