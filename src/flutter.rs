@@ -26,6 +26,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
 
 mod engine;
+pub mod gmethod;
 mod nonpade;
 mod pk;
 mod rankone;
@@ -208,6 +209,7 @@ pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windo
             let kfloor = block.k.iter().cloned().find(|&k| k > 0.0).unwrap_or(1e-3);
             System::PK(PkSystem { interp: block.interpolant(settings.spline), kfloor, unsettled: Default::default() })
         }
+        Method::G => System::G(gmethod::GSystem::new(block, settings.spline)?),
         Method::K => return Err(Error::Settings("the k-method has no state system".into())),
     })
 }
@@ -352,7 +354,7 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
     let branches = track_owned(points, st.omega_scale);
     let notes = pk_notes.iter().map(|n| format!("p-k: {} {}", root_at(&branches, sweep, &params, n), n.text)).collect();
     let (flutter, mut root_divergence) = crossings(st, sys, sweep, &params, &branches)?;
-    if matches!(sys, System::PK(_)) {
+    if matches!(sys, System::PK(_) | System::G(_)) {
         root_divergence.clear();
     }
     // (the static divergence depends on the table at k = 0, the structure and the sweep, not on
@@ -440,7 +442,7 @@ pub const DIVERGENCE_AGREE: f64 = 5e-3;
 /// no static point; a static point no real-root point pairs with is reported too. Empty for p-k
 /// and the k-method, whose divergence is the static one.
 pub fn divergence_disagreements(an: &Analysis) -> Vec<String> {
-    if matches!(an.method, Method::PK | Method::K) {
+    if matches!(an.method, Method::PK | Method::K | Method::G) {
         return vec![];
     }
     let key = |d: &DivergencePoint| match an.sweep.kind {
@@ -500,7 +502,7 @@ pub fn extrapolation(an: &Analysis, k_table: &[f64], k: f64, row: usize) -> Opti
             let r = an.pade_range?;
             (!reach(r)).then(|| format!("outside the fit range {}: the fit extrapolates there", range(r)))
         }
-        Method::PK | Method::K => None,
+        Method::PK | Method::K | Method::G => None,
     }
 }
 
@@ -533,7 +535,7 @@ pub const EXTRAPOLATION_REACH: f64 = 0.01;
 /// A fitted method (non-Padé, Padé, minimum-state): its roots away from its fit are the fit's
 /// extrapolation, not the table's aerodynamics.
 pub fn is_fitted(method: Method) -> bool {
-    !matches!(method, Method::PK | Method::K)
+    !matches!(method, Method::PK | Method::K | Method::G)
 }
 
 /// A fitted method's crossings at an extrapolated k ([`extrapolation`] at the crossing's k and

@@ -19,16 +19,19 @@ pub enum Method {
     PK,
     /// k-method (V-g) on the tabular data.
     K,
+    /// Chen's g-method (damping perturbation) on the tabular data.
+    G,
 }
 
 impl Method {
-    /// Parse `nonpade`, `nonpade-real`, `pade:N`, `ms`, `ms:N`, `pk` or `k`.
+    /// Parse `nonpade`, `nonpade-real`, `pade:N`, `ms`, `ms:N`, `pk`, `k` or `g`.
     pub fn parse(s: &str) -> Result<Method> {
         match s {
             "nonpade" => Ok(Method::NonPade),
             "nonpade-real" => Ok(Method::NonPadeReal),
             "pk" => Ok(Method::PK),
             "k" => Ok(Method::K),
+            "g" => Ok(Method::G),
             _ => {
                 if let Some(n) = s.strip_prefix("pade:") {
                     match n.parse::<usize>() {
@@ -47,7 +50,7 @@ impl Method {
                     }
                     return Err(Error::Settings(format!("--method {s}: the number of minimum-state aerodynamic states must be 1 to 64")));
                 }
-                Err(Error::Settings(format!("unknown method {s:?}; expected nonpade, nonpade-real, pade:N, ms[:N], pk or k")))
+                Err(Error::Settings(format!("unknown method {s:?}; expected nonpade, nonpade-real, pade:N, ms[:N], pk, k or g")))
             }
         }
     }
@@ -60,6 +63,7 @@ impl Method {
             Method::MinState(n) => format!("ms:{n}"),
             Method::PK => "pk".into(),
             Method::K => "k".into(),
+            Method::G => "g".into(),
         }
     }
 }

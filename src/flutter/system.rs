@@ -38,6 +38,8 @@ pub enum System {
     },
     /// p-k on the interpolated table.
     PK(PkSystem),
+    /// The g-method on the interpolated table.
+    G(super::gmethod::GSystem),
 }
 
 /// The closed-loop plant of a state-space method at a condition: the structural coefficient
@@ -229,6 +231,7 @@ impl System {
             System::Pade { fit } => fit,
             System::MinState { fit } => fit,
             System::PK(pk) => pk,
+            System::G(g) => g,
         }
     }
 
