@@ -3,6 +3,9 @@
 //! undamped one; viscous damping equals the data's own damping matrix B_ii = g_i omega_i M_ii
 //! written by hand, for every method; the data format and a deck's SDAMP / TABDMP1 / PARAM
 //! KDAMP carry it; and what would not take effect is refused.
+mod common;
+
+use common::TempDir;
 use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_flutterlab");
@@ -19,11 +22,6 @@ fn point(args: &[&str]) -> (f64, f64) {
     (f["velocity"].as_f64().unwrap_or_else(|| panic!("{args:?}: no flutter point")), f["frequency"].as_f64().unwrap())
 }
 
-fn tmp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("flutterlab-damping-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 #[test]
 fn complex_stiffness_gives_the_k_methods_point_above_the_undamped_one() {
@@ -44,7 +42,7 @@ fn complex_stiffness_gives_the_k_methods_point_above_the_undamped_one() {
 
 #[test]
 fn viscous_damping_is_the_damping_matrix_written_by_hand() {
-    let dir = tmp("viscous");
+    let dir = TempDir::new("damping-viscous");
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/www/data/goland.json")).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     // a TABDMP1 in CRIT: zeta = 0.005 at 0 Hz rising to 0.02 at 40 Hz
@@ -78,12 +76,11 @@ fn viscous_damping_is_the_damping_matrix_written_by_hand() {
     let off = point(&["analyze", own.to_str().unwrap(), "--method", "pk", "--damping", "0", "--json"]);
     let bare = point(&["analyze", "www/data/goland.json", "--method", "pk", "--json"]);
     assert!((off.0 / bare.0 - 1.0).abs() < 1e-12);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn a_decks_sdamp_tabdmp1_and_kdamp_are_applied() {
-    let dir = tmp("deck");
+    let dir = TempDir::new("damping-deck");
     let bdf = dir.join("w.bdf");
     let out = run(&["generate", "wing", "--elements", "10", "--nspan", "8", "--nchord", "4", "--modes", "4", "-o", dir.join("w.json").to_str().unwrap(), "--bdf", bdf.to_str().unwrap()]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -115,7 +112,6 @@ fn a_decks_sdamp_tabdmp1_and_kdamp_are_applied() {
         assert_eq!(e.trim().lines().count(), 1, "{e}");
         assert!(e.contains("d.bdf") && e.contains(says), "{says}: {e}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -3,6 +3,9 @@
 //! Mach and altitude (a second route to the same flutter point), the tabulated ISA values, the
 //! dive-speed margin worked by hand, the data whose Mach cannot be matched, and the options
 //! refused.
+mod common;
+
+use common::TempDir;
 use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_flutterlab");
@@ -35,15 +38,10 @@ fn two_mach_wing(dir: &std::path::Path) -> String {
     p.to_str().unwrap().to_string()
 }
 
-fn tmp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("flutterlab-envelope-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 #[test]
 fn matched_points_are_analyze_at_their_mach_and_altitude() {
-    let dir = tmp("matched");
+    let dir = TempDir::new("envelope-matched");
     let data = two_mach_wing(&dir);
     // ISA (ICAO table; below 2 km its geometric and geopotential altitudes differ by under 1 m, a
     // few 1e-5 of density): 1000 m 1.1117 kg/m^3, 336.43 m/s; 2000 m 1.0065 kg/m^3, 332.53 m/s
@@ -87,7 +85,6 @@ fn matched_points_are_analyze_at_their_mach_and_altitude() {
     assert_eq!(lines.len(), 6);
     assert!(lines.iter().all(|l| l["file"] == data.as_str()));
     assert_eq!(lines[1]["velocity"], points[1]["velocity"]);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! Nastran's own in the BAH run's f06 byte for byte, every row has Nastran's columns, and
 //! pyNastran's flutter reader (when python3 has pyNastran; skipped with a message otherwise)
 //! reads back every root's velocity, damping and frequency as the JSON report gives them.
+mod common;
+
 use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_flutterlab");
@@ -60,8 +62,7 @@ fn pynastran_reads_our_f06() {
         eprintln!("pynastran_reads_our_f06: skipped, python3 has no pyNastran (pip install pyNastran to run it)");
         return;
     }
-    let dir = std::env::temp_dir().join(format!("flutterlab-f06-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::TempDir::new("f06");
     for (data, method) in [("www/data/bah-plane.json", "pk"), ("www/data/goland.json", "nonpade"), ("www/data/goland.json", "k")] {
         let text = f06(&["analyze", data, "--method", method, "--format", "f06"]);
         let path = dir.join("run.f06");
@@ -92,7 +93,6 @@ fn pynastran_reads_our_f06() {
         }
         assert_eq!(seen, roots.len(), "{data} {method}: every root read");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -53,6 +53,8 @@ pub struct CaseControl {
     pub spc: Option<(i64, usize)>,
     /// The EIGR/EIGRL set and its line.
     pub method: Option<(i64, usize)>,
+    /// The TABDMP1 of SDAMP(ING) and its line.
+    pub sdamp: Option<(i64, usize)>,
 }
 
 impl CaseControl {
@@ -70,9 +72,11 @@ impl CaseControl {
             }
             let Some((key, value)) = u.split_once('=') else { continue };
             let key = key.split('(').next().unwrap_or("").trim();
+            // (case control commands are read by their first four letters)
             let slot = match key {
                 "SPC" => &mut cc.spc,
                 "METHOD" => &mut cc.method,
+                k if k.len() >= 4 && "SDAMPING".starts_with(k) => &mut cc.sdamp,
                 _ => continue,
             };
             let v = value.trim();
@@ -351,7 +355,7 @@ mod tests {
     fn fem_case_control_requests() {
         let text = "SOL 103\nCEND\nSPCFORCES = ALL\nSPC = 101 $ root\nMETHOD(STRUCTURE) = 7\nSUBCASE 1\n  SPC = 5\nBEGIN BULK\nSPC = 9\n";
         let cc = CaseControl::parse("d.bdf", text).unwrap();
-        assert_eq!(cc, CaseControl { spc: Some((101, 4)), method: Some((7, 5)) });
+        assert_eq!(cc, CaseControl { spc: Some((101, 4)), method: Some((7, 5)), sdamp: None });
         assert_eq!(CaseControl::parse("d.bdf", "GRID,1\n").unwrap(), CaseControl::default());
         let e = CaseControl::parse("d.bdf", "METHOD = A\nBEGIN BULK\n").unwrap_err().to_string();
         assert!(e.starts_with("d.bdf:1: METHOD"), "{e}");

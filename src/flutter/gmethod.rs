@@ -71,22 +71,6 @@ impl GSystem {
 }
 
 impl FlutterSystem for GSystem {
-    fn order(&self, n: usize) -> usize {
-        2 * n
-    }
-
-    fn order_closed(&self, n: usize, _ctl: &Control) -> usize {
-        2 * n
-    }
-
-    fn q_of_s(&self, n: usize, ncols: usize, _s: C64) -> DMatrix<C64> {
-        DMatrix::zeros(n, ncols)
-    }
-
-    fn plant(&self, _st: &Structure, _c: &Condition, _col: usize) -> Result<Plant> {
-        Err(Error::Settings("the g-method has no closed-loop state matrix".into()))
-    }
-
     fn open_roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
         if st.control.is_some() {
             return Err(Error::Settings("the g-method runs open loop here: the closed loop is p-k's, the k-method's or a state-space method's".into()));

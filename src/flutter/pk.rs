@@ -52,22 +52,6 @@ impl Clone for PkSystem {
 }
 
 impl FlutterSystem for PkSystem {
-    fn order(&self, n: usize) -> usize {
-        2 * n
-    }
-
-    fn order_closed(&self, n: usize, _ctl: &Control) -> usize {
-        2 * n
-    }
-
-    fn q_of_s(&self, n: usize, ncols: usize, _s: C64) -> DMatrix<C64> {
-        DMatrix::zeros(n, ncols)
-    }
-
-    fn plant(&self, _st: &Structure, _c: &Condition, _col: usize) -> Result<Plant> {
-        Err(Error::Settings("p-k has no closed-loop state matrix".into()))
-    }
-
     fn open_roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
         let mut notes = vec![];
         let roots = pk_roots(st, &self.interp, self.kfloor, c, hint, &mut notes, None)?;

@@ -60,16 +60,26 @@ pub struct Plant {
 /// non-Padé in `nonpade.rs`, Padé and minimum-state in `statespace.rs`, p-k in `pk.rs` (the
 /// k-method sweeps k instead of the flight condition and has its own `kmethod.rs`).
 pub trait FlutterSystem {
-    /// Size of the eigenproblem solved at one condition (open loop).
-    fn order(&self, n: usize) -> usize;
-    /// Size of the eigenproblem with a closed loop.
-    fn order_closed(&self, n: usize, ctl: &Control) -> usize;
-    /// The fitted Q at s = p b / V (n rows, every column: modes, control, gust); zero for p-k,
-    /// whose Q is a function of k, not of p.
-    fn q_of_s(&self, n: usize, ncols: usize, s: C64) -> DMatrix<C64>;
-    /// The plant for the closed-loop state matrix (an error for p-k, which closes the loop
-    /// through the transfer function at each root instead).
-    fn plant(&self, st: &Structure, c: &Condition, col: usize) -> Result<Plant>;
+    /// Size of the eigenproblem solved at one condition (open loop); 2n by default (the
+    /// frequency-domain methods, p-k and the g-method).
+    fn order(&self, n: usize) -> usize {
+        2 * n
+    }
+    /// Size of the eigenproblem with a closed loop; 2n by default (a frequency-domain method
+    /// closes the loop through its transfer function at each root).
+    fn order_closed(&self, n: usize, _ctl: &Control) -> usize {
+        2 * n
+    }
+    /// The fitted Q at s = p b / V (n rows, every column: modes, control, gust); zero by
+    /// default, for the methods whose Q is the table's, a function of k, not of p.
+    fn q_of_s(&self, n: usize, ncols: usize, _s: C64) -> DMatrix<C64> {
+        DMatrix::zeros(n, ncols)
+    }
+    /// The plant for the closed-loop state matrix; by default an error (a frequency-domain
+    /// method has no state matrix).
+    fn plant(&self, _st: &Structure, _c: &Condition, _col: usize) -> Result<Plant> {
+        Err(Error::Settings("this method solves the table in the frequency domain: it has no closed-loop state matrix".into()))
+    }
     /// The physical roots (Im p > -1e-6 omega_scale) with eigenvectors, open loop (p-k: its
     /// own loop as well); `hint` is the previous sweep point's roots.
     fn open_roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>>;

@@ -191,21 +191,7 @@ pub(super) fn flfact_values(card: &Card, id: i64) -> Result<Vec<f64>> {
 /// without SDAMP. Each error names its card and field.
 pub(crate) fn structural_damping(cards: &[Card], bdf: &str, text: &str) -> Result<Option<crate::damping::StructuralDamping>> {
     use crate::damping::{DampingUnit, Kdamp, StructuralDamping};
-    let mut sdamp = None;
-    for (i, l) in text.lines().enumerate() {
-        let u = l.split('$').next().unwrap_or("").trim().to_uppercase();
-        if u.starts_with("BEGIN BULK") {
-            break;
-        }
-        let Some((key, value)) = u.split_once('=') else { continue };
-        let key = key.split('(').next().unwrap_or("").trim();
-        // (case control commands are read by their first four letters)
-        if key.len() >= 4 && "SDAMPING".starts_with(key) {
-            let v = value.trim();
-            let id = v.parse::<i64>().map_err(|_| nerr(bdf, i + 1, format!("{key} = {v:?}: expected the id of a TABDMP1 (an integer)")))?;
-            sdamp.get_or_insert((id, i + 1));
-        }
-    }
+    let sdamp = crate::fem::CaseControl::parse(bdf, text)?.sdamp;
     let Some((id, line)) = sdamp else { return Ok(None) };
     let card = cards
         .iter()
