@@ -106,15 +106,15 @@ fn lab_wing(params: &JsValue) -> Result<crate::examples::wing::Wing, JsError> {
     crate::examples::wing::Wing::lab().with_params(&v).map_err(err)
 }
 
-/// The wing lab's defaults: `{params: {name: value}, parameters: [[name, what], ...], boxes,
-/// modes, k}` ([`crate::examples::wing::Wing::lab`], [`crate::examples::wing::LAB_PARAMETERS`]).
-#[wasm_bindgen(js_name = envelopeAltitudes)]
 /// The altitudes of `H1,H2,...` or `FROM:TO:STEP` (`flutterlab envelope --altitudes`).
+#[wasm_bindgen(js_name = envelopeAltitudes)]
 pub fn envelope_altitudes(text: &str) -> Result<Float64Array, JsError> {
     let v = crate::envelope::parse_altitudes(text).map_err(err)?;
     Ok(Float64Array::from(&v[..]))
 }
 
+/// The wing lab's defaults: `{params: {name: value}, parameters: [[name, what], ...], boxes,
+/// modes, k}` ([`crate::examples::wing::Wing::lab`], [`crate::examples::wing::LAB_PARAMETERS`]).
 #[wasm_bindgen(js_name = wingDefaults)]
 pub fn wing_defaults() -> Result<JsValue, JsError> {
     use crate::examples::wing::{Wing, LAB_PARAMETERS};
