@@ -144,7 +144,7 @@ impl Structure {
     /// methods whose state matrices are real (Padé, minimum-state, real non-Padé) refuse it.
     pub fn add_damping(&mut self, d: &crate::damping::StructuralDamping, method: Method) -> Result<()> {
         let n = self.m.nrows();
-        let g: Vec<f64> = (0..n).map(|i| if self.zero_frequency(i) { 0.0 } else { d.g_at(self.omega[i] / (2.0 * std::f64::consts::PI)) }).collect();
+        let g = self.modal_g(d);
         match d.kdamp {
             crate::damping::Kdamp::Viscous => {
                 for i in 0..n {
@@ -166,6 +166,12 @@ impl Structure {
             }
         }
         Ok(())
+    }
+
+    /// The structural damping g of each row at its natural frequency f_i = omega_i / 2 pi, 0 for
+    /// a row without one.
+    pub fn modal_g(&self, d: &crate::damping::StructuralDamping) -> Vec<f64> {
+        (0..self.m.nrows()).map(|i| if self.zero_frequency(i) { 0.0 } else { d.g_at(self.omega[i] / (2.0 * std::f64::consts::PI)) }).collect()
     }
 
     /// The stiffness as a complex matrix (with the complex stiffness's imaginary part).

@@ -124,8 +124,7 @@ pub fn with_atmosphere(mut v: Value, air: &crate::atmosphere::DataAir) -> Value 
 /// The structural damping g of each row at its natural frequency (0 for a row without one),
 /// as [`crate::flutter::Structure::add_damping`] applies it.
 pub fn modal_g(d: &crate::damping::StructuralDamping, model: &Model) -> Vec<f64> {
-    let st = crate::flutter::Structure::new(model);
-    (0..model.n()).map(|i| if st.zero_frequency(i) { 0.0 } else { d.g_at(st.omega[i] / (2.0 * std::f64::consts::PI)) }).collect()
+    crate::flutter::Structure::new(model).modal_g(d)
 }
 
 /// A hump: a root whose damping rises to within the margin of zero without crossing it, and
