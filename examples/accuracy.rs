@@ -16,10 +16,10 @@ fn main() {
         vec![
             ("seed".into(), Method::NonPade, Windows::Seed),
             ("auto".into(), Method::NonPade, Windows::Auto),
-            ("pade:1".into(), Method::Pade(1), Windows::Full),
-            ("pade:2".into(), Method::Pade(2), Windows::Full),
-            ("pade:3".into(), Method::Pade(3), Windows::Full),
-            ("pade:4".into(), Method::Pade(4), Windows::Full),
+            ("pade:1".into(), Method::pade(1), Windows::Full),
+            ("pade:2".into(), Method::pade(2), Windows::Full),
+            ("pade:3".into(), Method::pade(3), Windows::Full),
+            ("pade:4".into(), Method::pade(4), Windows::Full),
         ]
     } else {
         args.iter()

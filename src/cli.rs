@@ -11,11 +11,11 @@ use crate::limits::{MAX_FILE_BYTES, MAX_INCLUDES, MAX_INCLUDE_BYTES};
 use crate::nastran;
 use std::collections::HashMap;
 
-/// Usage text.
-pub const USAGE: &str = "flutterlab: flutter analysis with unsteady aerodynamics in non-Pade form
+/// Usage text, with `{methods}` for the registry's method names ([`usage`]).
+const USAGE: &str = "flutterlab: flutter analysis with unsteady aerodynamics in non-Pade form
 
 usage:
-  flutterlab analyze DATA.json [DATA2.json ...] [--mach M] [--method nonpade|nonpade-real|pade:N|ms[:N]|pk|k]
+  flutterlab analyze DATA.json [DATA2.json ...] [--mach M] [--method {methods}]
       [--windows auto|seed|full|WINDOWS.json] [--zero-c0 I,J,...]
       [--sweep velocity --density RHO | --sweep velocity --altitude H | --sweep dynamic-pressure --velocity V]
       [--from X --to Y|auto] [--points N] [--spline linear|cubic|nastran] [--lags B1,B2,...]
@@ -67,6 +67,11 @@ usage:
 Conventions: M q'' + B q' + K q = q_D Q(ik) q, q_D = rho V^2/2, k = omega b/V, g = 2 Re p/Im p.
 Modes are numbered from 0 in reports. The data format is documented in docs/flutter-aero-1.md.
 ";
+
+/// The usage text (`flutterlab --help`), the methods named from their registry.
+pub fn usage() -> String {
+    USAGE.replace("{methods}", &flutter::methods::usage())
+}
 
 /// Parsed options: flags with values, boolean switches and positionals.
 struct Args {
@@ -513,7 +518,7 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
         }
         s.hump_margin = m;
     }
-    if s.lags.is_some() && !matches!(s.method, Method::Pade(_) | Method::MinState(_)) {
+    if s.lags.is_some() && s.method.family() != flutter::Family::Rational {
         return Err(Error::Settings(format!("--lags sets the roots of the Padé and minimum-state fits; --method {} has none", s.method.name())));
     }
     Ok(s)
@@ -524,10 +529,10 @@ pub fn run(args: &[String]) -> Result<String> {
     let cmd = args.first().map(String::as_str).unwrap_or("--help");
     // `flutterlab analyze --help` and the like: the usage (every command's options are in it)
     if args.iter().skip(1).any(|a| a == "--help" || a == "-h") {
-        return Ok(USAGE.to_string());
+        return Ok(usage());
     }
     match cmd {
-        "--help" | "-h" | "help" => Ok(USAGE.to_string()),
+        "--help" | "-h" | "help" => Ok(usage()),
         "--version" | "-V" => Ok(format!("flutterlab {}\n", env!("CARGO_PKG_VERSION"))),
         "analyze" => {
             let options: Vec<&str> = ANALYZE_OPTIONS.iter().copied().chain(["--format", "--speed-unit"]).collect();

@@ -27,6 +27,7 @@ use num_complex::Complex64 as C64;
 
 mod engine;
 pub mod gmethod;
+pub mod methods;
 mod nonpade;
 mod pk;
 mod rankone;
@@ -39,6 +40,7 @@ mod windows;
 
 pub use pk::PkSystem;
 pub use engine::*;
+pub use methods::{Family, Method};
 pub use rational::*;
 pub use settings::*;
 pub use system::*;
@@ -200,18 +202,13 @@ pub(crate) fn nonpade_options(settings: &Settings, windows: &[Window]) -> NonPad
     NonPadeOptions { windows: windows.to_vec(), real_coefficients: settings.method == Method::NonPadeReal, zero_c0: settings.zero_c0.clone() }
 }
 
-/// Build the system of a method (non-k methods) for given windows.
+/// Build the system of a method (its registry entry's, [`methods::Entry::build`]) for given
+/// windows (the non-Padé methods').
 pub fn build_system(model: &Model, block: &AeroBlock, settings: &Settings, windows: &[Window]) -> Result<System> {
-    Ok(match settings.method {
-        Method::NonPade | Method::NonPadeReal => System::NonPade { fit: fit::nonpade(model, block, &nonpade_options(settings, windows))? },
-        Method::Pade(_) | Method::MinState(_) => rational_system(model, block, settings, settings.pade_range.unwrap_or_else(|| default_pade_range(model, block, settings)), &[])?,
-        Method::PK => {
-            let kfloor = block.k.iter().cloned().find(|&k| k > 0.0).unwrap_or(1e-3);
-            System::PK(PkSystem { interp: block.interpolant(settings.spline), kfloor, unsettled: Default::default() })
-        }
-        Method::G => System::G(gmethod::GSystem::new(block, settings.spline)?),
-        Method::K => return Err(Error::Settings("the k-method has no state system".into())),
-    })
+    match settings.method.entry().build {
+        Some(build) => build(model, block, settings, windows),
+        None => Err(Error::Settings(format!("--method {} sweeps k: it has no system at a flight condition", settings.method.name()))),
+    }
 }
 
 /// The end of the sweep doubles at most this many times in [`analyze_to_flutter`].
@@ -279,11 +276,11 @@ pub fn analyze_all(model: &Model, settings: &Settings) -> Result<Analysis> {
     settings.sweep.check_for(model)?;
     let bi = model.block_index(settings.mach)?;
     let block = &model.aero[bi];
-    if settings.method == Method::K {
+    if settings.method.family() == Family::KSweep {
         return kmethod::analyze(model, block, settings);
     }
     let st = Structure::for_settings(model, settings)?;
-    let uses_windows = matches!(settings.method, Method::NonPade | Method::NonPadeReal);
+    let uses_windows = settings.method.family() == Family::NonPade;
     match (&settings.windows, uses_windows) {
         (Windows::Given(w), true) => {
             if w.len() != model.n() {
@@ -323,7 +320,7 @@ pub fn analyze_all(model: &Model, settings: &Settings) -> Result<Analysis> {
             last.ok_or_else(|| Error::Numeric("no analysis pass ran".into()))
         }
         (Windows::Auto, true) => auto_analysis(model, block, &st, settings),
-        _ if matches!(settings.method, Method::Pade(_) | Method::MinState(_)) => rational_analysis(model, block, &st, settings, auto_flutter_k(model, settings)),
+        _ if settings.method.family() == Family::Rational => rational_analysis(model, block, &st, settings, auto_flutter_k(model, settings)),
         _ => {
             let w = full_windows(model, block);
             let sys = build_system(model, block, settings, &w)?;
@@ -354,7 +351,7 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
     let branches = track_owned(points, st.omega_scale);
     let notes = pk_notes.iter().map(|n| format!("p-k: {} {}", root_at(&branches, sweep, &params, n), n.text)).collect();
     let (flutter, mut root_divergence) = crossings(st, sys, sweep, &params, &branches)?;
-    if matches!(sys, System::PK(_) | System::G(_)) {
+    if !settings.method.family().fitted() {
         root_divergence.clear();
     }
     // (the static divergence depends on the table at k = 0, the structure and the sweep, not on
@@ -442,7 +439,7 @@ pub const DIVERGENCE_AGREE: f64 = 5e-3;
 /// no static point; a static point no real-root point pairs with is reported too. Empty for p-k
 /// and the k-method, whose divergence is the static one.
 pub fn divergence_disagreements(an: &Analysis) -> Vec<String> {
-    if matches!(an.method, Method::PK | Method::K | Method::G) {
+    if !an.method.family().fitted() {
         return vec![];
     }
     let key = |d: &DivergencePoint| match an.sweep.kind {
@@ -492,17 +489,17 @@ pub fn extrapolation(an: &Analysis, k_table: &[f64], k: f64, row: usize) -> Opti
         return Some(format!("below the table's smallest k = {}: its aerodynamics are extrapolated (extend the table to lower k)", fmt_trim(k0)));
     }
     let range = |(lo, hi): Window| format!("[{}, {}]", fmt_trim(lo), fmt_trim(hi));
-    match an.method {
-        Method::NonPade | Method::NonPadeReal => {
+    match an.method.family() {
+        Family::NonPade => {
             let w = *an.windows.get(row)?;
             let at_exact = an.exact_k.iter().any(|e| (e - k).abs() <= 1e-3 * k);
             (!reach(w) && !at_exact).then(|| format!("outside the window {} of its row: the parabola extrapolates there", range(w)))
         }
-        Method::Pade(_) | Method::MinState(_) => {
+        Family::Rational => {
             let r = an.pade_range?;
             (!reach(r)).then(|| format!("outside the fit range {}: the fit extrapolates there", range(r)))
         }
-        Method::PK | Method::K | Method::G => None,
+        Family::Table | Family::KSweep => None,
     }
 }
 
@@ -535,7 +532,7 @@ pub const EXTRAPOLATION_REACH: f64 = 0.01;
 /// A fitted method (non-Padé, Padé, minimum-state): its roots away from its fit are the fit's
 /// extrapolation, not the table's aerodynamics.
 pub fn is_fitted(method: Method) -> bool {
-    !matches!(method, Method::PK | Method::K | Method::G)
+    method.family().fitted()
 }
 
 /// A fitted method's crossings at an extrapolated k ([`extrapolation`] at the crossing's k and

@@ -108,7 +108,7 @@ fn closed_loop_pk_crossings_are_those_of_pade_4() {
     let goland = Goland { control_surface: true, ..Default::default() }.model().unwrap();
     for (name, model) in [("flap section", &flap), ("Goland", &goland)] {
         let pk = flutter::analyze(model, &closed(model, Method::PK, Windows::Full, None)).unwrap();
-        let pade = flutter::analyze(model, &closed(model, Method::Pade(4), Windows::Full, None)).unwrap();
+        let pade = flutter::analyze(model, &closed(model, Method::pade(4), Windows::Full, None)).unwrap();
         let kinds = |an: &flutter::Analysis| an.flutter.iter().filter(|f| !f.rigid_dominated).map(|f| (f.kind, f.mode)).collect::<Vec<_>>();
         assert_eq!(kinds(&pk), kinds(&pade), "{name}: p-k crossings {:?}, Padé 4 {:?}", pk.flutter.iter().map(|f| f.velocity).collect::<Vec<_>>(), pade.flutter.iter().map(|f| f.velocity).collect::<Vec<_>>());
         for (a, b) in pk.flutter.iter().zip(&pade.flutter) {
@@ -120,7 +120,7 @@ fn closed_loop_pk_crossings_are_those_of_pade_4() {
 #[test]
 fn gain_zero_reproduces_the_open_loop_in_every_method() {
     let model = Goland { control_surface: true, modes: 6, ..Default::default() }.model().unwrap();
-    for (method, windows) in [(Method::NonPade, Windows::Auto), (Method::Pade(2), Windows::Full), (Method::PK, Windows::Full), (Method::K, Windows::Full)] {
+    for (method, windows) in [(Method::NonPade, Windows::Auto), (Method::pade(2), Windows::Full), (Method::PK, Windows::Full), (Method::K, Windows::Full)] {
         let open = flutter::analyze(&model, &settings(&model, method, windows.clone())).unwrap();
         let zero = flutter::analyze(&model, &closed(&model, method, windows, Some(0.0))).unwrap();
         let (a, b) = (open.flutter_point().unwrap(), zero.flutter_point().unwrap());

@@ -75,7 +75,7 @@ fn pade_without_lags_and_real_parabola_give_the_same_flutter_point_with_equal_we
             *q *= C64::new(mean / nrm, 0.0);
         }
     }
-    let mut s = settings(&model, Method::Pade(0), Windows::Full);
+    let mut s = settings(&model, Method::pade(0), Windows::Full);
     s.mach = Some(0.2);
     // the same tabular k for both fits: Padé over the whole table, like the full windows
     let k = &model.aero[1].k;

@@ -193,7 +193,7 @@ fn mutated_numbers_analyze_or_are_refused() {
     // the 2-DOF example, and the flap section with its control section (closed loop)
     let sets: Vec<serde_json::Value> = [example(), std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/www/data/typical-section-flap.json")).unwrap()].iter().map(|t| serde_json::from_str(t).unwrap()).collect();
     let values = [0.0, -0.0, 1e-300, -1e-300, 1e300, -1e300, 1e-8, 1e8, -1.0, 3.0, 1e154];
-    let methods = [Method::NonPade, Method::Pade(2), Method::PK, Method::K];
+    let methods = [Method::NonPade, Method::pade(2), Method::PK, Method::K];
     check("analysis", 120, (prop::collection::vec((0..4000usize, 0..values.len()), 1..4), 0..methods.len(), 0..sets.len()), |(changes, m, set)| {
         let mut v = sets[set].clone();
         let mut numbers: Vec<String> = vec![];

@@ -40,7 +40,7 @@ fn cases() -> Vec<(String, flutterlab::Model, flutter::Settings)> {
 fn rational_fits_within_the_goals_of_pk() {
     for (name, model, s) in cases() {
         let (vr, wr) = flutter_v(&model, &s);
-        for (m, goal) in [(Method::Pade(3), 0.02), (Method::Pade(4), 0.01), (Method::MinState(8), 0.01), (Method::MinState(minstate::MS_DEFAULT_STATES), 0.01)] {
+        for (m, goal) in [(Method::pade(3), 0.02), (Method::pade(4), 0.01), (Method::min_state(8), 0.01), (Method::min_state(minstate::MS_DEFAULT_STATES), 0.01)] {
             let mut t = s.clone();
             t.method = m;
             let (v, w) = flutter_v(&model, &t);
@@ -54,7 +54,7 @@ fn rational_fits_within_the_goals_of_pk() {
 fn the_exact_point_is_the_tables_value_at_the_flutter_k() {
     // the iterated fit passes through the spline at its own flutter k (to the EXACT_WEIGHT level)
     let m = bah_model();
-    let mut s = settings(&m, Method::Pade(4), Windows::Full);
+    let mut s = settings(&m, Method::pade(4), Windows::Full);
     s.mach = Some(0.2);
     let an = flutter::analyze(&m, &s).unwrap();
     let f = an.flutter_point().unwrap();
@@ -131,7 +131,7 @@ fn ha145b_divergence_from_every_method() {
     s.sweep.to = 25000.0;
     let pk = flutter::analyze(&h, &s).unwrap().divergence[0].velocity;
     assert!(rel(pk, 19812.0) < 5e-3, "p-k {pk}");
-    for m in [Method::NonPade, Method::NonPadeReal, Method::Pade(1), Method::Pade(2), Method::Pade(3), Method::Pade(4), Method::MinState(8), Method::K] {
+    for m in [Method::NonPade, Method::NonPadeReal, Method::pade(1), Method::pade(2), Method::pade(3), Method::pade(4), Method::min_state(8), Method::K] {
         let mut t = s.clone();
         t.method = m;
         t.windows = Windows::Auto;
@@ -139,7 +139,7 @@ fn ha145b_divergence_from_every_method() {
         let d = an.divergence.first().unwrap_or_else(|| panic!("{}: no divergence", m.name()));
         assert!(rel(d.velocity, pk) < 5e-3, "{}: {} vs p-k {pk}", m.name(), d.velocity);
         let warn = flutter::divergence_disagreements(&an);
-        let far = an.root_divergence.iter().any(|r| rel(r.velocity, d.velocity) > 5e-3) || (an.root_divergence.is_empty() && !matches!(m, Method::K));
+        let far = an.root_divergence.iter().any(|r| rel(r.velocity, d.velocity) > 5e-3) || (an.root_divergence.is_empty() && m != Method::K);
         assert_eq!(!warn.is_empty(), far, "{}: root divergence {:?}, warnings {warn:?}", m.name(), an.root_divergence.iter().map(|r| r.velocity).collect::<Vec<_>>());
     }
 }
@@ -147,7 +147,7 @@ fn ha145b_divergence_from_every_method() {
 #[test]
 fn a_dynamic_pressure_sweep_gives_the_velocity_sweeps_rational_point() {
     let m = bah_model();
-    let mut s = settings(&m, Method::MinState(8), Windows::Full);
+    let mut s = settings(&m, Method::min_state(8), Windows::Full);
     s.mach = Some(0.2);
     let an = flutter::analyze(&m, &s).unwrap();
     let f = an.flutter_point().unwrap();
@@ -172,7 +172,7 @@ fn a_flutter_k_above_the_default_range_widens_it_and_is_judged_there() {
     let g = goland();
     let s = goland_loop_unstable_at_start(&g, Method::PK, Windows::Full);
     let (vp, wp) = flutter_v(&g, &s);
-    for m in [Method::MinState(12), Method::MinState(8), Method::Pade(4), Method::Pade(3)] {
+    for m in [Method::min_state(12), Method::min_state(8), Method::pade(4), Method::pade(3)] {
         let mut r = s.clone();
         r.method = m;
         let an = flutter::analyze(&g, &r).unwrap();

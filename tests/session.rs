@@ -100,7 +100,7 @@ fn intents_give_the_command_lines_numbers_and_a_state_copies_a_session() {
         assert!(rel(fa.velocity, fb.velocity) < 1e-9, "{m}: {} vs {}", fa.velocity, fb.velocity);
     }
     // and the command line agrees with the copied session's Padé row
-    let mut cs = s.settings_for(Method::Pade(2), Windows::Given(s.windows.clone()));
+    let mut cs = s.settings_for(Method::pade(2), Windows::Given(s.windows.clone()));
     cs.pade_range = Some((0.001, 1.0));
     let cli = flutter::analyze(&model, &cs).unwrap();
     assert!(rel(t.analyze_method("pade:2", false).unwrap().flutter_point().unwrap().velocity, cli.flutter_point().unwrap().velocity) < 1e-9);

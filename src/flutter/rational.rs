@@ -44,20 +44,25 @@ pub fn pade_range_rule(model: &Model, block: &AeroBlock, sweep: &Sweep, nl: usiz
 /// minimum-state fit the Padé n_L = 4 range (the range Padé is the reference on), so both share
 /// one range; 2 otherwise.
 pub fn range_lags(method: Method) -> usize {
-    match method {
-        Method::Pade(nl) => nl,
-        Method::MinState(_) => 4,
-        _ => 2,
+    if method.is(&methods::PADE) {
+        method.param()
+    } else if method.is(&methods::MIN_STATE) {
+        4
+    } else {
+        2
     }
 }
 
 /// The Padé or minimum-state system of the settings' method on a fit range, passing through
 /// the exact points (none: plain weighted least squares).
 pub fn rational_system(model: &Model, block: &AeroBlock, settings: &Settings, range: Window, exact: &[fit::ExactPoint]) -> Result<System> {
-    match settings.method {
-        Method::Pade(nl) => Ok(System::Pade { fit: fit::pade_points(model, block, nl, settings.lags.as_deref(), Some(range), exact)? }),
-        Method::MinState(ns) => Ok(System::MinState { fit: fit::minstate::minstate_points(model, block, ns, settings.lags.as_deref(), Some(range), exact)? }),
-        _ => Err(Error::Settings(format!("{} is not a rational fit", settings.method.name()))),
+    let (m, n) = (settings.method, settings.method.param());
+    if m.is(&methods::PADE) {
+        Ok(System::Pade { fit: fit::pade_points(model, block, n, settings.lags.as_deref(), Some(range), exact)? })
+    } else if m.is(&methods::MIN_STATE) {
+        Ok(System::MinState { fit: fit::minstate::minstate_points(model, block, n, settings.lags.as_deref(), Some(range), exact)? })
+    } else {
+        Err(Error::Settings(format!("{} is not a rational fit", m.name())))
     }
 }
 
@@ -114,11 +119,7 @@ pub fn rational_analysis(model: &Model, block: &AeroBlock, st: &Structure, setti
     let mut exact = exact_start(settings, kf, range);
     // an exact point is two equations per entry: at most as many as the fit's coefficients
     // per entry (n_L = 1: two points, which then fix the fit by themselves)
-    let unknowns = match settings.method {
-        Method::Pade(nl) => 3 + nl,
-        Method::MinState(ns) => 3 + ns,
-        _ => 3,
-    };
+    let unknowns = 3 + settings.method.param();
     let cap = EXACT_POINTS.min(unknowns / 2).max(1);
     // a point is confirmed once it sits at one of this method's own flutter k (the start, kf,
     // is the non-Padé method's)

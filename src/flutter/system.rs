@@ -38,8 +38,8 @@ pub enum System {
     },
     /// p-k on the interpolated table.
     PK(PkSystem),
-    /// The g-method on the interpolated table.
-    G(super::gmethod::GSystem),
+    /// A method whose sweep needs nothing beyond its [`FlutterSystem`] (the g-method).
+    Other(std::sync::Arc<dyn FlutterSystem + Send + Sync>),
 }
 
 /// The closed-loop plant of a state-space method at a condition: the structural coefficient
@@ -130,7 +130,10 @@ impl Structure {
                 }
                 c.gain = g;
             }
-            if matches!(settings.method, Method::NonPade | Method::NonPadeReal | Method::Pade(_) | Method::MinState(_)) {
+            if !settings.method.entry().closed_loop {
+                return Err(Error::Settings(format!("--method {} runs open loop here: the closed loop is for the methods {}", settings.method.name(), methods::names_where(|e| e.closed_loop))));
+            }
+            if settings.method.family().state_form() {
                 c.check_state_form()?;
             }
             st.control = Some(c);
@@ -152,10 +155,11 @@ impl Structure {
                 }
             }
             crate::damping::Kdamp::ComplexStiffness => {
-                if matches!(method, Method::NonPadeReal | Method::Pade(_) | Method::MinState(_)) {
+                if method.entry().real_state {
                     return Err(Error::Settings(format!(
-                        "structural damping as complex stiffness (KDAMP = -1) has no time-domain form, and --method {} builds a real state matrix: use KDAMP = 1 (viscous, B = g omega M), or the methods nonpade, pk, k",
-                        method.name()
+                        "structural damping as complex stiffness (KDAMP = -1) has no time-domain form, and --method {} builds a real state matrix: use KDAMP = 1 (viscous, B = g omega M), or the methods {}",
+                        method.name(),
+                        methods::names_where(|e| !e.real_state)
                     )));
                 }
                 let mut ki = DMatrix::zeros(n, n);
@@ -247,7 +251,7 @@ impl System {
             System::Pade { fit } => fit,
             System::MinState { fit } => fit,
             System::PK(pk) => pk,
-            System::G(g) => g,
+            System::Other(m) => m.as_ref(),
         }
     }
 

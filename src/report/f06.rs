@@ -13,7 +13,7 @@
 //! import), or over sea level's when it has none.
 
 use crate::error::{Error, Result};
-use crate::flutter::{real_root, Analysis, Method};
+use crate::flutter::{real_root, Analysis, Family};
 use crate::model::{Model, SweepKind};
 use std::fmt::Write;
 
@@ -32,13 +32,13 @@ pub fn fortran_ep(x: f64, w: usize, p: usize) -> String {
 
 /// The f06 text of an analysis (a velocity sweep).
 pub fn to_f06(an: &Analysis, model: &Model) -> Result<String> {
-    if an.sweep.kind != SweepKind::Velocity && an.method != Method::K {
+    if an.sweep.kind != SweepKind::Velocity && an.method.family() != Family::KSweep {
         return Err(Error::Settings("--format f06 prints Nastran's PK table, a velocity sweep at one density: use --sweep velocity".into()));
     }
     let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
     let b = model.reference_length;
     let rho_ref = model.density.unwrap_or_else(|| model.sea_level_density());
-    let method = if an.method == Method::K { "KE" } else { "PK" };
+    let method = if an.method.family() == Family::KSweep { "KE" } else { "PK" };
     // roots tracked over the same sweep points share a subcase
     let mut groups: Vec<((usize, usize), Vec<usize>)> = vec![];
     for (i, br) in an.branches.iter().enumerate() {
@@ -83,7 +83,7 @@ pub fn to_f06(an: &Analysis, model: &Model) -> Result<String> {
 /// 2 p b / (V ln 2).
 fn row(an: &Analysis, bi: usize, j: usize, p: num_complex::Complex64, b: f64, wmax: f64) -> [f64; 7] {
     let v = an.param_of(bi, j);
-    let v = if an.sweep.kind == SweepKind::Velocity || an.method == Method::K { v } else { an.sweep.velocity };
+    let v = if an.sweep.kind == SweepKind::Velocity || an.method.family() == Family::KSweep { v } else { an.sweep.velocity };
     if real_root(p, wmax) {
         [0.0, 9.999_999_6e24, v, 2.0 * p.re * b / (v * std::f64::consts::LN_2), 0.0, p.re, 0.0]
     } else {
@@ -108,7 +108,7 @@ fn numpy_e(x: f64) -> String {
 /// by quantity then by root (numbered from 0), one row per sweep point in `%.18e`, `nan` where
 /// a root is not tracked. The quantities are [`to_f06`]'s columns.
 pub fn to_pynastran_csv(an: &Analysis, model: &Model) -> Result<String> {
-    if an.sweep.kind != SweepKind::Velocity && an.method != Method::K {
+    if an.sweep.kind != SweepKind::Velocity && an.method.family() != Family::KSweep {
         return Err(Error::Settings("--format csv-pynastran is pyNastran's PK table, a velocity sweep at one density: use --sweep velocity".into()));
     }
     let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);

@@ -194,7 +194,7 @@ pub fn humps(an: &Analysis, model: &Model) -> Vec<Hump> {
             } else {
                 (x1, y1)
             };
-            let c = if an.method == crate::flutter::Method::K { crate::flutter::Condition { velocity: xp, density: an.sweep.density } } else { an.sweep.condition(xp) };
+            let c = if an.method.family() == crate::flutter::Family::KSweep { crate::flutter::Condition { velocity: xp, density: an.sweep.density } } else { an.sweep.condition(xp) };
             let r = &br.roots[j];
             if st.rigid_dominated(&r.x) {
                 continue;
@@ -270,7 +270,7 @@ fn k_table<'a>(an: &Analysis, model: &'a Model) -> &'a [f64] {
 /// the sweep's density).
 fn point_condition(an: &Analysis, b: usize, j: usize) -> crate::flutter::Condition {
     let s = an.param_of(b, j);
-    if an.method == crate::flutter::Method::K { crate::flutter::Condition { velocity: s, density: an.sweep.density } } else { an.sweep.condition(s) }
+    if an.method.family() == crate::flutter::Family::KSweep { crate::flutter::Condition { velocity: s, density: an.sweep.density } } else { an.sweep.condition(s) }
 }
 
 /// Whether branch b's j-th root lies where its aerodynamics are extrapolated (see
@@ -485,7 +485,7 @@ pub fn to_table_in(an: &Analysis, model: &Model, speed: &SpeedUnit) -> String {
             let g = if real_root(r.p, wmax) { f64::NAN } else { damping(r.p) };
             let gs = if !g.is_finite() { format!("{:>12}", "-") } else if g.abs() < 1e-12 { format!("{:>12}", "0") } else { format!("{g:12.5e}") };
             let aero = if point_extrapolated(an, model, k_table, b, j) { "extrapolated" } else { "" };
-            let _ = writeln!(s, "  {:>14} {} {:>12} {:14.6e} {:14.6e}  {aero}", if an.sweep.kind == SweepKind::Velocity || an.method == crate::flutter::Method::K { sv(an.param_of(b, j)) } else { sig6(an.param_of(b, j)) }, gs, sig6(r.p.im / two_pi), r.p.re, r.p.im);
+            let _ = writeln!(s, "  {:>14} {} {:>12} {:14.6e} {:14.6e}  {aero}", if an.sweep.kind == SweepKind::Velocity || an.method.family() == crate::flutter::Family::KSweep { sv(an.param_of(b, j)) } else { sig6(an.param_of(b, j)) }, gs, sig6(r.p.im / two_pi), r.p.re, r.p.im);
         }
     }
     s
@@ -531,6 +531,7 @@ pub fn model_info(model: &Model) -> Value {
         "min_window_points": crate::fit::MIN_WINDOW_POINTS,
         "max_map_k": crate::limits::MAX_MAP_K,
         "control_presets": crate::control::presets(),
+        "methods": crate::flutter::methods::table_rows(),
     })
 }
 

@@ -396,7 +396,7 @@ impl Session {
             }
             other => Method::parse(other).and_then(|m| {
                 let s = self.settings_for(m, Windows::Given(self.windows.clone()));
-                if matches!(m, Method::Pade(_) | Method::MinState(_)) {
+                if m.family() == flutter::Family::Rational {
                     // the rational fits start from the automatic flutter k of the same loop as
                     // `analyze` does: the cached one for the session's own loop, a fresh
                     // automatic analysis for the other loop's row
@@ -474,7 +474,7 @@ impl Session {
             return Ok(r);
         }
         let block = &self.model.aero[self.block_index()?];
-        Ok(flutter::pade_range_rule(&self.model, block, &self.settings.sweep, flutter::range_lags(Method::MinState(0)), self.auto_k))
+        Ok(flutter::pade_range_rule(&self.model, block, &self.settings.sweep, flutter::range_lags(Method::min_state(0)), self.auto_k))
     }
 
     /// Make the fits pass through the table at their flutter k (the default), or not: the
@@ -526,7 +526,7 @@ impl Session {
         let block = &self.model.aero[b];
         // the Padé n_L = 2 curve on the range its own table row uses (the user's, or the rule
         // for n_L = 2)
-        let range = self.settings.pade_range.unwrap_or_else(|| flutter::pade_range_rule(&self.model, block, &self.settings.sweep, flutter::range_lags(Method::Pade(2)), self.auto_k));
+        let range = self.settings.pade_range.unwrap_or_else(|| flutter::pade_range_rule(&self.model, block, &self.settings.sweep, flutter::range_lags(Method::pade(2)), self.auto_k));
         let exact = flutter::exact_points(block, self.settings.spline, &flutter::exact_start(&self.settings, self.auto_k, range));
         // the Padé fit does not depend on the windows: one fit per block, range and exact points
         let key = (b, range, exact.iter().map(|e| e.0).collect::<Vec<f64>>(), self.settings.lags.clone(), self.settings.spline);

@@ -21,7 +21,7 @@ e2e('the default load shows the command line\'s flutter point for the BAH plane'
   assert.match(await page.textContent('[data-testid=update-ms]'), /ms/);
   await tableDone(page);
   const orders = await page.$$eval('[data-testid=method-table] tr[data-method]', (trs) => Object.fromEntries(trs.map((t) => [t.dataset.method, t.dataset.order])));
-  assert.deepEqual(orders, { pk: '20', nonpade: '20', 'nonpade-auto': '20', 'nonpade-fixed': '20', 'nonpade-full': '20', 'nonpade-real': '20', 'pade:1': '30', 'pade:2': '40', 'pade:3': '50', 'pade:4': '60', ms: '32', k: '10' });
+  assert.deepEqual(orders, { pk: '20', nonpade: '20', 'nonpade-auto': '20', 'nonpade-fixed': '20', 'nonpade-full': '20', 'nonpade-real': '20', 'pade:1': '30', 'pade:2': '40', 'pade:3': '50', 'pade:4': '60', ms: '32', k: '10', g: '20' });
   // the automatic rule's row and its one fixed sweep both give the command line's default
   // point, each with its own time
   const auto = onset(cli(['analyze', 'www/data/bah-plane.json', '--json']));

@@ -6,35 +6,24 @@ import { store, renderer, invalidate } from './store.js';
 import { fmt, pct } from './units.js';
 import { velSI, presSI, vText, qText, isQ, TWO_PI } from './quantities.js';
 
-export const METHODS = [
-  ['pk', 'p-k (reference)'],
-  ['nonpade', 'non-Padé, current windows'],
-  ['nonpade-auto', 'non-Padé, the automatic rule (every pass)'],
-  ['nonpade-fixed', 'non-Padé, the automatic windows fixed (one sweep)'],
-  ['nonpade-full', 'non-Padé, unrestricted (all k)'],
-  ['nonpade-real', 'non-Padé, real coefficients'],
-  ['pade:1', 'Padé n_L = 1'],
-  ['pade:2', 'Padé n_L = 2'],
-  ['pade:3', 'Padé n_L = 3'],
-  ['pade:4', 'Padé n_L = 4'],
-  ['ms', 'minimum-state'],
-  ['k', 'k-method'],
-];
-const RATIONAL = ['pade:1', 'pade:2', 'pade:3', 'pade:4', 'ms'];
+// The rows come from the methods' registry in Rust (store.info.methods: {key, label, family,
+// windows, closed_loop}), one entry per method.
+const methodRows = () => (store.info && store.info.methods) || [];
+const rowOf = (key) => methodRows().find((r) => r.key === key.split('@')[0]);
 
 export const liveKey = () => (store.closed ? 'nonpade@cl' : 'nonpade');
 export const refKey = () => (store.closed ? 'pk@cl' : 'pk');
 export function tableKeys() {
   const keys = [];
-  for (const [m] of METHODS) { keys.push(m); if (store.closed) keys.push(`${m}@cl`); }
+  for (const r of methodRows()) { keys.push(r.key); if (store.closed && r.closed_loop) keys.push(`${r.key}@cl`); }
   // rows of another data set at this one's sweep (`sample:FILE:METHOD`, store.refRows: the deck
   // sample's reference, p-k on the OUTPUT4 sample), after the methods
   for (const r of store.refRows || []) keys.push(r.key);
   return keys;
 }
-export const rationalKeys = () => tableKeys().filter((m) => RATIONAL.includes(m.split('@')[0]));
-/** The rows that depend on the windows (a drag makes them stale). */
-export const windowKeys = () => (store.closed ? ['nonpade-real', 'nonpade-real@cl', 'nonpade'] : ['nonpade-real']);
+export const rationalKeys = () => tableKeys().filter((m) => (rowOf(m) || {}).family === 'rational');
+/** The rows that depend on the windows (a drag makes them stale), but the live one. */
+export const windowKeys = () => tableKeys().filter((m) => (rowOf(m) || {}).windows && m !== liveKey());
 
 export function makeTable($, tableClient) {
   /** Ask for rows at the live state; the live row is the live result. */
@@ -79,7 +68,7 @@ function row(m) {
   const refRow = store.table.get(refKey());
   const ref = refRow && refRow.an && refRow.an.flutter_point;
   const key = isQ() ? 'dynamic_pressure' : 'velocity';
-  const labels = Object.fromEntries([...METHODS, ...(store.refRows || []).map((r) => [r.key, r.label])]);
+  const labels = Object.fromEntries([...methodRows().map((r) => [r.key, r.label]), ...(store.refRows || []).map((r) => [r.key, r.label])]);
   const [name, cl] = m.split('@');
   const label = `${labels[name]}${cl ? ' — closed loop' : store.closed ? ' — open loop' : ''}`;
   const tr = document.createElement('tr');
