@@ -77,9 +77,15 @@ pub struct DataAir {
 impl DataAir {
     /// The air at altitude `h` in the data's altitude unit (m for SI, ft for US).
     pub fn at(model: &crate::Model, h: f64) -> Result<DataAir> {
+        DataAir::at_named(model, h, "altitude")
+    }
+
+    /// [`DataAir::at`], its message calling the altitude `name` (`--altitude` on the command
+    /// line).
+    pub fn at_named(model: &crate::Model, h: f64, name: &str) -> Result<DataAir> {
         let us = model.units == crate::model::Units::US;
         let (metres, unit) = if us { (h * crate::units::FT, "ft") } else { (h, "m") };
-        let si = isa(metres).map_err(|_| Error::Settings(format!("altitude {h} {unit}: the standard atmosphere here serves 0 to 20,000 m (65,617 ft) of geopotential altitude")))?;
+        let si = isa(metres).map_err(|_| Error::Settings(format!("{name} {h} {unit}: the standard atmosphere here serves 0 to 20,000 m (65,617 ft) of geopotential altitude")))?;
         // a density in lbf s^2 / L^4 for US data of length L; speeds in L/s
         let ml = model.metres_per_length();
         let rho = |r: f64| r / crate::units::density_to_si(us, ml);

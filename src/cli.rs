@@ -482,10 +482,7 @@ fn settings_from(a: &Args, model: &Model) -> Result<Settings> {
         if a.vals.contains_key("--density") {
             return Err(Error::Settings("--altitude gives the sweep's density by the standard atmosphere, and --density gives it too: give one".into()));
         }
-        if s.sweep.kind == SweepKind::DynamicPressure {
-            return Err(Error::Settings("--altitude gives the density of a velocity sweep; a dynamic-pressure sweep runs at the fixed --velocity, its density 2 q / V^2 at each q".into()));
-        }
-        s.sweep.set_altitude(model, Some(h)).map_err(|e| Error::Settings(format!("--{}", e.to_string().trim_start_matches("settings: "))))?;
+        s.sweep.set_altitude_named(model, Some(h), "--altitude")?;
     }
     if let Some(v) = a.num("--velocity")? {
         s.sweep.velocity = v;

@@ -78,8 +78,6 @@ pub struct EnvelopePoint {
     pub matching: Matching,
     /// The analysis at that Mach (its flutter point, if any, is the envelope's).
     pub analysis: flutter::Analysis,
-    /// The two data blocks the table was interpolated between, when it was.
-    pub between: Option<(f64, f64)>,
 }
 
 impl EnvelopePoint {
@@ -115,27 +113,27 @@ pub fn matched_point(model: &mut Model, settings: &Settings, altitude: f64) -> R
     let machs: Vec<f64> = model.data_blocks().map(|b| b.mach).collect();
     let (lo, hi) = machs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &m| (a.min(m), b.max(m)));
     let mut runs = 0;
-    let mut at = |m: f64, model: &mut Model| -> Result<(flutter::Analysis, Option<(f64, f64)>)> {
+    let mut at = |m: f64, model: &mut Model| -> Result<flutter::Analysis> {
         runs += 1;
-        let between = model.insert_mach(m)?;
+        model.insert_mach(m)?;
         let mut s = s.clone();
         s.mach = Some(m);
-        Ok((flutter::analyze_to_flutter(model, &s)?, between))
+        flutter::analyze_to_flutter(model, &s)
     };
-    let point = |mach: f64, matching: Matching, (analysis, between): (flutter::Analysis, Option<(f64, f64)>)| EnvelopePoint { altitude, air, mach, matching, analysis, between };
+    let point = |mach: f64, matching: Matching, analysis: flutter::Analysis| EnvelopePoint { altitude, air, mach, matching, analysis };
     let g = |an: &flutter::Analysis, m: f64| an.flutter_point().map(|f| f.velocity / air.speed_of_sound - m);
     if machs.len() == 1 {
         let r = at(lo, model)?;
-        let matching = if r.0.flutter_point().is_some() { Matching::OneBlock } else { Matching::NoFlutter };
+        let matching = if r.flutter_point().is_some() { Matching::OneBlock } else { Matching::NoFlutter };
         return Ok(point(lo, matching, r));
     }
     let a = at(lo, model)?;
-    let ga = g(&a.0, lo);
+    let ga = g(&a, lo);
     if let Some(x) = ga.filter(|&x| x <= 0.0) {
         return Ok(point(lo, Matching::Below(x + lo), a));
     }
     let b = at(hi, model)?;
-    let gb = g(&b.0, hi);
+    let gb = g(&b, hi);
     match (ga, gb) {
         (None, None) => return Ok(point(hi, Matching::NoFlutter, b)),
         (_, Some(x)) if x >= 0.0 => return Ok(point(hi, Matching::Above(x + hi), b)),
@@ -148,7 +146,7 @@ pub fn matched_point(model: &mut Model, settings: &Settings, altitude: f64) -> R
     let root = crate::numeric::brent(
         |m| {
             let r = at(m, model)?;
-            let v = g(&r.0, m).unwrap_or(far);
+            let v = g(&r, m).unwrap_or(far);
             last = Some((m, r));
             Ok(v)
         },
@@ -163,7 +161,7 @@ pub fn matched_point(model: &mut Model, settings: &Settings, altitude: f64) -> R
         Some((x, r)) if x == m => r,
         _ => at(m, model)?,
     };
-    let res = g(&r.0, m);
+    let res = g(&r, m);
     let matching = match res {
         Some(x) if x.abs() <= MATCH_TOL => Matching::Matched(runs),
         None => Matching::NoFlutter,
@@ -203,9 +201,7 @@ pub fn parse_altitudes(s: &str) -> Result<Vec<f64>> {
 /// `flutter_point` (as `analyze --json` gives it, with the flight Mach and EAS), `eas`, and with
 /// limits `dive_speed` (TAS), `required` and `margin_ok`.
 pub fn point_json(model: &Model, p: &EnvelopePoint, limits: &Limits) -> Value {
-    let mut m = model.clone();
-    let _ = m.insert_mach(p.mach);
-    let report = crate::report::to_json_at_altitude(&p.analysis, &m);
+    let report = crate::report::to_json_at_altitude(&p.analysis, model);
     let f = p.flutter();
     let dive = limits.dive_tas(&p.air);
     let required = dive.map(|d| d * (1.0 + limits.margin));

@@ -106,6 +106,11 @@ pub struct Analysis {
     pub method: Method,
     /// Mach number of the block used.
     pub mach: f64,
+    /// The two data blocks the analysed block was interpolated between
+    /// ([`Model::insert_mach`]), when it was.
+    pub mach_between: Option<(f64, f64)>,
+    /// The analysed block's tabulated k.
+    pub k_table: Vec<f64>,
     /// Size of the eigenproblem.
     pub order: usize,
     /// Windows used (non-Padé), or the full table range per row for other methods.
@@ -373,6 +378,8 @@ pub fn run_sweep_with(engine: &mut Engine, model: &Model, block: &AeroBlock, st:
         method: settings.method,
         spline: settings.spline,
         mach: block.mach,
+        mach_between: block.between,
+        k_table: block.k.clone(),
         order: match &st.control {
             Some(ctl) => sys.order_closed(model.n(), ctl),
             None => sys.order(model.n()),

@@ -208,6 +208,8 @@ pub fn analyze(model: &Model, block: &AeroBlock, settings: &Settings) -> Result<
         method: Method::K,
         spline: settings.spline,
         mach: block.mach,
+        mach_between: block.between,
+        k_table: block.k.clone(),
         order: n,
         windows,
         sweep: sweep.clone(),

@@ -102,12 +102,18 @@ impl Sweep {
     /// altitude unit), or (None) no altitude, the density as it is. A dynamic-pressure sweep
     /// refuses an altitude: its density varies.
     pub fn set_altitude(&mut self, model: &Model, altitude: Option<f64>) -> Result<()> {
+        self.set_altitude_named(model, altitude, "altitude")
+    }
+
+    /// [`Sweep::set_altitude`], its messages calling the altitude `name` (`--altitude` on the
+    /// command line).
+    pub fn set_altitude_named(&mut self, model: &Model, altitude: Option<f64>, name: &str) -> Result<()> {
         self.altitude = None;
         let Some(h) = altitude else { return Ok(()) };
         if self.kind == SweepKind::DynamicPressure {
-            return Err(Error::Settings("an altitude gives the density of a velocity sweep; a dynamic-pressure sweep runs at a fixed velocity, its density 2 q / V^2 at each q".into()));
+            return Err(Error::Settings(format!("{name} gives the density of a velocity sweep; a dynamic-pressure sweep runs at a fixed velocity, its density 2 q / V^2 at each q")));
         }
-        self.density = crate::atmosphere::DataAir::at(model, h)?.density;
+        self.density = crate::atmosphere::DataAir::at_named(model, h, name)?.density;
         self.altitude = Some(h);
         Ok(())
     }

@@ -404,6 +404,8 @@ fn local_analysis(prev: &Analysis, f: FlutterPoint, windows: Vec<Window>, exact:
         hump_margin: prev.hump_margin,
         method: prev.method,
         mach: prev.mach,
+        mach_between: prev.mach_between,
+        k_table: prev.k_table.clone(),
         order: prev.order,
         windows,
         sweep: prev.sweep.clone(),

@@ -30,13 +30,19 @@ pub fn fortran_ep(x: f64, w: usize, p: usize) -> String {
     format!("{:>w$}", format!("{m}E{}{:02}", if e < 0 { '-' } else { '+' }, e.abs()))
 }
 
+/// What both of Nastran's tables need: a velocity sweep at one density (or the k-method's
+/// branches), else one line naming the format; then the largest in-vacuo frequency (the
+/// real-root rule's scale) and b.
+fn nastran_table(an: &Analysis, model: &Model, format: &str) -> Result<(f64, f64)> {
+    if an.sweep.kind != SweepKind::Velocity && an.method.family() != Family::KSweep {
+        return Err(Error::Settings(format!("--format {format} prints Nastran's PK table, a velocity sweep at one density: use --sweep velocity")));
+    }
+    Ok((model.natural_frequencies().into_iter().fold(1e-6, f64::max), model.reference_length))
+}
+
 /// The f06 text of an analysis (a velocity sweep).
 pub fn to_f06(an: &Analysis, model: &Model) -> Result<String> {
-    if an.sweep.kind != SweepKind::Velocity && an.method.family() != Family::KSweep {
-        return Err(Error::Settings("--format f06 prints Nastran's PK table, a velocity sweep at one density: use --sweep velocity".into()));
-    }
-    let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
-    let b = model.reference_length;
+    let (wmax, b) = nastran_table(an, model, "f06")?;
     let rho_ref = model.density.unwrap_or_else(|| model.sea_level_density());
     let method = if an.method.family() == Family::KSweep { "KE" } else { "PK" };
     // roots tracked over the same sweep points share a subcase
@@ -108,11 +114,7 @@ fn numpy_e(x: f64) -> String {
 /// by quantity then by root (numbered from 0), one row per sweep point in `%.18e`, `nan` where
 /// a root is not tracked. The quantities are [`to_f06`]'s columns.
 pub fn to_pynastran_csv(an: &Analysis, model: &Model) -> Result<String> {
-    if an.sweep.kind != SweepKind::Velocity && an.method.family() != Family::KSweep {
-        return Err(Error::Settings("--format csv-pynastran is pyNastran's PK table, a velocity sweep at one density: use --sweep velocity".into()));
-    }
-    let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
-    let b = model.reference_length;
+    let (wmax, b) = nastran_table(an, model, "csv-pynastran")?;
     let (vu, du, qu) = crate::report::unit_names(model);
     let mut s = String::new();
     let _ = writeln!(s, "# subcase = 1");

@@ -69,7 +69,7 @@ pub fn to_json(an: &Analysis, model: &Model) -> Value {
             v["modal_g"] = json!(modal_g(d, model));
             v
         }),
-        "mach_interpolation": mach_between(an, model).map_or(Value::Null, |(lo, hi)| json!({
+        "mach_interpolation": an.mach_between.map_or(Value::Null, |(lo, hi)| json!({
             "mach": an.mach, "between": [lo, hi], "weight_upper": (an.mach - lo) / (hi - lo),
             "scheme": "linear in Mach between the two blocks, at the k of both tables inside their shared range",
         })),
@@ -156,7 +156,6 @@ pub fn humps(an: &Analysis, model: &Model) -> Vec<Hump> {
         return vec![];
     }
     let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
-    let st = crate::flutter::Structure::new(model);
     let mut out = vec![];
     for (b, br) in an.branches.iter().enumerate() {
         let g: Vec<f64> = br.roots.iter().map(|r| if real_root(r.p, wmax) { f64::NAN } else { damping(r.p) }).collect();
@@ -196,26 +195,21 @@ pub fn humps(an: &Analysis, model: &Model) -> Vec<Hump> {
             };
             let c = if an.method.family() == crate::flutter::Family::KSweep { crate::flutter::Condition { velocity: xp, density: an.sweep.density } } else { an.sweep.condition(xp) };
             let r = &br.roots[j];
-            if st.rigid_dominated(&r.x) {
+            let mode = crate::flutter::dominant_row(&model.mass, &r.x);
+            if model.modes[mode].kind == crate::model::ModeKind::Rigid {
                 continue;
             }
-            out.push(Hump { branch: b, mode: crate::flutter::dominant_row(&st.m, &r.x), velocity: c.velocity, dynamic_pressure: c.dynamic_pressure(), g: gp, frequency: r.p.im });
+            out.push(Hump { branch: b, mode, velocity: c.velocity, dynamic_pressure: c.dynamic_pressure(), g: gp, frequency: r.p.im });
         }
     }
     out
-}
-
-/// The two data blocks the analysed block was interpolated between ([`Model::insert_mach`]),
-/// when it was.
-pub fn mach_between(an: &Analysis, model: &Model) -> Option<(f64, f64)> {
-    model.block_index(Some(an.mach)).ok().and_then(|b| model.aero[b].between)
 }
 
 /// The flutter crossings at a k where the method's aerodynamics are not checked by the data
 /// ([`crate::flutter::outside_fit`]: outside the analysed block's table, or the fit's range),
 /// after a sweep far beyond the table ([`crate::flutter::sweep_off_table`]).
 pub fn k_warnings(an: &Analysis, model: &Model) -> Vec<String> {
-    let k = k_table(an, model);
+    let k = &an.k_table[..];
     crate::flutter::sweep_off_table(an, model, k).into_iter().chain(crate::flutter::outside_fit(an, k)).collect()
 }
 
@@ -230,7 +224,7 @@ pub fn k_warnings(an: &Analysis, model: &Model) -> Vec<String> {
 pub fn to_json_with_roots(an: &Analysis, model: &Model) -> Value {
     let mut v = to_json(an, model);
     let wmax = model.omega_scale();
-    let k_table = k_table(an, model);
+    let k_table = &an.k_table[..];
     let roots: Vec<Value> = an
         .branches
         .iter()
@@ -262,9 +256,6 @@ pub fn to_json_with_roots(an: &Analysis, model: &Model) -> Value {
 }
 
 /// The analysed block's tabulated k (empty when the block is gone).
-fn k_table<'a>(an: &Analysis, model: &'a Model) -> &'a [f64] {
-    model.block_index(Some(an.mach)).map(|b| &model.aero[b].k[..]).unwrap_or(&[])
-}
 
 /// The flight condition of branch b's j-th point (the k-method's branches list velocities at
 /// the sweep's density).
@@ -390,7 +381,7 @@ pub fn to_summary_in(an: &Analysis, model: &Model, speed: &SpeedUnit) -> String 
             let _ = writeln!(s, "flutter point: flight Mach {}, EAS {} {vu}{}", sig6(f.velocity / air.speed_of_sound), sv(air.eas(f.velocity)), air.knots_per.map_or(String::new(), |kn| format!(" (KTAS {}, KEAS {})", sig6(f.velocity * kn), sig6(air.eas(f.velocity) * kn))));
         }
     }
-    if let Some((lo, hi)) = mach_between(an, model) {
+    if let Some((lo, hi)) = an.mach_between {
         let _ = writeln!(s, "Mach {}: Q interpolated linearly in Mach between the data's blocks at Mach {lo} and {hi} (weight {} on Mach {hi})", an.mach, sig6((an.mach - lo) / (hi - lo)));
     }
     if let Some(r) = an.pade_range {
@@ -471,7 +462,7 @@ pub fn to_table_in(an: &Analysis, model: &Model, speed: &SpeedUnit) -> String {
         SweepKind::DynamicPressure => format!("q ({qu})"),
     };
     let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
-    let k_table = k_table(an, model);
+    let k_table = &an.k_table[..];
     for (b, br) in an.branches.iter().enumerate() {
         let first = &br.roots[0];
         if first.p.im <= 0.0 && br.roots.iter().all(|r| r.p.im.abs() < 1e-9) {
@@ -563,7 +554,7 @@ pub struct BranchData {
 /// Flatten the branches of an analysis.
 pub fn branch_data(an: &Analysis, model: &Model) -> Vec<BranchData> {
     let scale = model.omega_scale();
-    let k_table = k_table(an, model);
+    let k_table = &an.k_table[..];
     an.branches
         .iter()
         .enumerate()

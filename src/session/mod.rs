@@ -328,10 +328,9 @@ impl Session {
     /// envelope --jsonl` gives it.
     pub fn envelope_point(&self, altitude: f64, method: &str, limits: &crate::envelope::Limits) -> Result<serde_json::Value> {
         let s = self.settings_for(Method::parse(method)?, Windows::Auto);
+        // (the Mach blocks the matching makes go into a copy: the session's data stays its own)
         let mut data = self.model.clone();
-        data.aero.retain(|b| b.between.is_none());
         let p = crate::envelope::matched_point(&mut data, &s, altitude)?;
-        data.aero.retain(|b| b.between.is_none());
         Ok(crate::envelope::point_json(&data, &p, limits))
     }
 
