@@ -172,6 +172,12 @@ fn closed_loop_on_the_command_line() {
     let o = flutterlab(&["analyze", &out, "--gain", "2"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--closed-loop"));
+    // a method the registry keeps open loop (the g-method) is refused closed, in one line
+    // naming it and the methods that close the loop
+    let o = flutterlab(&["analyze", &out, "--method", "g", "--closed-loop"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("--method g runs open loop") && e.contains("pk") && e.lines().count() == 1, "{e}");
     let o = flutterlab(&["analyze", &format!("{BAH}/../../../www/data/typical-section.json"), "--closed-loop"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("control section"));

@@ -282,3 +282,28 @@ fn a_clone_applies_an_intent_as_the_session_does_and_leaves_it_unchanged() {
     // and the frames after it too (the clone carries the engine's frame and audit)
     assert_eq!(report(&mut c, Intent::Window { row, kmin: k[2], kmax: k[12] }), report(&mut s, Intent::Window { row, kmin: k[2], kmax: k[12] }));
 }
+
+/// Every row of the page's method table (the methods' registry) is a row the session computes,
+/// and a row named by a method gives that method's analysis as the command line runs it: the
+/// same flutter point as `flutter::analyze` with the method parsed from the row's key, over the
+/// session's windows (the methods that use them) and the automatic rule (the others).
+#[test]
+fn every_method_table_row_is_computed_and_is_its_method() {
+    let model = bah_model();
+    let mut s = Session::new(model.clone()).unwrap();
+    let rows = flutter::methods::table_rows();
+    let rows = rows.as_array().unwrap();
+    assert!(rows.len() >= flutter::methods::METHODS.len());
+    for r in rows {
+        let key = r["key"].as_str().unwrap();
+        let an = s.analyze_method(key, false).unwrap_or_else(|e| panic!("row {key}: {e}"));
+        if let Ok(m) = Method::parse(key) {
+            assert_eq!(an.method, m, "row {key}");
+            if m.family() == flutter::Family::Table || m.family() == flutter::Family::KSweep {
+                let cli = flutter::analyze(&model, &s.settings_for(m, Windows::Full)).unwrap();
+                let (a, c) = (an.flutter_point().expect("the table's methods flutter on BAH"), cli.flutter_point().unwrap());
+                assert!(rel(a.velocity, c.velocity) < 1e-9, "row {key}");
+            }
+        }
+    }
+}
