@@ -661,15 +661,26 @@ fn static_divergence(model: &Model, st: &Structure, interp: &Interpolant, sweep:
 
 /// The root at parameter s best matching a reference root. For the non-Padé quadratic the
 /// root is first sought by Newton's method from the prediction (one small bordered solve per
-/// step instead of the whole eigenproblem); it is accepted only when it converges close to the
-/// prediction with an eigenvector correlated to the reference's, and otherwise the full
-/// eigenproblem decides.
+/// step instead of the whole eigenproblem), for the g-method by its continuation from the
+/// prediction (Newton's method and the secant on Im g, instead of its sweep in k); it is accepted
+/// only when it converges close to the prediction with an eigenvector correlated to the
+/// reference's, and otherwise the full eigenproblem (the g-method's sweep) decides.
 pub(crate) fn matched_root(st: &Structure, sys: &System, sweep: &Sweep, s: f64, pred: C64, reference: &Root) -> Result<Root> {
     let c = sweep.condition(s);
     if let (System::NonPade { fit }, None) = (sys, &st.control) {
         let quad = System::nonpade_quadratic(st, fit, &c);
         if let Some((p, x)) = newton_root(&quad, pred, &reference.x) {
             let r = Root { p, x };
+            let near = (r.p - pred).norm() <= 0.02 * pred.norm() + 1e-6 * st.omega_scale;
+            if near && mac(&r.x, &reference.x) >= 0.9 {
+                return Ok(r);
+            }
+        }
+    }
+    // the g-method: the root continued from the prediction (Newton's method on its eigenpair and
+    // the secant method on Im g), on the same terms
+    if let (System::G(g), None) = (sys, &st.control) {
+        if let Some(r) = g.continued(st, &c, &Root { p: pred, x: reference.x.clone() }) {
             let near = (r.p - pred).norm() <= 0.02 * pred.norm() + 1e-6 * st.omega_scale;
             if near && mac(&r.x, &reference.x) >= 0.9 {
                 return Ok(r);
