@@ -29,6 +29,10 @@ use super::*;
 /// Steps per interval of the table's k in the g-method's reduced-frequency sweep.
 pub const G_STEPS: usize = 8;
 
+/// Secant steps of a continued root before Brent's method takes over on the bracket of its
+/// iterates (on a smooth Im g(k) the secant converges in four or five).
+pub const SECANT_STEPS: usize = 8;
+
 /// The g-method on the interpolated table.
 #[derive(Clone)]
 pub struct GSystem {
@@ -146,7 +150,10 @@ impl GSystem {
     /// g that Newton's method follows from it is real, by the secant method on Im g(k), inside
     /// the table's k, with the direction of its crossing (+1 where Im g falls with k: the sign of
     /// the last secant over a step of at least 1e-5 k, far above the noise of Im g); None when
-    /// it does not settle there.
+    /// it does not settle there. Where the secant has not converged in [`SECANT_STEPS`] steps (Im g
+    /// noisier than its tolerance: an interpolant whose dQ/dk is rough at that scale, as the
+    /// NASTRAN-95 spline's central difference is), Brent's method closes the last bracket of the
+    /// iterates to the full sweep's tolerance and test.
     fn continue_root(&self, st: &Structure, c: &Condition, from: &Root) -> Option<Crossing> {
         let s = c.velocity / st.reference_length;
         let (k0, k1) = (self.ks[0], self.ks[self.ks.len() - 1]);
@@ -161,10 +168,19 @@ impl GSystem {
         }
         // (each step starts from the last p, which moves with the aerodynamics alone)
         let (mut gb, mut xb) = at(kb, ga - C64::new(0.0, kb - k), &xa)?;
+        // the last iterates with Im g above and below zero
+        let (mut above, mut below): (Option<(f64, f64)>, Option<(f64, f64)>) = (None, None);
         // the direction: the sign of the last secant's slope over a step of at least 1e-5 k (the
         // first is 1e-3 k), far above the noise of Im g
         let mut dir = 0;
-        for _ in 0..30 {
+        for (kk, gg) in [(k, ga), (kb, gb)] {
+            if gg.im > 0.0 {
+                above = Some((kk, gg.im));
+            } else {
+                below = Some((kk, gg.im));
+            }
+        }
+        for step in 0..30 {
             if (gb.im - ga.im).abs() < 1e-300 {
                 return None;
             }
@@ -183,6 +199,19 @@ impl GSystem {
             xb = xn;
             if gb.im.abs() <= 1e-10 * (gb.norm() + kb) && (kb - k).abs() <= 1e-10 * kb {
                 return Some((Root { p: C64::new(gb.re * s, kb * s), x: xb }, dir));
+            }
+            if gb.im > 0.0 {
+                above = Some((kb, gb.im));
+            } else {
+                below = Some((kb, gb.im));
+            }
+            if let (true, Some((ka, fa)), Some((kz, fz))) = (step + 1 >= SECANT_STEPS, above, below) {
+                // Brent's method on the bracket, Newton's method from the last iterate
+                let (g0, x0) = (gb, xb.clone());
+                let im = |kt: f64| at(kt, g0 - C64::new(0.0, kt - kb), &x0).map(|(g, _)| g.im).ok_or_else(|| Error::Numeric("g-method: Newton's method did not converge".into()));
+                let kt = brent(im, ka, kz, fa, fz, 1e-10).ok()?;
+                let (g, x) = at(kt, g0 - C64::new(0.0, kt - kb), &x0)?;
+                return (g.im.abs() <= 1e-6 * (g.norm() + kt)).then_some((Root { p: C64::new(g.re * s, kt * s), x }, dir));
             }
         }
         None
