@@ -679,8 +679,8 @@ pub(crate) fn matched_root(st: &Structure, sys: &System, sweep: &Sweep, s: f64, 
     }
     // the g-method: the root continued from the prediction (Newton's method on its eigenpair and
     // the secant method on Im g), on the same terms
-    if let (System::G(g), None) = (sys, &st.control) {
-        if let Some(r) = g.continued(st, &c, &Root { p: pred, x: reference.x.clone() }) {
+    if st.control.is_none() {
+        if let Some(r) = sys.method().continued(st, &c, &Root { p: pred, x: reference.x.clone() }) {
             let near = (r.p - pred).norm() <= 0.02 * pred.norm() + 1e-6 * st.omega_scale;
             if near && mac(&r.x, &reference.x) >= 0.9 {
                 return Ok(r);

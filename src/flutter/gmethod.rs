@@ -109,10 +109,15 @@ impl GSystem {
 }
 
 impl FlutterSystem for GSystem {
+    /// The root continued from `from` (a root at a nearby condition, or a prediction: see
+    /// [`GSystem::continue_root`]), without its direction.
+    fn continued(&self, st: &Structure, c: &Condition, from: &Root) -> Option<Root> {
+        self.continue_root(st, c, from).map(|(r, _)| r)
+    }
+
     fn open_roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
-        if st.control.is_some() {
-            return Err(Error::Settings("the g-method runs open loop here: the closed loop is p-k's, the k-method's or a state-space method's".into()));
-        }
+        // (the registry keeps the g-method open loop: `Structure::for_settings` refuses the
+        // closed loop)
         // along a sweep: each root of the last point continued, and the roots that entered the
         // table's k range since then sought from its ends (see `complete`); the whole sweep in
         // k at the first point, and when a continuation fails or lands on another root
@@ -140,12 +145,6 @@ impl FlutterSystem for GSystem {
 type Crossing = (Root, i64);
 
 impl GSystem {
-    /// The root continued from `from` (a root at a nearby condition, or a prediction: see
-    /// [`GSystem::continue_root`]), without its direction.
-    pub(crate) fn continued(&self, st: &Structure, c: &Condition, from: &Root) -> Option<Root> {
-        self.continue_root(st, c, from).map(|(r, _)| r)
-    }
-
     /// A root continued from `from` (a root at a nearby condition): the k where the eigenvalue
     /// g that Newton's method follows from it is real, by the secant method on Im g(k), inside
     /// the table's k, with the direction of its crossing (+1 where Im g falls with k: the sign of

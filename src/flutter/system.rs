@@ -83,6 +83,13 @@ pub trait FlutterSystem {
     /// The physical roots (Im p > -1e-6 omega_scale) with eigenvectors, open loop (p-k: its
     /// own loop as well); `hint` is the previous sweep point's roots.
     fn open_roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>>;
+    /// One root continued from `from` (a root at a nearby condition, open loop) by the method's
+    /// own local solve, for the crossings' refinement ([`crate::flutter::matched_root`] checks
+    /// it against the prediction); None by default, where the method has none (its roots
+    /// decide).
+    fn continued(&self, _st: &Structure, _c: &Condition, _from: &Root) -> Option<Root> {
+        None
+    }
     /// The closed loop is a state matrix ([`System::closed_state`]); p-k: no.
     fn state_form(&self) -> bool {
         true
