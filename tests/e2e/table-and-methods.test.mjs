@@ -112,4 +112,6 @@ e2e('a 40-mode wing: the page answers a click within 50 ms while the table compu
   assert.ok(rel(parseFloat(await row.getAttribute('data-velocity')) / toSI, pk.velocity) < 1e-6);
   const rows = await page.$$eval('[data-testid=method-table] tr[data-method]', (trs) => trs.map((t) => [t.dataset.method, t.dataset.order || t.textContent.slice(0, 60)]));
   assert.ok(rows.every(([, o]) => /^\d+$/.test(o)), `every row computed: ${JSON.stringify(rows)}`);
+  // (each row's time in the table's worker, printed: the figures docs/methods.md quotes)
+  console.log(`40-mode wing, the rows' times (ms): ${JSON.stringify(await page.$$eval('[data-testid=method-table] tr[data-method]', (trs) => trs.map((t) => [t.dataset.method, t.dataset.ms])))}`);
 });
