@@ -664,7 +664,9 @@ fn static_divergence(model: &Model, st: &Structure, interp: &Interpolant, sweep:
 /// step instead of the whole eigenproblem), for the g-method by its continuation from the
 /// prediction (Newton's method and the secant on Im g, instead of its sweep in k); it is accepted
 /// only when it converges close to the prediction with an eigenvector correlated to the
-/// reference's, and otherwise the full eigenproblem (the g-method's sweep) decides.
+/// reference's, and otherwise the method's roots with the prediction as their hint decide (the
+/// full eigenproblem; p-k's iteration from it; the g-method's continuation completed by its
+/// sweeps in k).
 pub(crate) fn matched_root(st: &Structure, sys: &System, sweep: &Sweep, s: f64, pred: C64, reference: &Root) -> Result<Root> {
     let c = sweep.condition(s);
     if let (System::NonPade { fit }, None) = (sys, &st.control) {

@@ -579,8 +579,8 @@ impl Session {
         to_js(&self.inner.envelope_point(altitude, method, &limits).map_err(err)?)
     }
 
-    /// A comparison row: `pk`, `nonpade`, `nonpade-auto`, `nonpade-fixed`, `nonpade-full`, `nonpade-real`, `pade:N` or `k`,
-    /// open (`closed` false) or closed loop.
+    /// A row of the method table by its key (the registry's rows, `info().methods`), open
+    /// (`closed` false) or closed loop ([`session::Session::analyze_method`]).
     #[wasm_bindgen(js_name = analyzeMethod)]
     pub fn analyze_method(&mut self, name: &str, closed: bool) -> Result<JsValue, JsError> {
         let an = self.inner.analyze_method(name, closed).map_err(err)?;

@@ -118,6 +118,7 @@ impl FlutterSystem for GSystem {
     fn open_roots(&self, st: &Structure, c: &Condition, hint: Option<&[Root]>) -> Result<Vec<Root>> {
         // (the registry keeps the g-method open loop: `Structure::for_settings` refuses the
         // closed loop)
+        debug_assert!(st.control.is_none(), "the g-method runs open loop");
         // along a sweep: each root of the last point continued, and the roots that entered the
         // table's k range since then sought from its ends (see `complete`); the whole sweep in
         // k at the first point, and when a continuation fails or lands on another root
@@ -233,7 +234,7 @@ impl GSystem {
     /// interval at a time from the ends inwards, alternately from the top and the bottom, until
     /// the count is made up; the roots it finds that are not continued ones join them. A pair of
     /// roots born together inside the range (a fold of Im g, one falling and one rising crossing)
-    /// leaves the count as it was and is found at the next full sweep. None, for the full sweep,
+    /// leaves the count as it was and is found only by a full sweep (which may not run again). None, for the full sweep,
     /// when the continued roots count more than the crossings (one left the range unseen);
     /// when the partial sweeps reach across the whole range without making up the count, their
     /// roots alone (the full sweep's, interval by interval).

@@ -2,7 +2,9 @@
 //! the command line and the page name it and how it is parsed), its family (what the sweep,
 //! the reports and the closed loop do with it), its rows in the page's method table, and the
 //! system it builds. Adding a method is one module (its [`FlutterSystem`]) and one entry in
-//! [`METHODS`]; nothing else matches on the method.
+//! [`METHODS`]. Within a family, the family's own code tells its members apart (`rational.rs`
+//! builds Padé's or minimum-state's fit by the entry, the non-Padé fit takes real coefficients
+//! for `nonpade-real`, the session computes the non-Padé entry's extra rows by their keys).
 
 use super::*;
 
@@ -238,7 +240,7 @@ impl Method {
                 (None, Some(_)) => Err(Error::Settings(format!("--method {s}: {} takes no number", entry.name))),
             };
         }
-        let names: Vec<String> = METHODS.iter().map(|e| e.usage()).collect();
+        let names: Vec<String> = usage().split('|').map(String::from).collect();
         Err(Error::Settings(format!("unknown method {s:?}; expected {} or {}", names[..names.len() - 1].join(", "), names[names.len() - 1])))
     }
 

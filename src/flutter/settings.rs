@@ -102,7 +102,7 @@ impl Sweep {
     /// altitude unit), or (None) no altitude, the density as it is. A dynamic-pressure sweep
     /// refuses an altitude: its density varies.
     pub fn set_altitude(&mut self, model: &Model, altitude: Option<f64>) -> Result<()> {
-        self.set_altitude_named(model, altitude, "altitude")
+        self.set_altitude_named(model, altitude, "an altitude")
     }
 
     /// [`Sweep::set_altitude`], its messages calling the altitude `name` (`--altitude` on the

@@ -196,7 +196,7 @@ pub fn humps(an: &Analysis, model: &Model) -> Vec<Hump> {
             let c = if an.method.family() == crate::flutter::Family::KSweep { crate::flutter::Condition { velocity: xp, density: an.sweep.density } } else { an.sweep.condition(xp) };
             let r = &br.roots[j];
             let mode = crate::flutter::dominant_row(&model.mass, &r.x);
-            if model.modes[mode].kind == crate::model::ModeKind::Rigid {
+            if model.modes.get(mode).is_some_and(|m| m.kind == crate::model::ModeKind::Rigid) {
                 continue;
             }
             out.push(Hump { branch: b, mode, velocity: c.velocity, dynamic_pressure: c.dynamic_pressure(), g: gp, frequency: r.p.im });
@@ -254,8 +254,6 @@ pub fn to_json_with_roots(an: &Analysis, model: &Model) -> Value {
     v["roots"] = Value::Array(roots);
     v
 }
-
-/// The analysed block's tabulated k (empty when the block is gone).
 
 /// The flight condition of branch b's j-th point (the k-method's branches list velocities at
 /// the sweep's density).

@@ -365,10 +365,11 @@ impl Session {
         Ok(an)
     }
 
-    /// One row of the comparison table by name: `pk`, `nonpade` (current windows),
-    /// `nonpade-auto` (the automatic rule from nothing), `nonpade-fixed` (one sweep over the
-    /// automatic windows), `nonpade-full`, `nonpade-real` (current windows), `pade:N`, `ms[:N]`, `k`; open or closed
-    /// loop.
+    /// One row of the method table by its key (the rows of [`flutter::methods::table_rows`]):
+    /// a method's name (`pk`, `pade:2`, `g`; the methods with windows over the current ones), or
+    /// one of the non-Padé entry's own rows: `nonpade` (current windows), `nonpade-auto` (the
+    /// automatic rule from nothing), `nonpade-fixed` (one sweep over the automatic windows),
+    /// `nonpade-full`; open or closed loop.
     pub fn analyze_method(&mut self, name: &str, closed: bool) -> Result<Analysis> {
         let saved = self.settings.closed_loop;
         self.settings.closed_loop = closed;
