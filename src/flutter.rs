@@ -176,6 +176,12 @@ impl Analysis {
     pub fn param_of(&self, b: usize, j: usize) -> f64 {
         if self.branch_params.is_empty() { self.params[self.branches[b].start + j] } else { self.branch_params[b][j] }
     }
+
+    /// The flight condition at the swept value `s` (the sweep's; the k-method's branches list
+    /// velocities at the sweep's density).
+    pub fn condition_at(&self, s: f64) -> Condition {
+        if self.method.family() == Family::KSweep { Condition { velocity: s, density: self.sweep.density } } else { self.sweep.condition(s) }
+    }
 }
 
 fn dominant_mode(st: &Structure, x: &DVector<C64>) -> usize {

@@ -37,7 +37,7 @@ fn nastran_table(an: &Analysis, model: &Model, format: &str) -> Result<(f64, f64
     if an.sweep.kind != SweepKind::Velocity && an.method.family() != Family::KSweep {
         return Err(Error::Settings(format!("--format {format} prints Nastran's PK table, a velocity sweep at one density: use --sweep velocity")));
     }
-    Ok((model.natural_frequencies().into_iter().fold(1e-6, f64::max), model.reference_length))
+    Ok((model.omega_scale(), model.reference_length))
 }
 
 /// The f06 text of an analysis (a velocity sweep).
@@ -88,8 +88,7 @@ pub fn to_f06(an: &Analysis, model: &Model) -> Result<String> {
 /// Re p, Im p; a real root with KFREQ 0, 1./KFREQ 9.9999996E+24, frequency 0 and the damping
 /// 2 p b / (V ln 2).
 fn row(an: &Analysis, bi: usize, j: usize, p: num_complex::Complex64, b: f64, wmax: f64) -> [f64; 7] {
-    let v = an.param_of(bi, j);
-    let v = if an.sweep.kind == SweepKind::Velocity || an.method.family() == Family::KSweep { v } else { an.sweep.velocity };
+    let v = an.condition_at(an.param_of(bi, j)).velocity;
     if real_root(p, wmax) {
         [0.0, 9.999_999_6e24, v, 2.0 * p.re * b / (v * std::f64::consts::LN_2), 0.0, p.re, 0.0]
     } else {

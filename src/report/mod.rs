@@ -155,7 +155,7 @@ pub fn humps(an: &Analysis, model: &Model) -> Vec<Hump> {
     if !(margin > 0.0) {
         return vec![];
     }
-    let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
+    let wmax = model.omega_scale();
     let mut out = vec![];
     for (b, br) in an.branches.iter().enumerate() {
         let g: Vec<f64> = br.roots.iter().map(|r| if real_root(r.p, wmax) { f64::NAN } else { damping(r.p) }).collect();
@@ -193,7 +193,7 @@ pub fn humps(an: &Analysis, model: &Model) -> Vec<Hump> {
             } else {
                 (x1, y1)
             };
-            let c = if an.method.family() == crate::flutter::Family::KSweep { crate::flutter::Condition { velocity: xp, density: an.sweep.density } } else { an.sweep.condition(xp) };
+            let c = an.condition_at(xp);
             let r = &br.roots[j];
             let mode = crate::flutter::dominant_row(&model.mass, &r.x);
             if model.modes.get(mode).is_some_and(|m| m.kind == crate::model::ModeKind::Rigid) {
@@ -258,8 +258,7 @@ pub fn to_json_with_roots(an: &Analysis, model: &Model) -> Value {
 /// The flight condition of branch b's j-th point (the k-method's branches list velocities at
 /// the sweep's density).
 fn point_condition(an: &Analysis, b: usize, j: usize) -> crate::flutter::Condition {
-    let s = an.param_of(b, j);
-    if an.method.family() == crate::flutter::Family::KSweep { crate::flutter::Condition { velocity: s, density: an.sweep.density } } else { an.sweep.condition(s) }
+    an.condition_at(an.param_of(b, j))
 }
 
 /// Whether branch b's j-th root lies where its aerodynamics are extrapolated (see
@@ -459,7 +458,7 @@ pub fn to_table_in(an: &Analysis, model: &Model, speed: &SpeedUnit) -> String {
         SweepKind::Velocity => format!("V ({vu})"),
         SweepKind::DynamicPressure => format!("q ({qu})"),
     };
-    let wmax = model.natural_frequencies().into_iter().fold(1e-6, f64::max);
+    let wmax = model.omega_scale();
     let k_table = &an.k_table[..];
     for (b, br) in an.branches.iter().enumerate() {
         let first = &br.roots[0];
